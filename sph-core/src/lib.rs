@@ -1,0 +1,1 @@
+//! The multiphase WCSPH solver.

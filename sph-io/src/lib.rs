@@ -1,0 +1,1 @@
+//! Output formats (VTK, PNG) for SPH runs.

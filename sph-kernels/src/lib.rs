@@ -1,0 +1,77 @@
+//! Smoothing kernels for smoothed particle hydrodynamics.
+//!
+//! A kernel `W(r, h)` is a small value built once from the smoothing length
+//! `h` (metres) with its normalisation precomputed, so that
+//! `∫ W dV = 1` in the dimension `D` it is built for. Both kernels here have
+//! compact support of radius `2h`.
+//!
+//! | kernel | formula (q = r/h, 0 ≤ q < 2) | σ_D (1-D, 2-D, 3-D) |
+//! |---|---|---|
+//! | [`WendlandC2`] | `σ (1 − q/2)⁴ (2q + 1)` | `5/(8h)`, `7/(4πh²)`, `21/(16πh³)` |
+//! | [`CubicSpline`] | `σ (1 − 1.5q² + 0.75q³)` for q < 1, `σ (2 − q)³/4` for 1 ≤ q < 2 | `2/(3h)`, `10/(7πh²)`, `1/(πh³)` |
+//!
+//! The gradient with respect to the first particle is
+//! `∇_a W_ab = (r_ab / r) dW/dr`, with `r_ab = r_a − r_b`. Kernels also expose
+//! `F(r) = (1/r) dW/dr`, which is finite at `r = 0` and lets the solver form
+//! the gradient as `F(r) r_ab` without dividing by `r`.
+//!
+//! ```
+//! use sph_kernels::{Kernel, WendlandC2};
+//! let k = WendlandC2::<2>::new(0.01).unwrap();
+//! assert_eq!(k.support_radius(), 0.02);
+//! assert!(k.w(0.0) > k.w(0.005));
+//! assert_eq!(k.w(0.02), 0.0);
+//! ```
+
+mod cubic_spline;
+mod error;
+mod wendland;
+
+pub use cubic_spline::CubicSpline;
+pub use error::KernelError;
+pub use wendland::WendlandC2;
+
+use nalgebra::SVector;
+
+/// A radially symmetric SPH smoothing kernel in `D` dimensions.
+///
+/// Implementations are small `Copy` values (smoothing length and
+/// normalisation) so the solver can be generic over them and the compiler can
+/// inline every call.
+pub trait Kernel<const D: usize>: Copy + Send + Sync + std::fmt::Debug {
+    /// Short lower-case name, e.g. `"wendland"`.
+    const NAME: &'static str;
+    /// Smoothing length `h` in metres.
+    fn smoothing_length(&self) -> f64;
+    /// Radius beyond which `W = 0`, in metres (here `2h`).
+    fn support_radius(&self) -> f64;
+    /// Kernel value `W(r)` in 1/m^D; zero for `r ≥ support_radius()`.
+    fn w(&self, r: f64) -> f64;
+    /// Radial derivative `dW/dr` in 1/m^(D+1); zero beyond the support.
+    fn dw_dr(&self, r: f64) -> f64;
+    /// `F(r) = (1/r) dW/dr` in 1/m^(D+2), finite at `r = 0`.
+    fn f(&self, r: f64) -> f64;
+    /// Gradient `∇_a W(r_a − r_b) = F(|r_ab|) r_ab` for `r_ab = r_a − r_b`.
+    #[inline(always)]
+    fn grad_w(&self, r_ab: &SVector<f64, D>) -> SVector<f64, D> {
+        r_ab * self.f(r_ab.norm())
+    }
+}
+
+/// Validates a smoothing length: finite and strictly positive.
+pub(crate) fn check_smoothing_length(h: f64) -> Result<f64, KernelError> {
+    if h.is_finite() && h > 0.0 {
+        Ok(h)
+    } else {
+        Err(KernelError::InvalidSmoothingLength { value: h })
+    }
+}
+
+/// Dimension check shared by the kernels: 1, 2 or 3.
+pub(crate) fn check_dimension(d: usize) -> Result<(), KernelError> {
+    if (1..=3).contains(&d) {
+        Ok(())
+    } else {
+        Err(KernelError::UnsupportedDimension { dimension: d })
+    }
+}

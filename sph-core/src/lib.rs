@@ -1,1 +1,57 @@
-//! The multiphase WCSPH solver.
+//! The engine of the `sph` library: particles, materials, the neighbour
+//! grid, density filters, the scene builder and the generic multiphase
+//! weakly-compressible SPH solver [`Solver<K, E, R, D>`](Solver).
+//!
+//! Physics plugs in through traits: the kernel `K`
+//! ([`sph_kernels::Kernel`]), the equation of state `E`
+//! ([`sph_eos::Eos`]) and the rheology `R` ([`sph_rheology::Rheology`]),
+//! for any dimension `D` (2-D validated, 3-D compiles from the same source).
+//! A scene pays only for what it uses: a Newtonian rheology skips the
+//! strain-rate pass, `NoFilter` skips density re-initialisation, and
+//! δ-SPH, XSPH and viscous terms are off unless configured.
+//!
+//! Units are SI throughout; in 2-D masses and energies are per unit depth.
+//! The vertical axis is the last one (y in 2-D, z in 3-D).
+//!
+//! ```
+//! use sph_core::{Material, SceneBuilder, Solver, SolverConfig};
+//! use sph_eos::Tait;
+//! use sph_kernels::WendlandC2;
+//! use sph_rheology::Newtonian;
+//!
+//! let dx = 0.02;
+//! let mut scene = SceneBuilder::<2, Tait, Newtonian>::new(dx, [-0.1, -0.1], [1.1, 1.0])?;
+//! let water = scene.add_material(Material::new("water", Tait::new(1000.0, 20.0)?, Newtonian::new(1e-3)?))?;
+//! scene.fill_box("column", water, [0.0, 0.0], [0.2, 0.4])?;
+//! scene.add_tank("tank", water, [0.0, 0.0], [1.0, 0.8], 3)?;
+//! let kernel = WendlandC2::<2>::new(1.3 * dx)?;
+//! let mut solver = Solver::new(scene.build()?, kernel, SolverConfig::default())?;
+//! solver.run_until(0.02, |_| {})?;
+//! let g = solver.phase_gauges();
+//! assert!(g[0].front_x > 0.2);
+//! println!("{}", solver.summary());
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+mod config;
+mod error;
+pub mod filter;
+mod gauges;
+pub mod grid;
+mod material;
+mod motion;
+mod overburden;
+mod particles;
+mod scene;
+mod solver;
+
+pub use config::{Integrator, SolverConfig};
+pub use error::{SceneError, SolverError};
+pub use filter::{DensityFilter, FilterOutcome, FilterSample, Mls, NoFilter, Shepard};
+pub use gauges::{GaugeWriter, PhaseGauges, RunSummary};
+pub use grid::NeighbourGrid;
+pub use material::{Material, PhaseId};
+pub use motion::LinearMotion;
+pub use particles::{ParticleKind, Particles, NO_MOTION};
+pub use scene::{Scene, SceneBuilder};
+pub use solver::{FilterStats, Rates, Solver, TimeStepLimits};

@@ -35,10 +35,13 @@ pub trait Eos: Copy + Send + Sync + std::fmt::Debug {
     fn reference_sound_speed(&self) -> f64;
     /// Pressure in Pa at density `density` (kg/m³) and overburden `overburden` (Pa).
     fn pressure(&self, density: f64, overburden: f64) -> f64;
-    /// The inverse: the density (kg/m³) at which `pressure(ρ, overburden) = pressure`.
+    /// The inverse: the density (kg/m³) at which `pressure(ρ, overburden) = pressure`,
+    /// taken on the branch where `dp/dρ > 0`.
     ///
-    /// Fails when no positive density gives that pressure (for example a
-    /// tension below `−B + P_back + χ`).
+    /// Fails with [`EosError::NoDensityForPressure`] (never a panic or NaN)
+    /// when no positive density on that branch gives that pressure (for
+    /// example a tension below `−B + P_back + χ` for [`Tait`] without
+    /// cohesion), or when a request is not finite.
     fn density(&self, pressure: f64, overburden: f64) -> Result<f64, EosError>;
     /// Sound speed `c = sqrt(dp/dρ)` in m/s at `density`; zero where
     /// `dp/dρ ≤ 0` (possible with a large cohesion term).

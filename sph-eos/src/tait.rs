@@ -6,6 +6,33 @@ use crate::{Eos, EosError};
 /// `p = B((ρ/ρ0)^γ − 1) + P_back + χ − Cρ²`, `B = c0²ρ0/γ`.
 ///
 /// Units: densities kg/m³, pressures Pa, `c0` m/s, cohesion `C` Pa·m⁶/kg².
+///
+/// * `p(ρ0; χ = 0) = P_back − Cρ0²`, so without cohesion the rest state is at
+///   the background pressure, and `c(ρ0) = c0`.
+/// * `dp/dρ = c0² (ρ/ρ0)^(γ−1) − 2Cρ` ([`Tait::dp_drho`]). Cohesion lowers
+///   it; for `γ > 2` the pressure has a minimum at
+///   `ρ* = ρ0 (2Cρ0/c0²)^(1/(γ−2))` and only `ρ > ρ*` is the physical
+///   (stable, `dp/dρ > 0`) branch. Keep `C < c0²/(2ρ0)` (times
+///   `(ρ/ρ0)^(γ−2)` at the lowest density expected) so that the whole
+///   working range lies on it.
+/// * [`Eos::density`] inverts on that branch only: in closed form without
+///   cohesion, otherwise by a bracketed Newton iteration that converges to
+///   a few ulp (round trip `ρ → p → ρ` better than 1e-12 relative wherever
+///   `dp/dρ` is not close to zero). It fails with
+///   [`EosError::NoDensityForPressure`] for pressures the branch does not
+///   reach: a tension below `−B + P_back + χ` without cohesion, below
+///   `p(ρ*; χ)` with it.
+///
+/// ```
+/// use sph_eos::{Eos, Tait};
+/// // Sediment with a little cohesion, 5 cm below the top of the bed.
+/// let bed = Tait::with_parameters(2650.0, 30.0, 7.0, 0.0, 0.01).unwrap();
+/// let chi = (2650.0 - 1000.0) * 9.81 * 0.05; // overburden γ' d' in Pa
+/// let p = bed.pressure(2660.0, chi);
+/// let rho = bed.density(p, chi).unwrap();
+/// assert!((rho - 2660.0).abs() < 1e-12 * 2660.0);
+/// assert!(bed.sound_speed(2660.0) > 0.0);
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Tait {
     rest_density: f64,
@@ -39,7 +66,15 @@ impl Tait {
         Self::with_parameters(rest_density, sound_speed, 7.0, 0.0, 0.0)
     }
 
-    /// Full constructor. Requires `ρ0 > 0`, `c0 > 0`, `γ ≥ 1`, `C ≥ 0`, all finite.
+    /// Full constructor: rest density `ρ0` (kg/m³, > 0), reference sound
+    /// speed `c0` (m/s, > 0), polytropic index `γ ≥ 1`, background pressure
+    /// `P_back` (Pa, any sign) and cohesion `C ≥ 0` (Pa·m⁶/kg²), all finite,
+    /// and `B = c0²ρ0/γ` must be finite.
+    ///
+    /// # Errors
+    /// [`EosError::InvalidParameter`] naming the first offending parameter
+    /// (`"rest_density"`, `"sound_speed"`, `"gamma"`,
+    /// `"background_pressure"` or `"cohesion"`) and carrying its value.
     pub fn with_parameters(
         rest_density: f64,
         sound_speed: f64,
@@ -72,13 +107,20 @@ impl Tait {
             cohesion,
             cohesion >= 0.0,
         )?;
+        let b = sound_speed * sound_speed * rest_density / gamma;
+        check(
+            "sound_speed",
+            "small enough that B = c0^2 rho0 / gamma is finite and > 0 Pa",
+            sound_speed,
+            b.is_finite() && b > 0.0,
+        )?;
         Ok(Self {
             rest_density,
             sound_speed,
             gamma,
             background_pressure,
             cohesion,
-            b: sound_speed * sound_speed * rest_density / gamma,
+            b,
         })
     }
 
@@ -110,10 +152,113 @@ impl Tait {
         }
     }
 
-    /// `dp/dρ` in m²/s² (may be negative with cohesion).
+    /// `dp/dρ = c0² (ρ/ρ0)^(γ−1) − 2Cρ` in m²/s² at `density` (kg/m³); may
+    /// be negative with cohesion. Independent of the overburden.
     #[inline(always)]
     pub fn dp_drho(&self, density: f64) -> f64 {
         self.b * self.gamma / density * self.ratio_pow(density) - 2.0 * self.cohesion * density
+    }
+
+    /// The density interval `(lo, hi)` on which `dp/dρ > 0` (the stable,
+    /// physical branch), `hi` possibly infinite; `None` when it is empty.
+    ///
+    /// `dp/dρ = x (c0² x^(γ−2) − 2Cρ0)` with `x = ρ/ρ0`, which vanishes at
+    /// `x* = (2Cρ0/c0²)^(1/(γ−2))`. For `γ > 2` the pressure has a minimum
+    /// there and rises beyond it, for `γ < 2` it has a maximum and rises
+    /// below it; for `γ = 2` it rises everywhere iff `2Cρ0 < c0²`.
+    fn stable_branch(&self) -> Option<(f64, f64)> {
+        if self.cohesion == 0.0 {
+            return Some((0.0, f64::INFINITY));
+        }
+        let k = 2.0 * self.cohesion * self.rest_density / (self.sound_speed * self.sound_speed);
+        let (lo, hi) = if self.gamma == 2.0 {
+            if k < 1.0 {
+                (0.0, f64::INFINITY)
+            } else {
+                return None;
+            }
+        } else {
+            let turn = self.rest_density * k.powf(1.0 / (self.gamma - 2.0));
+            if self.gamma > 2.0 {
+                (turn, f64::INFINITY)
+            } else {
+                (0.0, turn)
+            }
+        };
+        (lo < hi && lo.is_finite()).then_some((lo, hi))
+    }
+
+    /// Inverse of the cohesive EOS on its stable branch: bracket the root of
+    /// `g(ρ) = p(ρ; χ) − pressure` inside the branch (where `g` is strictly
+    /// increasing, so the root is unique), then Newton steps that fall back
+    /// to bisection whenever they would leave the bracket. Converged when
+    /// the Newton correction is below 2 ulp of `ρ` or the bracket has
+    /// collapsed to 4 ulp.
+    fn cohesive_density(&self, pressure: f64, overburden: f64) -> Result<f64, &'static str> {
+        const MAX_ITER: usize = 500;
+        let (mut lo, branch_hi) = self
+            .stable_branch()
+            .ok_or("cohesion too large: dp/drho <= 0 at every density")?;
+        let g = |rho: f64| self.pressure(rho, overburden) - pressure;
+        // Lower end: p(ρ*) for γ > 2, p(0+) = −B + P_back + χ otherwise.
+        if lo > 0.0 {
+            if g(lo) > 0.0 {
+                return Err("pressure below the minimum of the cohesive EOS");
+            }
+        } else if -self.b + self.background_pressure + overburden - pressure >= 0.0 {
+            return Err("tension exceeds the Tait stiffness B");
+        }
+        // Upper end: the maximum p(ρ*) for γ < 2, else grow until p ≥ pressure.
+        let mut hi;
+        if branch_hi.is_finite() {
+            hi = branch_hi;
+            if g(hi) < 0.0 {
+                return Err("pressure above the maximum of the cohesive EOS");
+            }
+        } else {
+            hi = self.rest_density.max(2.0 * lo);
+            let mut doublings = 0;
+            while g(hi) < 0.0 {
+                hi *= 2.0;
+                doublings += 1;
+                if doublings > 2100 || !hi.is_finite() {
+                    return Err("no finite density reaches this pressure");
+                }
+            }
+        }
+        // Start from the rest density when it lies in the bracket (the usual
+        // weakly-compressible case, a few Newton steps from the root).
+        let mut rho = if self.rest_density > lo && self.rest_density < hi {
+            self.rest_density
+        } else {
+            0.5 * (lo + hi)
+        };
+        for _ in 0..MAX_ITER {
+            let gr = g(rho);
+            if gr == 0.0 {
+                return Ok(rho);
+            }
+            if gr < 0.0 {
+                lo = rho;
+            } else {
+                hi = rho;
+            }
+            let slope = self.dp_drho(rho);
+            let step = gr / slope;
+            if slope > 0.0 && step.abs() <= 2.0 * f64::EPSILON * rho {
+                return Ok(rho - step);
+            }
+            let newton = rho - step;
+            rho = if slope > 0.0 && newton > lo && newton < hi {
+                newton
+            } else {
+                0.5 * (lo + hi)
+            };
+            if hi - lo <= 4.0 * f64::EPSILON * hi {
+                return Ok(rho);
+            }
+        }
+        Err("the bracketed Newton iteration did not converge")
     }
 }
 
@@ -143,62 +288,20 @@ impl Eos for Tait {
         if !(pressure.is_finite() && overburden.is_finite()) {
             return Err(fail("pressure and overburden must be finite"));
         }
-        // Tait part alone: (ρ/ρ0)^γ = 1 + (p − P_back − χ)/B.
-        let base = 1.0 + (pressure - self.background_pressure - overburden) / self.b;
         if self.cohesion == 0.0 {
+            // Closed form: (ρ/ρ0)^γ = 1 + (p − P_back − χ)/B.
+            let base = 1.0 + (pressure - self.background_pressure - overburden) / self.b;
             if base <= 0.0 {
                 return Err(fail("tension exceeds the Tait stiffness B"));
             }
-            return Ok(self.rest_density * base.powf(1.0 / self.gamma));
-        }
-        // With cohesion solve g(ρ) = p(ρ) − pressure = 0 on the branch where
-        // dp/dρ > 0: bracket from the minimum of p(ρ) upward, then bisection
-        // refined by Newton steps.
-        let target = |rho: f64| self.pressure(rho, overburden) - pressure;
-        // dp/dρ = 0 at ρ_min^(γ−1) = 2Cρ0^γ/(Bγ) (γ > 1); p increases beyond.
-        let rho_min = if self.gamma > 1.0 {
-            (2.0 * self.cohesion * self.rest_density.powf(self.gamma) / (self.b * self.gamma))
-                .powf(1.0 / (self.gamma - 1.0))
-        } else {
-            0.0
-        };
-        let mut lo = rho_min.max(f64::MIN_POSITIVE);
-        if target(lo) > 0.0 {
-            return Err(fail("pressure below the minimum of the cohesive EOS"));
-        }
-        let mut hi = self.rest_density.max(lo * 2.0);
-        let mut tries = 0;
-        while target(hi) < 0.0 {
-            hi *= 2.0;
-            tries += 1;
-            if tries > 200 || !hi.is_finite() {
-                return Err(fail("no finite density reaches this pressure"));
-            }
-        }
-        let mut rho = 0.5 * (lo + hi);
-        for _ in 0..200 {
-            let g = target(rho);
-            if g == 0.0 {
-                break;
-            }
-            if g < 0.0 {
-                lo = rho;
+            let rho = self.rest_density * base.powf(1.0 / self.gamma);
+            return if rho.is_finite() && rho > 0.0 {
+                Ok(rho)
             } else {
-                hi = rho;
-            }
-            // Newton step, kept inside the bracket.
-            let slope = self.dp_drho(rho);
-            let newton = rho - g / slope;
-            rho = if slope > 0.0 && newton > lo && newton < hi {
-                newton
-            } else {
-                0.5 * (lo + hi)
+                Err(fail("no finite positive density reaches this pressure"))
             };
-            if (hi - lo) <= 1e-15 * rho {
-                break;
-            }
         }
-        Ok(rho)
+        self.cohesive_density(pressure, overburden).map_err(fail)
     }
 
     #[inline(always)]

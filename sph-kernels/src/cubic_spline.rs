@@ -48,10 +48,10 @@ impl<const D: usize> Kernel<D> for CubicSpline<D> {
     #[inline(always)]
     fn w(&self, r: f64) -> f64 {
         let q = r * self.inv_h;
-        if q >= 2.0 {
+        if r >= 2.0 * self.h {
             0.0
         } else if q >= 1.0 {
-            let t = 2.0 - q;
+            let t = (2.0 - q).max(0.0);
             0.25 * self.sigma * t * t * t
         } else {
             self.sigma * (1.0 - 1.5 * q * q + 0.75 * q * q * q)
@@ -61,10 +61,10 @@ impl<const D: usize> Kernel<D> for CubicSpline<D> {
     #[inline(always)]
     fn dw_dr(&self, r: f64) -> f64 {
         let q = r * self.inv_h;
-        if q >= 2.0 {
+        if r >= 2.0 * self.h {
             0.0
         } else if q >= 1.0 {
-            let t = 2.0 - q;
+            let t = (2.0 - q).max(0.0);
             -0.75 * self.sigma * t * t * self.inv_h
         } else {
             self.sigma * (-3.0 * q + 2.25 * q * q) * self.inv_h
@@ -75,10 +75,10 @@ impl<const D: usize> Kernel<D> for CubicSpline<D> {
     fn f(&self, r: f64) -> f64 {
         let q = r * self.inv_h;
         let ih2 = self.inv_h * self.inv_h;
-        if q >= 2.0 {
+        if r >= 2.0 * self.h {
             0.0
         } else if q >= 1.0 {
-            let t = 2.0 - q;
+            let t = (2.0 - q).max(0.0);
             -0.75 * self.sigma * t * t * ih2 / q
         } else {
             self.sigma * (-3.0 + 2.25 * q) * ih2

@@ -3,11 +3,14 @@
 //! A kernel `W(r, h)` is a small value built once from the smoothing length
 //! `h` (metres) with its normalisation precomputed, so that
 //! `∫ W dV = 1` in the dimension `D` it is built for. Both kernels here have
-//! compact support of radius `2h`.
+//! compact support of radius `2h`: `W`, `dW/dr` and `F` are exactly zero for
+//! every `r ≥ support_radius()` (the test is made on `r` itself, so rounding
+//! in `q = r/h` cannot leak a tiny value past the cut-off), and `W ≥ 0`
+//! everywhere.
 //!
 //! | kernel | formula (q = r/h, 0 ≤ q < 2) | σ_D (1-D, 2-D, 3-D) |
 //! |---|---|---|
-//! | [`WendlandC2`] | `σ (1 − q/2)⁴ (2q + 1)` | `5/(8h)`, `7/(4πh²)`, `21/(16πh³)` |
+//! | [`WendlandC2`] | `σ (1 − q/2)⁴ (2q + 1)` | `3/(4h)`, `7/(4πh²)`, `21/(16πh³)` |
 //! | [`CubicSpline`] | `σ (1 − 1.5q² + 0.75q³)` for q < 1, `σ (2 − q)³/4` for 1 ≤ q < 2 | `2/(3h)`, `10/(7πh²)`, `1/(πh³)` |
 //!
 //! The gradient with respect to the first particle is

@@ -4,10 +4,16 @@
 use crate::{check_dimension, check_smoothing_length, Kernel, KernelError};
 use std::f64::consts::PI;
 
-/// Wendland C2 kernel: `W(q) = σ_D (1 − q/2)⁴ (2q + 1)` for `q = r/h < 2`.
+/// Wendland C2 kernel: `W(q) = σ_D (1 − q/2)⁴ (2q + 1)` for `q = r/h < 2`,
+/// zero for `r ≥ 2h`.
 ///
-/// `σ_1 = 5/(8h)`, `σ_2 = 7/(4πh²)`, `σ_3 = 21/(16πh³)`.
+/// `σ_1 = 3/(4h)`, `σ_2 = 7/(4πh²)`, `σ_3 = 21/(16πh³)`, which make
+/// `∫ W dV = 1` in each dimension.
 /// `dW/dr = −5 σ_D q (1 − q/2)³ / h`, `F = (1/r) dW/dr = −5 σ_D (1 − q/2)³ / h²`.
+///
+/// The same radial profile is used in 1-D (where it is positive definite but
+/// not Wendland's minimal 1-D C2 function `(1 − q/2)³(1.5q + 1)`); only its
+/// normalisation changes with the dimension.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WendlandC2<const D: usize> {
     h: f64,
@@ -21,7 +27,7 @@ impl<const D: usize> WendlandC2<D> {
         check_dimension(D)?;
         let h = check_smoothing_length(smoothing_length)?;
         let sigma = match D {
-            1 => 5.0 / (8.0 * h),
+            1 => 3.0 / (4.0 * h),
             2 => 7.0 / (4.0 * PI * h * h),
             _ => 21.0 / (16.0 * PI * h * h * h),
         };
@@ -48,32 +54,32 @@ impl<const D: usize> Kernel<D> for WendlandC2<D> {
 
     #[inline(always)]
     fn w(&self, r: f64) -> f64 {
-        let q = r * self.inv_h;
-        if q >= 2.0 {
+        if r >= 2.0 * self.h {
             return 0.0;
         }
-        let t = 1.0 - 0.5 * q;
+        let q = r * self.inv_h;
+        let t = (1.0 - 0.5 * q).max(0.0);
         let t2 = t * t;
         self.sigma * t2 * t2 * (2.0 * q + 1.0)
     }
 
     #[inline(always)]
     fn dw_dr(&self, r: f64) -> f64 {
-        let q = r * self.inv_h;
-        if q >= 2.0 {
+        if r >= 2.0 * self.h {
             return 0.0;
         }
-        let t = 1.0 - 0.5 * q;
+        let q = r * self.inv_h;
+        let t = (1.0 - 0.5 * q).max(0.0);
         -5.0 * self.sigma * q * t * t * t * self.inv_h
     }
 
     #[inline(always)]
     fn f(&self, r: f64) -> f64 {
-        let q = r * self.inv_h;
-        if q >= 2.0 {
+        if r >= 2.0 * self.h {
             return 0.0;
         }
-        let t = 1.0 - 0.5 * q;
+        let q = r * self.inv_h;
+        let t = (1.0 - 0.5 * q).max(0.0);
         -5.0 * self.sigma * t * t * t * self.inv_h * self.inv_h
     }
 }

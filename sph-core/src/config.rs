@@ -1,0 +1,135 @@
+//! Solver options.
+
+use crate::error::SolverError;
+
+/// Time integration scheme.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Integrator {
+    /// Symplectic position-Verlet predictor–corrector (two force evaluations
+    /// per step), as DualSPHysics' `Symplectic`; the default.
+    Symplectic,
+    /// Leap-frog Verlet (one force evaluation per step) with an Euler step
+    /// every `euler_interval` steps to keep the two interleaved solutions
+    /// together (SPHysics, DualSPHysics `Verlet`).
+    Verlet {
+        /// Steps between Euler steps (40 in DualSPHysics).
+        euler_interval: usize,
+    },
+}
+
+/// Numerical options of the solver. Physical parameters live in the
+/// materials; this holds what is numerics.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SolverConfig {
+    /// Time integration scheme.
+    pub integrator: Integrator,
+    /// Courant number for the force and acoustic limits (0.2).
+    pub cfl: f64,
+    /// Monaghan artificial viscosity coefficient α (0 disables).
+    pub artificial_viscosity: f64,
+    /// δ-SPH density diffusion coefficient δ (Molteni & Colagrossi 2009, with
+    /// the hydrostatic correction of Fourtakas et al. 2019), applied between
+    /// fluid particles of the same phase; `None` disables.
+    pub density_diffusion: Option<f64>,
+    /// XSPH velocity-smoothing coefficient ε for the position update
+    /// (within a phase); `None` disables.
+    pub xsph: Option<f64>,
+    /// Fixed time step (s) instead of the adaptive one.
+    pub fixed_dt: Option<f64>,
+    /// Upper bound on the adaptive time step (s).
+    pub max_dt: Option<f64>,
+    /// Smallest admissible adaptive time step (s): below it the run stops.
+    pub min_dt: f64,
+    /// Reorder particles by cell every this many steps (0 never).
+    pub reorder_interval: usize,
+    /// Worker threads (`None`: rayon's global pool).
+    pub threads: Option<usize>,
+    /// A density outside `[lo, hi]·ρ0` stops the run as unstable.
+    pub density_limits: (f64, f64),
+    /// A particle counts for the front and height gauges only with at least
+    /// this many neighbours (itself excluded), so lone spray is ignored.
+    pub gauge_min_neighbours: usize,
+}
+
+impl Default for SolverConfig {
+    fn default() -> Self {
+        Self {
+            integrator: Integrator::Symplectic,
+            cfl: 0.2,
+            artificial_viscosity: 0.01,
+            density_diffusion: None,
+            xsph: None,
+            fixed_dt: None,
+            max_dt: None,
+            min_dt: 1e-10,
+            reorder_interval: 20,
+            threads: None,
+            density_limits: (0.5, 2.0),
+            gauge_min_neighbours: 4,
+        }
+    }
+}
+
+fn bad(name: &'static str, requirement: &'static str, value: f64) -> SolverError {
+    SolverError::InvalidConfig {
+        name,
+        requirement,
+        value,
+    }
+}
+
+impl SolverConfig {
+    /// Checks every option; names the first bad one.
+    pub fn validate(&self) -> Result<(), SolverError> {
+        if !(self.cfl.is_finite() && self.cfl > 0.0 && self.cfl <= 1.0) {
+            return Err(bad("cfl", "in (0, 1]", self.cfl));
+        }
+        if !(self.artificial_viscosity.is_finite() && self.artificial_viscosity >= 0.0) {
+            return Err(bad(
+                "artificial_viscosity",
+                "finite and >= 0",
+                self.artificial_viscosity,
+            ));
+        }
+        if let Some(d) = self.density_diffusion {
+            if !(d.is_finite() && d >= 0.0) {
+                return Err(bad("density_diffusion", "finite and >= 0", d));
+            }
+        }
+        if let Some(e) = self.xsph {
+            if !(e.is_finite() && (0.0..=1.0).contains(&e)) {
+                return Err(bad("xsph", "in [0, 1]", e));
+            }
+        }
+        if let Some(dt) = self.fixed_dt {
+            if !(dt.is_finite() && dt > 0.0) {
+                return Err(bad("fixed_dt", "finite and > 0 s", dt));
+            }
+        }
+        if let Some(dt) = self.max_dt {
+            if !(dt.is_finite() && dt > 0.0) {
+                return Err(bad("max_dt", "finite and > 0 s", dt));
+            }
+        }
+        if !(self.min_dt.is_finite() && self.min_dt >= 0.0) {
+            return Err(bad("min_dt", "finite and >= 0 s", self.min_dt));
+        }
+        if let Integrator::Verlet { euler_interval } = self.integrator {
+            if euler_interval == 0 {
+                return Err(bad("euler_interval", ">= 1 step", 0.0));
+            }
+        }
+        if self.threads == Some(0) {
+            return Err(bad("threads", ">= 1", 0.0));
+        }
+        let (lo, hi) = self.density_limits;
+        if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && lo < 1.0 && hi > 1.0) {
+            return Err(bad(
+                "density_limits",
+                "0 < lo < 1 < hi",
+                if lo > 0.0 && lo < 1.0 { hi } else { lo },
+            ));
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,179 @@
+//! Errors raised while building a scene and while running the solver.
+
+/// A scene could not be built: each variant names the offending item and value.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum SceneError {
+    /// A scalar parameter is out of range.
+    #[error("{name} must be {requirement}, got {value}")]
+    InvalidParameter {
+        /// Parameter name.
+        name: &'static str,
+        /// What it must satisfy.
+        requirement: &'static str,
+        /// Rejected value.
+        value: f64,
+    },
+    /// A box has a lower corner not strictly below its upper corner on some axis.
+    #[error("{item}: lower corner {lo:?} must be below upper corner {hi:?} on every axis")]
+    EmptyBox {
+        /// Which box.
+        item: String,
+        /// Lower corner (m).
+        lo: Vec<f64>,
+        /// Upper corner (m).
+        hi: Vec<f64>,
+    },
+    /// A particle would lie outside the simulation domain.
+    #[error(
+        "{item}: particle at {position:?} lies outside the domain {domain_min:?}..{domain_max:?}"
+    )]
+    OutsideDomain {
+        /// Which item generated it.
+        item: String,
+        /// Particle position (m).
+        position: Vec<f64>,
+        /// Domain lower corner (m).
+        domain_min: Vec<f64>,
+        /// Domain upper corner (m).
+        domain_max: Vec<f64>,
+    },
+    /// Two filled regions overlap.
+    #[error("{item} overlaps {other}")]
+    Overlap {
+        /// The new item.
+        item: String,
+        /// The item it overlaps.
+        other: String,
+    },
+    /// A phase index refers to no material.
+    #[error("{item}: phase {phase} has no material (the scene has {materials} materials)")]
+    UnknownPhase {
+        /// Which item.
+        item: String,
+        /// The phase index.
+        phase: usize,
+        /// How many materials exist.
+        materials: usize,
+    },
+    /// Too many materials for the phase index type.
+    #[error("at most {max} materials are supported")]
+    TooManyMaterials {
+        /// Upper limit.
+        max: usize,
+    },
+    /// The scene has no fluid particle.
+    #[error("the scene has no fluid particles")]
+    NoFluid,
+    /// The hydrostatic initialisation could not invert the equation of state.
+    #[error("hydrostatic initialisation of particle at {position:?}: {source}")]
+    Hydrostatic {
+        /// Particle position (m).
+        position: Vec<f64>,
+        /// The EOS failure.
+        source: sph_eos::EosError,
+    },
+    /// A periodic axis is too short for the neighbour grid.
+    #[error("periodic length {length} m must be at least 3 support radii ({min} m)")]
+    PeriodicTooShort {
+        /// Domain length along x (m).
+        length: f64,
+        /// Minimum length (m).
+        min: f64,
+    },
+}
+
+/// A run stopped. The solver keeps the last good state (the one before the
+/// failing step), which can still be written out.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum SolverError {
+    /// A configuration value is out of range.
+    #[error("solver configuration: {name} must be {requirement}, got {value}")]
+    InvalidConfig {
+        /// Parameter name.
+        name: &'static str,
+        /// What it must satisfy.
+        requirement: &'static str,
+        /// Rejected value.
+        value: f64,
+    },
+    /// A computed quantity is not finite.
+    #[error("step {step}, t = {time:.6e} s: {quantity} of particle {particle} (id {id}) is not finite ({value}); last good state kept")]
+    NonFinite {
+        /// Step number that failed.
+        step: u64,
+        /// Simulated time at the start of that step (s).
+        time: f64,
+        /// Particle index in storage order.
+        particle: usize,
+        /// Stable particle id (creation order).
+        id: u32,
+        /// Which quantity.
+        quantity: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// A density left the admissible range `[lo, hi]·ρ0`: the run has gone unstable.
+    #[error("step {step}, t = {time:.6e} s: density of particle {particle} (id {id}) is {value} kg/m^3, outside [{min}, {max}] kg/m^3 (unstable: reduce the time step or CFL); last good state kept")]
+    DensityOutOfRange {
+        /// Step number that failed.
+        step: u64,
+        /// Simulated time at the start of that step (s).
+        time: f64,
+        /// Particle index.
+        particle: usize,
+        /// Stable particle id.
+        id: u32,
+        /// Offending density (kg/m³).
+        value: f64,
+        /// Lower admissible density (kg/m³).
+        min: f64,
+        /// Upper admissible density (kg/m³).
+        max: f64,
+    },
+    /// A particle left the domain (a non-periodic axis).
+    #[error("step {step}, t = {time:.6e} s: particle {particle} (id {id}) left the domain at {position:?}; last good state kept")]
+    LeftDomain {
+        /// Step number that failed.
+        step: u64,
+        /// Simulated time at the start of that step (s).
+        time: f64,
+        /// Particle index.
+        particle: usize,
+        /// Stable particle id.
+        id: u32,
+        /// Position (m).
+        position: Vec<f64>,
+    },
+    /// The adaptive time step fell below the floor.
+    #[error("step {step}, t = {time:.6e} s: time step {dt:.3e} s below the floor {min_dt:.3e} s (force limit {dt_force:.3e} s, acoustic {dt_acoustic:.3e} s, viscous {dt_viscous:.3e} s; max |a| {max_acceleration:.3e} m/s^2 at particle {particle})")]
+    TimeStepCollapsed {
+        /// Step number.
+        step: u64,
+        /// Simulated time (s).
+        time: f64,
+        /// The time step it computed (s).
+        dt: f64,
+        /// The floor (s).
+        min_dt: f64,
+        /// Force limit `CFL·sqrt(h/|a|max)` (s).
+        dt_force: f64,
+        /// Acoustic/CFL limit (s).
+        dt_acoustic: f64,
+        /// Viscous limit `0.125 h²/ν_max` (s).
+        dt_viscous: f64,
+        /// Largest acceleration (m/s²).
+        max_acceleration: f64,
+        /// Particle with the largest acceleration.
+        particle: usize,
+    },
+    /// The thread pool could not be created.
+    #[error("thread pool with {threads} threads: {message}")]
+    ThreadPool {
+        /// Requested threads.
+        threads: usize,
+        /// Cause.
+        message: String,
+    },
+}

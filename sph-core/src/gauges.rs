@@ -1,0 +1,241 @@
+//! Observables: per-phase front, height, energy and mass; level and
+//! pressure probes; CSV gauge files; the one-line run summary.
+
+use crate::solver::Solver;
+use nalgebra::SVector;
+use sph_eos::Eos;
+use sph_kernels::Kernel;
+use sph_rheology::Rheology;
+use std::fmt;
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::Path;
+
+/// Gauges of one phase at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PhaseGauges {
+    /// Leading edge of the front along x (m): the largest x of a fluid
+    /// particle of the phase that has at least `gauge_min_neighbours`
+    /// neighbours, plus Δx/2 (the edge of its lattice cell, so a column of
+    /// width a starts at exactly a). NaN when no particle qualifies.
+    pub front_x: f64,
+    /// Highest point (m): largest vertical coordinate of such a particle plus Δx/2.
+    pub max_height: f64,
+    /// Kinetic energy `Σ ½ m v²` (J; J/m per unit depth in 2-D).
+    pub kinetic_energy: f64,
+    /// Total mass (kg; kg/m per unit depth in 2-D).
+    pub mass: f64,
+    /// Number of fluid particles of the phase.
+    pub particles: usize,
+}
+
+impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
+    /// Gauges of every phase (index = phase).
+    pub fn phase_gauges(&self) -> Vec<PhaseGauges> {
+        let p = self.particles();
+        let rates = self.rates();
+        let min_nb = self.config().gauge_min_neighbours as u32;
+        let half = 0.5 * self.particle_spacing();
+        let z = D - 1;
+        let mut out = vec![
+            PhaseGauges {
+                front_x: f64::NEG_INFINITY,
+                max_height: f64::NEG_INFINITY,
+                kinetic_energy: 0.0,
+                mass: 0.0,
+                particles: 0,
+            };
+            self.materials().len()
+        ];
+        // Sequential in storage order: deterministic sums.
+        for i in 0..p.len() {
+            if !p.kind[i].is_fluid() {
+                continue;
+            }
+            let g = &mut out[p.phase[i] as usize];
+            g.particles += 1;
+            g.mass += p.mass[i];
+            g.kinetic_energy += 0.5 * p.mass[i] * p.velocity[i].norm_squared();
+            if rates[i].neighbours >= min_nb {
+                g.front_x = g.front_x.max(p.position[i][0] + half);
+                g.max_height = g.max_height.max(p.position[i][z] + half);
+            }
+        }
+        for g in &mut out {
+            if g.front_x == f64::NEG_INFINITY {
+                g.front_x = f64::NAN;
+                g.max_height = f64::NAN;
+            }
+        }
+        out
+    }
+
+    /// Free-surface level at horizontal position `x` (m, first axis): the
+    /// highest fluid particle (any phase, with enough neighbours) within
+    /// Δx of `x`, plus Δx/2. NaN where there is no fluid.
+    pub fn level_at(&self, x: f64) -> f64 {
+        let p = self.particles();
+        let rates = self.rates();
+        let dx = self.particle_spacing();
+        let min_nb = self.config().gauge_min_neighbours as u32;
+        let z = D - 1;
+        let mut top = f64::NEG_INFINITY;
+        for i in 0..p.len() {
+            if p.kind[i].is_fluid()
+                && rates[i].neighbours >= min_nb
+                && (p.position[i][0] - x).abs() <= dx
+            {
+                top = top.max(p.position[i][z]);
+            }
+        }
+        if top == f64::NEG_INFINITY {
+            f64::NAN
+        } else {
+            top + 0.5 * dx
+        }
+    }
+
+    /// Pressure at `point` (Pa) by Shepard interpolation over fluid
+    /// particles, `Σ p_b V_b W / Σ V_b W`; `None` where no fluid is within
+    /// the kernel support.
+    pub fn pressure_at(&self, point: &SVector<f64, D>) -> Option<f64> {
+        let p = self.particles();
+        let k = self.kernel();
+        let s2 = k.support_radius().powi(2);
+        let pr = self.pressure();
+        let (mut num, mut den) = (0.0, 0.0);
+        for i in 0..p.len() {
+            if !p.kind[i].is_fluid() {
+                continue;
+            }
+            let r2 = (point - p.position[i]).norm_squared();
+            if r2 < s2 {
+                let w = k.w(r2.sqrt()) * p.mass[i] / p.density[i];
+                num += pr[i] * w;
+                den += w;
+            }
+        }
+        (den > 0.0).then(|| num / den)
+    }
+
+    /// The one-line run summary so far.
+    pub fn summary(&self) -> RunSummary {
+        RunSummary {
+            particles: self.particles().len(),
+            steps: self.steps(),
+            simulated_time: self.time(),
+            wall_time: self.wall_time(),
+            threads: self.threads(),
+            evaluations_per_step: self.evaluations_per_step(),
+        }
+    }
+}
+
+/// Cost of a run: printed as the one-line summary every example ends with.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunSummary {
+    /// Particles (fluid and boundary).
+    pub particles: usize,
+    /// Time steps.
+    pub steps: u64,
+    /// Simulated time (s).
+    pub simulated_time: f64,
+    /// Wall time in the solver (s).
+    pub wall_time: f64,
+    /// Worker threads.
+    pub threads: usize,
+    /// Force evaluations per step (2 Symplectic, 1 Verlet).
+    pub evaluations_per_step: usize,
+}
+
+impl RunSummary {
+    /// Wall nanoseconds per particle per step.
+    pub fn ns_per_particle_step(&self) -> f64 {
+        if self.steps == 0 || self.particles == 0 {
+            return f64::NAN;
+        }
+        self.wall_time * 1e9 / (self.particles as f64 * self.steps as f64)
+    }
+}
+
+impl fmt::Display for RunSummary {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "particles {}, steps {}, simulated {:.4} s, wall {:.2} s, {:.0} ns/particle/step ({} force evaluations/step), threads {}",
+            self.particles,
+            self.steps,
+            self.simulated_time,
+            self.wall_time,
+            self.ns_per_particle_step(),
+            self.evaluations_per_step,
+            self.threads
+        )
+    }
+}
+
+/// Writes gauges to a CSV file, one row per call to [`record`](Self::record).
+///
+/// Columns: `time_s,front_x_m,max_height_m,kinetic_energy_j,mass_kg` (each
+/// suffixed `_p<N>` when there is more than one phase), then
+/// `level_<x>_m` for every level probe.
+pub struct GaugeWriter {
+    out: BufWriter<File>,
+    phases: usize,
+    probes: Vec<f64>,
+}
+
+impl GaugeWriter {
+    /// Creates the file and writes the header.
+    pub fn create(path: &Path, phases: usize, level_probes: &[f64]) -> std::io::Result<Self> {
+        if let Some(dir) = path.parent() {
+            std::fs::create_dir_all(dir)?;
+        }
+        let mut out = BufWriter::new(File::create(path)?);
+        let mut header = vec!["time_s".to_string()];
+        for p in 0..phases {
+            let sfx = if phases > 1 {
+                format!("_p{p}")
+            } else {
+                String::new()
+            };
+            for c in ["front_x_m", "max_height_m", "kinetic_energy_j", "mass_kg"] {
+                let (stem, unit) = c.rsplit_once('_').unwrap_or((c, ""));
+                header.push(format!("{stem}_{unit}{sfx}"));
+            }
+        }
+        for x in level_probes {
+            header.push(format!("level_{x}_m"));
+        }
+        writeln!(out, "{}", header.join(","))?;
+        Ok(Self {
+            out,
+            phases,
+            probes: level_probes.to_vec(),
+        })
+    }
+
+    /// Appends one row for the solver's current state.
+    pub fn record<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
+        &mut self,
+        solver: &Solver<K, E, R, D>,
+    ) -> std::io::Result<()> {
+        let g = solver.phase_gauges();
+        let mut row = vec![format!("{:.6e}", solver.time())];
+        for ph in g.iter().take(self.phases) {
+            row.push(format!("{:.6e}", ph.front_x));
+            row.push(format!("{:.6e}", ph.max_height));
+            row.push(format!("{:.6e}", ph.kinetic_energy));
+            row.push(format!("{:.9e}", ph.mass));
+        }
+        for &x in &self.probes {
+            row.push(format!("{:.6e}", solver.level_at(x)));
+        }
+        writeln!(self.out, "{}", row.join(","))
+    }
+
+    /// Flushes buffered rows to disk.
+    pub fn flush(&mut self) -> std::io::Result<()> {
+        self.out.flush()
+    }
+}

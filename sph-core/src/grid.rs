@@ -1,0 +1,365 @@
+//! Uniform cell grid for neighbour search, rebuilt by counting sort.
+//!
+//! Cells are at least one support radius wide, so every neighbour of a
+//! particle lies in its own cell or one of the `3^D` adjacent ones. The grid
+//! stores, per cell, a contiguous range of particle indices (`cell_start`
+//! and `sorted`, CSR-like); neighbours are visited cell by cell in a fixed
+//! order, so any pass built on it is deterministic whatever the number of
+//! threads. Along a periodic x axis the images across the boundary are
+//! visited with the shift `±L` added to `r_ab`.
+
+use nalgebra::SVector;
+use rayon::prelude::*;
+
+/// Neighbour grid over a fixed rectangular domain.
+#[derive(Debug, Clone)]
+pub struct NeighbourGrid<const D: usize> {
+    lo: SVector<f64, D>,
+    inv_cell: SVector<f64, D>,
+    dims: [usize; D],
+    periodic_length: Option<f64>,
+    support2: f64,
+    cell_of: Vec<u32>,
+    cell_start: Vec<u32>,
+    sorted: Vec<u32>,
+}
+
+/// The first particle found outside the grid's domain.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OutsideGrid {
+    /// Particle index.
+    pub particle: usize,
+}
+
+impl<const D: usize> NeighbourGrid<D> {
+    /// A grid over `[lo, hi]` for a kernel of radius `support_radius` (m).
+    /// With `periodic_x`, the x axis wraps with period `hi.x − lo.x`.
+    pub fn new(
+        lo: SVector<f64, D>,
+        hi: SVector<f64, D>,
+        support_radius: f64,
+        periodic_x: bool,
+    ) -> Self {
+        let mut dims = [1usize; D];
+        let mut inv_cell = SVector::<f64, D>::zeros();
+        for d in 0..D {
+            let len = hi[d] - lo[d];
+            let n = ((len / support_radius).floor() as usize).max(1);
+            dims[d] = n;
+            inv_cell[d] = n as f64 / len;
+        }
+        Self {
+            lo,
+            inv_cell,
+            dims,
+            periodic_length: periodic_x.then(|| hi[0] - lo[0]),
+            support2: support_radius * support_radius,
+            cell_of: Vec::new(),
+            cell_start: Vec::new(),
+            sorted: Vec::new(),
+        }
+    }
+
+    /// Number of cells along each axis.
+    pub fn dims(&self) -> [usize; D] {
+        self.dims
+    }
+
+    /// Total number of cells.
+    pub fn cell_count(&self) -> usize {
+        self.dims.iter().product()
+    }
+
+    #[inline(always)]
+    fn coords_of(&self, p: &SVector<f64, D>) -> Option<[usize; D]> {
+        let mut c = [0usize; D];
+        for d in 0..D {
+            let t = (p[d] - self.lo[d]) * self.inv_cell[d];
+            if !(t >= 0.0) {
+                return None;
+            }
+            let i = t as usize;
+            // A particle exactly on the upper face belongs to the last cell.
+            if i >= self.dims[d] {
+                if t <= self.dims[d] as f64 * (1.0 + 1e-12) {
+                    c[d] = self.dims[d] - 1;
+                    continue;
+                }
+                return None;
+            }
+            c[d] = i;
+        }
+        Some(c)
+    }
+
+    #[inline(always)]
+    fn linear(&self, c: &[usize; D]) -> usize {
+        let mut idx = 0;
+        for d in (0..D).rev() {
+            idx = idx * self.dims[d] + c[d];
+        }
+        idx
+    }
+
+    /// Rebuilds the grid for `positions` by counting sort (stable, so the
+    /// order inside a cell is the storage order).
+    pub fn build(&mut self, positions: &[SVector<f64, D>]) -> Result<(), OutsideGrid> {
+        let n = positions.len();
+        let mut cell_of = std::mem::take(&mut self.cell_of);
+        cell_of.resize(n, 0);
+        let bad = positions
+            .par_iter()
+            .zip(cell_of.par_iter_mut())
+            .enumerate()
+            .filter_map(|(i, (p, c))| match self.coords_of(p) {
+                Some(cc) => {
+                    *c = self.linear(&cc) as u32;
+                    None
+                }
+                None => Some(i),
+            })
+            .min();
+        self.cell_of = cell_of;
+        if let Some(particle) = bad {
+            return Err(OutsideGrid { particle });
+        }
+        let ncell = self.cell_count();
+        self.cell_start.clear();
+        self.cell_start.resize(ncell + 1, 0);
+        for &c in &self.cell_of {
+            self.cell_start[c as usize + 1] += 1;
+        }
+        for i in 0..ncell {
+            self.cell_start[i + 1] += self.cell_start[i];
+        }
+        self.sorted.resize(n, 0);
+        // Scatter with a running cursor per cell (reuse a copy of the starts).
+        let mut cursor: Vec<u32> = self.cell_start[..ncell].to_vec();
+        for (i, &c) in self.cell_of.iter().enumerate() {
+            let slot = &mut cursor[c as usize];
+            self.sorted[*slot as usize] = i as u32;
+            *slot += 1;
+        }
+        Ok(())
+    }
+
+    /// Particle indices in cell order: reordering storage by this puts
+    /// neighbours next to each other in memory.
+    pub fn cell_order(&self) -> &[u32] {
+        &self.sorted
+    }
+
+    /// Calls `f(b, r_ab, r²)` for every particle `b` (including `a` itself)
+    /// with `|r_ab|² < support²`, `r_ab = r_a − r_b` (periodic image
+    /// included). The visiting order is fixed by the grid.
+    #[inline(always)]
+    pub fn for_each_neighbour<F: FnMut(usize, SVector<f64, D>, f64)>(
+        &self,
+        positions: &[SVector<f64, D>],
+        a: usize,
+        mut f: F,
+    ) {
+        let pa = positions[a];
+        self.for_each_near(positions, &pa, &mut f);
+    }
+
+    /// As [`for_each_neighbour`](Self::for_each_neighbour) for an arbitrary
+    /// point (used by probes); `r_ab = point − r_b`.
+    #[inline(always)]
+    pub fn for_each_near<F: FnMut(usize, SVector<f64, D>, f64)>(
+        &self,
+        positions: &[SVector<f64, D>],
+        pa: &SVector<f64, D>,
+        f: &mut F,
+    ) {
+        let Some(ca) = self.coords_of(pa) else {
+            return;
+        };
+        let nx = self.dims[0];
+        // Iterate over the 3^(D-1) rows of cells in the higher dimensions;
+        // within a row, cells x-1..x+1 are contiguous in the sorted array.
+        let rows = 3usize.pow(D as u32 - 1);
+        for row in 0..rows {
+            let mut c = ca;
+            let mut code = row;
+            let mut valid = true;
+            for d in 1..D {
+                let off = (code % 3) as isize - 1;
+                code /= 3;
+                let v = ca[d] as isize + off;
+                if v < 0 || v >= self.dims[d] as isize {
+                    valid = false;
+                    break;
+                }
+                c[d] = v as usize;
+            }
+            if !valid {
+                continue;
+            }
+            let x0 = ca[0] as isize - 1;
+            let x1 = ca[0] as isize + 1;
+            match self.periodic_length {
+                None => {
+                    let lo = x0.max(0) as usize;
+                    let hi = (x1 as usize).min(nx - 1);
+                    self.visit_range(positions, pa, &c, lo, hi, 0.0, f);
+                }
+                Some(len) => {
+                    // nx >= 3 is guaranteed by the scene builder.
+                    let lo = x0.max(0) as usize;
+                    let hi = (x1 as usize).min(nx - 1);
+                    if x0 < 0 {
+                        // Image of the last column, shifted by −L: r_ab gets +L.
+                        self.visit_range(positions, pa, &c, nx - 1, nx - 1, len, f);
+                    }
+                    self.visit_range(positions, pa, &c, lo, hi, 0.0, f);
+                    if x1 as usize >= nx {
+                        self.visit_range(positions, pa, &c, 0, 0, -len, f);
+                    }
+                }
+            }
+        }
+    }
+
+    #[inline(always)]
+    fn visit_range<F: FnMut(usize, SVector<f64, D>, f64)>(
+        &self,
+        positions: &[SVector<f64, D>],
+        pa: &SVector<f64, D>,
+        row: &[usize; D],
+        x_lo: usize,
+        x_hi: usize,
+        shift_x: f64,
+        f: &mut F,
+    ) {
+        let mut c0 = *row;
+        c0[0] = x_lo;
+        let mut c1 = *row;
+        c1[0] = x_hi;
+        let start = self.cell_start[self.linear(&c0)] as usize;
+        let end = self.cell_start[self.linear(&c1) + 1] as usize;
+        for &b in &self.sorted[start..end] {
+            let b = b as usize;
+            let mut r = pa - positions[b];
+            r[0] += shift_x;
+            let r2 = r.norm_squared();
+            if r2 < self.support2 {
+                f(b, r, r2);
+            }
+        }
+    }
+}
+
+/// O(N²) reference search: every pair `(a, b)` (including `a == b`) with
+/// `|r_a − r_b|² < support²`, periodic in x with period `periodic_length`.
+/// For tests and debugging only.
+pub fn brute_force_pairs<const D: usize>(
+    positions: &[SVector<f64, D>],
+    support_radius: f64,
+    periodic_length: Option<f64>,
+) -> Vec<(usize, usize)> {
+    let s2 = support_radius * support_radius;
+    let mut out = Vec::new();
+    for a in 0..positions.len() {
+        for b in 0..positions.len() {
+            let mut r = positions[a] - positions[b];
+            if let Some(l) = periodic_length {
+                // Nearest image along x.
+                r[0] -= l * (r[0] / l).round();
+            }
+            if r.norm_squared() < s2 {
+                out.push((a, b));
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{Vector2, Vector3};
+    use proptest::prelude::*;
+
+    fn grid_pairs<const D: usize>(
+        g: &NeighbourGrid<D>,
+        pos: &[SVector<f64, D>],
+    ) -> Vec<(usize, usize)> {
+        let mut out = Vec::new();
+        for a in 0..pos.len() {
+            g.for_each_neighbour(pos, a, |b, _, _| out.push((a, b)));
+        }
+        out.sort();
+        out
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(48))]
+        #[test]
+        fn grid_matches_brute_force_2d(
+            pts in prop::collection::vec((0.0f64..1.0, 0.0f64..0.6), 1..300),
+            support in 0.05f64..0.2,
+            periodic in any::<bool>(),
+        ) {
+            let pos: Vec<_> = pts.iter().map(|&(x, y)| Vector2::new(x, y)).collect();
+            let lo = Vector2::new(0.0, 0.0);
+            let hi = Vector2::new(1.0, 0.6);
+            let mut g = NeighbourGrid::new(lo, hi, support, periodic);
+            g.build(&pos).unwrap();
+            let mut bf = brute_force_pairs(&pos, support, periodic.then_some(1.0));
+            bf.sort();
+            prop_assert_eq!(grid_pairs(&g, &pos), bf);
+        }
+
+        #[test]
+        fn grid_matches_brute_force_3d(
+            pts in prop::collection::vec((0.0f64..0.5, 0.0f64..0.4, 0.0f64..0.3), 1..200),
+            support in 0.05f64..0.15,
+            periodic in any::<bool>(),
+        ) {
+            let pos: Vec<_> = pts.iter().map(|&(x, y, z)| Vector3::new(x, y, z)).collect();
+            let mut g = NeighbourGrid::new(Vector3::zeros(), Vector3::new(0.5, 0.4, 0.3), support, periodic);
+            g.build(&pos).unwrap();
+            let mut bf = brute_force_pairs(&pos, support, periodic.then_some(0.5));
+            bf.sort();
+            prop_assert_eq!(grid_pairs(&g, &pos), bf);
+        }
+    }
+
+    #[test]
+    fn pairs_at_exactly_the_support_radius_are_excluded_consistently() {
+        // Lattice with spacing equal to the support radius: nearest
+        // neighbours sit exactly at r = support and must not be reported by
+        // either search (W = 0 there).
+        let s = 0.125; // exact in binary
+        let mut pos = Vec::new();
+        for i in 0..8 {
+            for j in 0..4 {
+                pos.push(Vector2::new(i as f64 * s, j as f64 * s));
+            }
+        }
+        let mut g = NeighbourGrid::new(Vector2::zeros(), Vector2::new(1.0, 0.5), s, false);
+        g.build(&pos).unwrap();
+        let mut bf = brute_force_pairs(&pos, s, None);
+        bf.sort();
+        let gp = grid_pairs(&g, &pos);
+        assert_eq!(gp, bf);
+        assert_eq!(gp.len(), pos.len(), "only self pairs at r = 0");
+        // Slightly larger support: the four axis neighbours appear.
+        let s2 = s * (1.0 + 1e-9);
+        let mut g = NeighbourGrid::new(Vector2::zeros(), Vector2::new(1.0, 0.5), s2, false);
+        g.build(&pos).unwrap();
+        let mut bf = brute_force_pairs(&pos, s2, None);
+        bf.sort();
+        assert_eq!(grid_pairs(&g, &pos), bf);
+    }
+
+    #[test]
+    fn outside_particle_is_reported() {
+        let pos = vec![Vector2::new(0.5, 0.5), Vector2::new(1.5, 0.5)];
+        let mut g = NeighbourGrid::new(Vector2::zeros(), Vector2::new(1.0, 1.0), 0.1, false);
+        assert_eq!(g.build(&pos), Err(OutsideGrid { particle: 1 }));
+        let pos = vec![Vector2::new(f64::NAN, 0.5)];
+        assert_eq!(g.build(&pos), Err(OutsideGrid { particle: 0 }));
+    }
+}

@@ -1,0 +1,501 @@
+//! Scene builder: fluid blocks, walls, moving gates, materials and the
+//! hydrostatic initial state, validated when the scene is built.
+
+use crate::error::SceneError;
+use crate::material::{Material, PhaseId};
+use crate::motion::LinearMotion;
+use crate::overburden::Columns;
+use crate::particles::{ParticleKind, Particles, NO_MOTION};
+use nalgebra::SVector;
+use sph_eos::Eos;
+use sph_kernels::{Kernel, WendlandC2};
+use sph_rheology::Rheology;
+
+/// A built scene: particles in their initial state plus everything the
+/// solver needs to know about the set-up.
+#[derive(Debug, Clone)]
+pub struct Scene<const D: usize, E, R> {
+    /// Particles (hydrostatic initial densities, at rest).
+    pub particles: Particles<D>,
+    /// Material table, indexed by phase.
+    pub materials: Vec<Material<E, R>>,
+    /// Prescribed motions, indexed by [`Particles::motion`].
+    pub motions: Vec<LinearMotion<D>>,
+    /// Names of the motions (e.g. `"gate"`).
+    pub motion_names: Vec<String>,
+    /// Domain lower corner (m).
+    pub domain_min: SVector<f64, D>,
+    /// Domain upper corner (m).
+    pub domain_max: SVector<f64, D>,
+    /// Whether x is periodic with period `domain_max.x − domain_min.x`.
+    pub periodic_x: bool,
+    /// Lattice spacing Δx (m).
+    pub particle_spacing: f64,
+    /// Gravity (m/s²); the vertical axis is the last one.
+    pub gravity: SVector<f64, D>,
+}
+
+#[derive(Debug, Clone)]
+struct Region<const D: usize> {
+    name: String,
+    lo: SVector<f64, D>,
+    hi: SVector<f64, D>,
+}
+
+/// Builds a [`Scene`] step by step; every call validates its input.
+///
+/// ```
+/// use sph_core::{Material, SceneBuilder};
+/// use sph_eos::Tait;
+/// use sph_rheology::Newtonian;
+/// let mut b = SceneBuilder::<2, Tait, Newtonian>::new(0.01, [-0.05, -0.05], [1.05, 1.0]).unwrap();
+/// let water = b.add_material(Material::new("water", Tait::new(1000.0, 20.0).unwrap(), Newtonian::new(1e-3).unwrap())).unwrap();
+/// b.fill_box("column", water, [0.0, 0.0], [0.3, 0.6]).unwrap();
+/// b.add_tank("tank", water, [0.0, 0.0], [1.0, 0.9], 3).unwrap();
+/// let scene = b.build().unwrap();
+/// assert_eq!(scene.particles.len(), 30 * 60 + 2 * 3 * 90 + 3 * 106);
+/// ```
+#[derive(Debug, Clone)]
+pub struct SceneBuilder<const D: usize, E, R> {
+    spacing: f64,
+    domain_min: SVector<f64, D>,
+    domain_max: SVector<f64, D>,
+    periodic_x: bool,
+    gravity: SVector<f64, D>,
+    materials: Vec<Material<E, R>>,
+    motions: Vec<LinearMotion<D>>,
+    motion_names: Vec<String>,
+    particles: Particles<D>,
+    regions: Vec<Region<D>>,
+}
+
+fn vec_of<const D: usize>(v: &SVector<f64, D>) -> Vec<f64> {
+    v.iter().copied().collect()
+}
+
+impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
+    /// New scene with lattice spacing `particle_spacing` (m) in the domain
+    /// `[domain_min, domain_max]` (m). Gravity defaults to −9.81 m/s² along
+    /// the last axis.
+    pub fn new(
+        particle_spacing: f64,
+        domain_min: [f64; D],
+        domain_max: [f64; D],
+    ) -> Result<Self, SceneError> {
+        if !(particle_spacing.is_finite() && particle_spacing > 0.0) {
+            return Err(SceneError::InvalidParameter {
+                name: "particle_spacing",
+                requirement: "finite and > 0 m",
+                value: particle_spacing,
+            });
+        }
+        let lo = SVector::from(domain_min);
+        let hi = SVector::from(domain_max);
+        if (0..D).any(|d| !(lo[d].is_finite() && hi[d].is_finite() && lo[d] < hi[d])) {
+            return Err(SceneError::EmptyBox {
+                item: "domain".into(),
+                lo: vec_of(&lo),
+                hi: vec_of(&hi),
+            });
+        }
+        let mut gravity = SVector::zeros();
+        gravity[D - 1] = -9.81;
+        Ok(Self {
+            spacing: particle_spacing,
+            domain_min: lo,
+            domain_max: hi,
+            periodic_x: false,
+            gravity,
+            materials: Vec::new(),
+            motions: Vec::new(),
+            motion_names: Vec::new(),
+            particles: Particles::default(),
+            regions: Vec::new(),
+        })
+    }
+
+    /// Lattice spacing Δx (m).
+    pub fn particle_spacing(&self) -> f64 {
+        self.spacing
+    }
+
+    /// Sets gravity (m/s²). Hydrostatics and levels use the last axis as vertical.
+    pub fn gravity(&mut self, gravity: [f64; D]) -> Result<&mut Self, SceneError> {
+        if let Some(&g) = gravity.iter().find(|g| !g.is_finite()) {
+            return Err(SceneError::InvalidParameter {
+                name: "gravity",
+                requirement: "finite (m/s^2)",
+                value: g,
+            });
+        }
+        self.gravity = SVector::from(gravity);
+        Ok(self)
+    }
+
+    /// Makes x periodic with period `domain_max.x − domain_min.x`.
+    pub fn periodic_x(&mut self, periodic: bool) -> &mut Self {
+        self.periodic_x = periodic;
+        self
+    }
+
+    /// Adds a material and returns its phase index.
+    pub fn add_material(&mut self, material: Material<E, R>) -> Result<PhaseId, SceneError> {
+        if self.materials.len() >= 255 {
+            return Err(SceneError::TooManyMaterials { max: 255 });
+        }
+        if let Some(w) = material.overburden_unit_weight {
+            if !(w.is_finite() && w >= 0.0) {
+                return Err(SceneError::InvalidParameter {
+                    name: "overburden_unit_weight",
+                    requirement: "finite and >= 0 N/m^3",
+                    value: w,
+                });
+            }
+        }
+        self.materials.push(material);
+        Ok(self.materials.len() - 1)
+    }
+
+    /// Adds a prescribed motion and returns its index.
+    pub fn add_motion(&mut self, name: &str, motion: LinearMotion<D>) -> Result<usize, SceneError> {
+        let bad = [motion.start_time, motion.end_time.unwrap_or(0.0)]
+            .into_iter()
+            .chain(motion.velocity.iter().copied())
+            .find(|v| !v.is_finite());
+        if let Some(v) = bad {
+            return Err(SceneError::InvalidParameter {
+                name: "motion",
+                requirement: "finite start time, end time and velocity",
+                value: v,
+            });
+        }
+        self.motions.push(motion);
+        self.motion_names.push(name.to_string());
+        Ok(self.motions.len() - 1)
+    }
+
+    fn check_phase(&self, item: &str, phase: PhaseId) -> Result<u8, SceneError> {
+        if phase < self.materials.len() {
+            Ok(phase as u8)
+        } else {
+            Err(SceneError::UnknownPhase {
+                item: item.into(),
+                phase,
+                materials: self.materials.len(),
+            })
+        }
+    }
+
+    fn lattice(
+        &self,
+        item: &str,
+        lo: [f64; D],
+        hi: [f64; D],
+    ) -> Result<Vec<SVector<f64, D>>, SceneError> {
+        let lo = SVector::from(lo);
+        let hi = SVector::from(hi);
+        if (0..D).any(|d| !(lo[d].is_finite() && hi[d].is_finite() && lo[d] < hi[d])) {
+            return Err(SceneError::EmptyBox {
+                item: item.into(),
+                lo: vec_of(&lo),
+                hi: vec_of(&hi),
+            });
+        }
+        for r in &self.regions {
+            let overlap =
+                (0..D).all(|d| lo[d].max(r.lo[d]) < hi[d].min(r.hi[d]) - 1e-9 * self.spacing);
+            if overlap {
+                return Err(SceneError::Overlap {
+                    item: item.into(),
+                    other: r.name.clone(),
+                });
+            }
+        }
+        let mut n = [0usize; D];
+        for d in 0..D {
+            n[d] = (((hi[d] - lo[d]) / self.spacing).round() as usize).max(1);
+        }
+        let total: usize = n.iter().product();
+        let mut out = Vec::with_capacity(total);
+        for k in 0..total {
+            let mut rem = k;
+            let mut p = SVector::<f64, D>::zeros();
+            for d in 0..D {
+                let i = rem % n[d];
+                rem /= n[d];
+                p[d] = lo[d] + (i as f64 + 0.5) * self.spacing;
+            }
+            let inside = (0..D).all(|d| p[d] >= self.domain_min[d] && p[d] <= self.domain_max[d]);
+            if !inside {
+                return Err(SceneError::OutsideDomain {
+                    item: item.into(),
+                    position: vec_of(&p),
+                    domain_min: vec_of(&self.domain_min),
+                    domain_max: vec_of(&self.domain_max),
+                });
+            }
+            out.push(p);
+        }
+        Ok(out)
+    }
+
+    fn add_particles(
+        &mut self,
+        item: &str,
+        phase: PhaseId,
+        lo: [f64; D],
+        hi: [f64; D],
+        kind: ParticleKind,
+        motion: u16,
+    ) -> Result<usize, SceneError> {
+        let ph = self.check_phase(item, phase)?;
+        let pts = self.lattice(item, lo, hi)?;
+        let rho0 = self.materials[phase].rest_density();
+        let mass = rho0 * self.spacing.powi(D as i32);
+        for p in &pts {
+            self.particles.push(*p, rho0, mass, ph, kind, motion);
+        }
+        self.regions.push(Region {
+            name: item.into(),
+            lo: SVector::from(lo),
+            hi: SVector::from(hi),
+        });
+        Ok(pts.len())
+    }
+
+    /// Fills the box `[lo, hi]` (m) with fluid of `phase` on the lattice
+    /// `lo + (i + ½)Δx` (round((hi − lo)/Δx) particles per axis). Returns
+    /// the number of particles added.
+    pub fn fill_box(
+        &mut self,
+        name: &str,
+        phase: PhaseId,
+        lo: [f64; D],
+        hi: [f64; D],
+    ) -> Result<usize, SceneError> {
+        self.add_particles(name, phase, lo, hi, ParticleKind::Fluid, NO_MOTION)
+    }
+
+    /// Fills the box `[lo, hi]` with fixed boundary particles that use the
+    /// EOS of `phase`.
+    pub fn add_wall_box(
+        &mut self,
+        name: &str,
+        phase: PhaseId,
+        lo: [f64; D],
+        hi: [f64; D],
+    ) -> Result<usize, SceneError> {
+        self.add_particles(name, phase, lo, hi, ParticleKind::Wall, NO_MOTION)
+    }
+
+    /// Fills the box `[lo, hi]` with boundary particles following `motion`
+    /// (an index from [`add_motion`](Self::add_motion)).
+    pub fn add_moving_box(
+        &mut self,
+        name: &str,
+        phase: PhaseId,
+        lo: [f64; D],
+        hi: [f64; D],
+        motion: usize,
+    ) -> Result<usize, SceneError> {
+        if motion >= self.motions.len() {
+            return Err(SceneError::InvalidParameter {
+                name: "motion index",
+                requirement: "an index returned by add_motion",
+                value: motion as f64,
+            });
+        }
+        self.add_particles(name, phase, lo, hi, ParticleKind::MovingWall, motion as u16)
+    }
+
+    /// An open-topped tank around the inner box `[lo, hi]`: a floor and
+    /// side walls (and in 3-D front/back walls) of `layers` particle layers
+    /// outside it.
+    pub fn add_tank(
+        &mut self,
+        name: &str,
+        phase: PhaseId,
+        lo: [f64; D],
+        hi: [f64; D],
+        layers: usize,
+    ) -> Result<usize, SceneError> {
+        if layers == 0 {
+            return Err(SceneError::InvalidParameter {
+                name: "layers",
+                requirement: ">= 1",
+                value: 0.0,
+            });
+        }
+        let t = layers as f64 * self.spacing;
+        let z = D - 1;
+        let mut count = 0;
+        // Floor spans the full outer footprint.
+        let mut flo = lo;
+        let mut fhi = hi;
+        for d in 0..z {
+            flo[d] -= t;
+            fhi[d] += t;
+        }
+        fhi[z] = lo[z];
+        flo[z] = lo[z] - t;
+        count += self.add_wall_box(&format!("{name} floor"), phase, flo, fhi)?;
+        // Side walls: for each horizontal axis, two slabs; later axes span
+        // the earlier axes' walls so corners are filled exactly once.
+        for d in 0..z {
+            for side in 0..2 {
+                let mut wlo = lo;
+                let mut whi = hi;
+                for e in 0..d {
+                    wlo[e] -= t;
+                    whi[e] += t;
+                }
+                if side == 0 {
+                    whi[d] = lo[d];
+                    wlo[d] = lo[d] - t;
+                } else {
+                    wlo[d] = hi[d];
+                    whi[d] = hi[d] + t;
+                }
+                count += self.add_wall_box(&format!("{name} wall {d}{side}"), phase, wlo, whi)?;
+            }
+        }
+        Ok(count)
+    }
+
+    /// Validates everything and sets the hydrostatic initial state:
+    /// the pressure of each fluid particle is the weight of the fluid above
+    /// it in its column, `p = |g| Σ_above m_b/Δx^(D−1)` (half its own weight
+    /// included), so a layered tank starts in equilibrium; its density is
+    /// the EOS inverse of that pressure (with the overburden χ for bed
+    /// phases). Boundary particles take the pressure extrapolated from the
+    /// fluid around them, `p_w = Σ W (p_b + ρ_b |g| (z_b − z_w)) / Σ W`.
+    pub fn build(self) -> Result<Scene<D, E, R>, SceneError> {
+        let mut particles = self.particles;
+        if !particles.kind.iter().any(|k| k.is_fluid()) {
+            return Err(SceneError::NoFluid);
+        }
+        if self.periodic_x {
+            // Checked against the smallest sensible support (2 Δx); the
+            // solver re-checks with the kernel's support radius.
+            let len = self.domain_max[0] - self.domain_min[0];
+            if len < 6.0 * self.spacing {
+                return Err(SceneError::PeriodicTooShort {
+                    length: len,
+                    min: 6.0 * self.spacing,
+                });
+            }
+        }
+        let n = particles.len();
+        let z = D - 1;
+        let g = self.gravity[z].abs();
+        let dx = self.spacing;
+        let col_area = dx.powi(D as i32 - 1);
+        // Column pressure: sort fluid particles by column then height.
+        let cols: Columns<D> = Columns::new(self.domain_min, self.domain_max, dx);
+        let mut key: Vec<(usize, f64, usize)> = (0..n)
+            .filter(|&i| particles.kind[i].is_fluid())
+            .map(|i| {
+                (
+                    cols.column_index(&particles.position[i]),
+                    particles.position[i][z],
+                    i,
+                )
+            })
+            .collect();
+        key.sort_by(|a, b| a.0.cmp(&b.0).then(b.1.total_cmp(&a.1)).then(a.2.cmp(&b.2)));
+        let mut pressure = vec![0.0; n];
+        let mut k = 0;
+        while k < key.len() {
+            let col = key[k].0;
+            let mut above = 0.0;
+            while k < key.len() && key[k].0 == col {
+                let i = key[k].2;
+                let w = g * particles.mass[i] / col_area;
+                pressure[i] = above + 0.5 * w;
+                above += w;
+                k += 1;
+            }
+        }
+        let unit_weight: Vec<Option<f64>> = self
+            .materials
+            .iter()
+            .map(|m| m.overburden_unit_weight)
+            .collect();
+        let mut chi = vec![0.0; n];
+        let mut cols2: Columns<D> = Columns::new(self.domain_min, self.domain_max, 2.0 * dx);
+        cols2.compute(
+            &particles.position,
+            &particles.phase,
+            &particles.kind,
+            &unit_weight,
+            dx,
+            &mut chi,
+        );
+        for i in 0..n {
+            if particles.kind[i].is_fluid() {
+                let eos = &self.materials[particles.phase[i] as usize].eos;
+                particles.density[i] =
+                    eos.density(pressure[i], chi[i])
+                        .map_err(|source| SceneError::Hydrostatic {
+                            position: vec_of(&particles.position[i]),
+                            source,
+                        })?;
+            }
+        }
+        // Boundary particles: extrapolate from nearby fluid (brute force over
+        // a cell grid would be nicer; this runs once per scene).
+        let kernel = WendlandC2::<D>::new(1.5 * dx).map_err(|_| SceneError::InvalidParameter {
+            name: "particle_spacing",
+            requirement: "finite and > 0 m",
+            value: dx,
+        })?;
+        let support = kernel.support_radius();
+        let mut grid = crate::grid::NeighbourGrid::new(
+            self.domain_min,
+            self.domain_max,
+            support,
+            self.periodic_x,
+        );
+        grid.build(&particles.position)
+            .map_err(|e| SceneError::OutsideDomain {
+                item: "particle".into(),
+                position: vec_of(&particles.position[e.particle]),
+                domain_min: vec_of(&self.domain_min),
+                domain_max: vec_of(&self.domain_max),
+            })?;
+        for i in 0..n {
+            if particles.kind[i].is_fluid() {
+                continue;
+            }
+            let (mut num, mut den) = (0.0, 0.0);
+            grid.for_each_neighbour(&particles.position, i, |b, r, _| {
+                if particles.kind[b].is_fluid() {
+                    let w = kernel.w(r.norm());
+                    // r = r_w − r_b, so z_b − z_w = −r[z].
+                    num += w * (pressure[b] + particles.density[b] * g * (-r[z]));
+                    den += w;
+                }
+            });
+            let p = if den > 0.0 { (num / den).max(0.0) } else { 0.0 };
+            let eos = &self.materials[particles.phase[i] as usize].eos;
+            particles.density[i] =
+                eos.density(p, 0.0)
+                    .map_err(|source| SceneError::Hydrostatic {
+                        position: vec_of(&particles.position[i]),
+                        source,
+                    })?;
+        }
+        particles.density_prev.clone_from(&particles.density);
+        Ok(Scene {
+            particles,
+            materials: self.materials,
+            motions: self.motions,
+            motion_names: self.motion_names,
+            domain_min: self.domain_min,
+            domain_max: self.domain_max,
+            periodic_x: self.periodic_x,
+            particle_spacing: dx,
+            gravity: self.gravity,
+        })
+    }
+}

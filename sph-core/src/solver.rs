@@ -1,0 +1,1100 @@
+//! The generic multiphase WCSPH solver `Solver<K, E, R, D>`.
+//!
+//! Equations (shared/paper.md §1–2; `r_ab = r_a − r_b`, `v_ab = v_a − v_b`,
+//! `V_b = m_b/ρ_b`, `∇_a W_ab = F(r) r_ab`, `η² = 0.01 h²`):
+//!
+//! * continuity, multiphase form (Colagrossi & Landrini 2003):
+//!   `dρ_a/dt = ρ_a Σ_b V_b v_ab·∇_a W_ab` (+ δ-SPH diffusion, optional);
+//! * momentum: `dv_a/dt = −Σ_b m_b (P_a + P_b)/(ρ_a ρ_b) ∇_a W_ab
+//!   − Σ_b m_b Π_ab ∇_a W_ab + Σ_b m_b 2μ̃_ab/(ρ_a ρ_b) (r_ab·∇_a W_ab)/(r² + η²) v_ab + g`,
+//!   with Monaghan's `Π_ab = −α c̄_ab μ_ab/ρ̄_ab`, `μ_ab = h v_ab·r_ab/(r² + η²)`
+//!   for approaching pairs, and the laminar term of Morris et al. (1997)
+//!   with the pairwise viscosity `μ̃_ab = 2μ_a μ_b/(μ_a + μ_b)` (harmonic
+//!   mean, so the shear stress is continuous across an interface between
+//!   two fluids of different viscosity);
+//! * effective viscosity: for rheologies that need it
+//!   ([`Rheology::NEEDS_STRAIN_RATE`]) the strain rate is computed first,
+//!   `(∇v)_a = Σ_b V_b (v_b − v_a) ⊗ ∇_a W_ab`, `D = ½(∇v + ∇vᵀ)`, and
+//!   `μ_a = μ_eff(|D_a|)`;
+//! * pressure from the phase's EOS with the overburden `χ` of bed phases;
+//! * dynamic boundary particles: walls evolve their density by the same
+//!   continuity equation (with fluid neighbours) and push fluid back through
+//!   the pressure term; moving walls follow their prescribed motion.
+//!
+//! Time step: `dt = min(CFL·sqrt(h/|a|_max), CFL·h/(c_max + max μ_ab),
+//! 0.125 h²/ν_max)`; a dt below the floor, a non-finite value, a density out
+//! of range or a particle leaving the domain stops the run with a
+//! [`SolverError`], and the state before the failing step is kept.
+
+use crate::config::{Integrator, SolverConfig};
+use crate::error::SolverError;
+use crate::filter::{DensityFilter, FilterOutcome, FilterSample, NoFilter};
+use crate::grid::NeighbourGrid;
+use crate::material::Material;
+use crate::motion::LinearMotion;
+use crate::overburden::Columns;
+use crate::particles::{ParticleKind, Particles};
+use crate::scene::Scene;
+use nalgebra::{SMatrix, SVector};
+use rayon::prelude::*;
+use sph_eos::Eos;
+use sph_kernels::Kernel;
+use sph_rheology::{strain_rate_magnitude, Rheology};
+use std::time::Instant;
+
+/// Time-derivatives and per-particle diagnostics of one force evaluation.
+#[derive(Debug, Clone, Copy)]
+pub struct Rates<const D: usize> {
+    /// Acceleration (m/s²).
+    pub acceleration: SVector<f64, D>,
+    /// Density rate (kg/m³/s).
+    pub density_rate: f64,
+    /// XSPH velocity correction (m/s).
+    pub xsph: SVector<f64, D>,
+    /// max_b |h v_ab·r_ab/(r² + η²)| (m/s), for the acoustic time step.
+    pub max_mu: f64,
+    /// Number of neighbours (itself excluded).
+    pub neighbours: u32,
+}
+
+impl<const D: usize> Default for Rates<D> {
+    fn default() -> Self {
+        Self {
+            acceleration: SVector::zeros(),
+            density_rate: 0.0,
+            xsph: SVector::zeros(),
+            max_mu: 0.0,
+            neighbours: 0,
+        }
+    }
+}
+
+/// The ingredients of the last time step (s).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct TimeStepLimits {
+    /// `CFL·sqrt(h/|a|_max)`.
+    pub force: f64,
+    /// `CFL·h/(c_max + max μ_ab)`.
+    pub acoustic: f64,
+    /// `0.125 h²/ν_max`.
+    pub viscous: f64,
+    /// The step taken.
+    pub dt: f64,
+    /// Largest acceleration (m/s²).
+    pub max_acceleration: f64,
+    /// Particle with the largest acceleration.
+    pub max_acceleration_particle: usize,
+    /// Largest kinematic viscosity ν = μ/ρ (m²/s).
+    pub max_kinematic_viscosity: f64,
+}
+
+/// Counters of the density filter.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct FilterStats {
+    /// Times the filter ran.
+    pub applications: u64,
+    /// Particle updates by the filter's own formula.
+    pub filtered: u64,
+    /// Particle updates that fell back to a lower order.
+    pub fallbacks: u64,
+}
+
+#[derive(Debug, Clone, Default)]
+struct StateBuf<const D: usize> {
+    position: Vec<SVector<f64, D>>,
+    velocity: Vec<SVector<f64, D>>,
+    density: Vec<f64>,
+}
+
+impl<const D: usize> StateBuf<D> {
+    fn resize(&mut self, n: usize) {
+        self.position.resize(n, SVector::zeros());
+        self.velocity.resize(n, SVector::zeros());
+        self.density.resize(n, 0.0);
+    }
+}
+
+#[derive(Debug, Clone)]
+struct PhaseTable {
+    rest_density: Vec<f64>,
+    sound_speed: Vec<f64>,
+    unit_weight: Vec<Option<f64>>,
+}
+
+/// Read-only inputs of a force evaluation.
+struct Ctx<'a, K, E, R, const D: usize> {
+    kernel: &'a K,
+    materials: &'a [Material<E, R>],
+    phases: &'a PhaseTable,
+    config: &'a SolverConfig,
+    mass: &'a [f64],
+    phase: &'a [u8],
+    kind: &'a [ParticleKind],
+    gravity: SVector<f64, D>,
+    any_viscosity: bool,
+}
+
+/// A multiphase weakly-compressible SPH solver, generic over the kernel `K`,
+/// the equation of state `E`, the rheology `R` and the dimension `D`.
+///
+/// ```
+/// use sph_core::{Material, SceneBuilder, Solver, SolverConfig};
+/// use sph_eos::Tait;
+/// use sph_kernels::WendlandC2;
+/// use sph_rheology::Newtonian;
+/// let dx = 0.02;
+/// let mut b = SceneBuilder::<2, Tait, Newtonian>::new(dx, [-0.1, -0.1], [1.1, 1.0]).unwrap();
+/// let water = b.add_material(Material::new("water", Tait::new(1000.0, 20.0).unwrap(), Newtonian::inviscid())).unwrap();
+/// b.fill_box("column", water, [0.0, 0.0], [0.2, 0.4]).unwrap();
+/// b.add_tank("tank", water, [0.0, 0.0], [1.0, 0.8], 3).unwrap();
+/// let kernel = WendlandC2::<2>::new(1.3 * dx).unwrap();
+/// let mut solver = Solver::new(b.build().unwrap(), kernel, SolverConfig::default()).unwrap();
+/// solver.run_until(0.01, |_| {}).unwrap();
+/// assert!(solver.time() >= 0.01);
+/// ```
+pub struct Solver<K, E, R, const D: usize> {
+    kernel: K,
+    materials: Vec<Material<E, R>>,
+    motions: Vec<LinearMotion<D>>,
+    motion_names: Vec<String>,
+    particles: Particles<D>,
+    config: SolverConfig,
+    filter: Box<dyn DensityFilter<D>>,
+    grid: NeighbourGrid<D>,
+    columns: Columns<D>,
+    domain_min: SVector<f64, D>,
+    domain_max: SVector<f64, D>,
+    periodic_x: bool,
+    spacing: f64,
+    gravity: SVector<f64, D>,
+    phases: PhaseTable,
+    any_viscosity: bool,
+    pressure: Vec<f64>,
+    overburden: Vec<f64>,
+    viscosity: Vec<f64>,
+    rates: Vec<Rates<D>>,
+    rates_half: Vec<Rates<D>>,
+    half: StateBuf<D>,
+    next: StateBuf<D>,
+    time: f64,
+    step: u64,
+    limits: TimeStepLimits,
+    filter_stats: FilterStats,
+    pool: Option<rayon::ThreadPool>,
+    wall_time: f64,
+}
+
+impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
+    /// Builds a solver for `scene` with `kernel` and numerical `config`.
+    pub fn new(
+        scene: Scene<D, E, R>,
+        kernel: K,
+        config: SolverConfig,
+    ) -> Result<Self, SolverError> {
+        config.validate()?;
+        let support = kernel.support_radius();
+        if support <= scene.particle_spacing {
+            return Err(SolverError::InvalidConfig {
+                name: "smoothing_length",
+                requirement: "such that the support radius exceeds the particle spacing",
+                value: kernel.smoothing_length(),
+            });
+        }
+        if scene.periodic_x {
+            let len = scene.domain_max[0] - scene.domain_min[0];
+            if len < 3.0 * support {
+                return Err(SolverError::InvalidConfig {
+                    name: "periodic length",
+                    requirement: "at least 3 kernel support radii (m)",
+                    value: len,
+                });
+            }
+        }
+        let pool = match config.threads {
+            Some(t) => Some(
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(t)
+                    .build()
+                    .map_err(|e| SolverError::ThreadPool {
+                        threads: t,
+                        message: e.to_string(),
+                    })?,
+            ),
+            None => None,
+        };
+        let n = scene.particles.len();
+        let phases = PhaseTable {
+            rest_density: scene
+                .materials
+                .iter()
+                .map(|m| m.eos.rest_density())
+                .collect(),
+            sound_speed: scene
+                .materials
+                .iter()
+                .map(|m| m.eos.reference_sound_speed())
+                .collect(),
+            unit_weight: scene
+                .materials
+                .iter()
+                .map(|m| m.overburden_unit_weight)
+                .collect(),
+        };
+        let any_viscosity = scene
+            .materials
+            .iter()
+            .any(|m| m.rheology.max_viscosity() > 0.0);
+        let mut s = Self {
+            kernel,
+            grid: NeighbourGrid::new(
+                scene.domain_min,
+                scene.domain_max,
+                support,
+                scene.periodic_x,
+            ),
+            columns: Columns::new(
+                scene.domain_min,
+                scene.domain_max,
+                2.0 * scene.particle_spacing,
+            ),
+            materials: scene.materials,
+            motions: scene.motions,
+            motion_names: scene.motion_names,
+            particles: scene.particles,
+            config,
+            filter: Box::new(NoFilter),
+            domain_min: scene.domain_min,
+            domain_max: scene.domain_max,
+            periodic_x: scene.periodic_x,
+            spacing: scene.particle_spacing,
+            gravity: scene.gravity,
+            phases,
+            any_viscosity,
+            pressure: vec![0.0; n],
+            overburden: vec![0.0; n],
+            viscosity: vec![0.0; n],
+            rates: vec![Rates::default(); n],
+            rates_half: vec![Rates::default(); n],
+            half: StateBuf::default(),
+            next: StateBuf::default(),
+            time: 0.0,
+            step: 0,
+            limits: TimeStepLimits::default(),
+            filter_stats: FilterStats::default(),
+            pool,
+            wall_time: 0.0,
+        };
+        s.half.resize(n);
+        s.next.resize(n);
+        s.update_overburden();
+        s.update_pressure_current();
+        Ok(s)
+    }
+
+    /// Replaces the density filter (default [`NoFilter`]).
+    pub fn with_density_filter(mut self, filter: Box<dyn DensityFilter<D>>) -> Self {
+        self.filter = filter;
+        self
+    }
+
+    /// Particles in storage order (reordered by cell from time to time; use
+    /// [`Particles::id`] for a stable identity).
+    pub fn particles(&self) -> &Particles<D> {
+        &self.particles
+    }
+    /// Pressure of each particle at the current state (Pa).
+    pub fn pressure(&self) -> &[f64] {
+        &self.pressure
+    }
+    /// Overburden pressure χ of each particle (Pa).
+    pub fn overburden(&self) -> &[f64] {
+        &self.overburden
+    }
+    /// Effective dynamic viscosity of each particle at the last evaluation (Pa·s).
+    pub fn viscosity(&self) -> &[f64] {
+        &self.viscosity
+    }
+    /// Rates of the last force evaluation (for walls only the density rate).
+    pub fn rates(&self) -> &[Rates<D>] {
+        &self.rates
+    }
+    /// Material table.
+    pub fn materials(&self) -> &[Material<E, R>] {
+        &self.materials
+    }
+    /// Prescribed motions and their names.
+    pub fn motions(&self) -> (&[LinearMotion<D>], &[String]) {
+        (&self.motions, &self.motion_names)
+    }
+    /// The kernel.
+    pub fn kernel(&self) -> &K {
+        &self.kernel
+    }
+    /// Numerical options.
+    pub fn config(&self) -> &SolverConfig {
+        &self.config
+    }
+    /// Name of the density filter.
+    pub fn filter_name(&self) -> &'static str {
+        self.filter.name()
+    }
+    /// Density filter counters.
+    pub fn filter_stats(&self) -> FilterStats {
+        self.filter_stats
+    }
+    /// Simulated time (s).
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+    /// Steps taken.
+    pub fn steps(&self) -> u64 {
+        self.step
+    }
+    /// Limits of the last time step.
+    pub fn time_step_limits(&self) -> TimeStepLimits {
+        self.limits
+    }
+    /// Lattice spacing Δx (m).
+    pub fn particle_spacing(&self) -> f64 {
+        self.spacing
+    }
+    /// Domain corners (m).
+    pub fn domain(&self) -> (SVector<f64, D>, SVector<f64, D>) {
+        (self.domain_min, self.domain_max)
+    }
+    /// Gravity (m/s²).
+    pub fn gravity(&self) -> SVector<f64, D> {
+        self.gravity
+    }
+    /// Threads the solver runs on.
+    pub fn threads(&self) -> usize {
+        self.pool
+            .as_ref()
+            .map_or_else(rayon::current_num_threads, |p| p.current_num_threads())
+    }
+    /// Wall-clock seconds spent in [`step`](Self::step) so far.
+    pub fn wall_time(&self) -> f64 {
+        self.wall_time
+    }
+    /// Force evaluations per step of the configured integrator.
+    pub fn evaluations_per_step(&self) -> usize {
+        match self.config.integrator {
+            Integrator::Symplectic => 2,
+            Integrator::Verlet { .. } => 1,
+        }
+    }
+
+    fn update_overburden(&mut self) {
+        if self.phases.unit_weight.iter().any(|w| w.is_some()) {
+            let p = &self.particles;
+            self.columns.compute(
+                &p.position,
+                &p.phase,
+                &p.kind,
+                &self.phases.unit_weight,
+                self.spacing,
+                &mut self.overburden,
+            );
+        }
+    }
+
+    fn update_pressure_current(&mut self) {
+        let p = &self.particles;
+        let mats = &self.materials;
+        let chi = &self.overburden;
+        self.pressure
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(i, out)| {
+                *out = mats[p.phase[i] as usize].eos.pressure(p.density[i], chi[i])
+            });
+    }
+
+    /// Advances one time step.
+    pub fn step(&mut self) -> Result<f64, SolverError> {
+        let start = Instant::now();
+        let result = match self.pool.take() {
+            Some(pool) => {
+                let r = pool.install(|| self.step_inner());
+                self.pool = Some(pool);
+                r
+            }
+            None => self.step_inner(),
+        };
+        self.wall_time += start.elapsed().as_secs_f64();
+        result
+    }
+
+    /// Runs until `t_end` (s), calling `observer` after every step (and once
+    /// before the first). The last step is shortened to land on `t_end`.
+    pub fn run_until<F: FnMut(&Self)>(
+        &mut self,
+        t_end: f64,
+        mut observer: F,
+    ) -> Result<(), SolverError> {
+        if self.step == 0 {
+            observer(self);
+        }
+        while self.time < t_end * (1.0 - 1e-12) {
+            let remaining = t_end - self.time;
+            let saved = self.config.max_dt;
+            self.config.max_dt = Some(saved.map_or(remaining, |m| m.min(remaining)));
+            let r = self.step();
+            self.config.max_dt = saved;
+            r?;
+            observer(self);
+        }
+        Ok(())
+    }
+
+    fn step_inner(&mut self) -> Result<f64, SolverError> {
+        let n = self.particles.len();
+        if self.config.reorder_interval > 0 && self.step % self.config.reorder_interval as u64 == 0
+        {
+            self.reorder()?;
+        }
+        if let Some(iv) = self.filter.interval() {
+            if self.step > 0 && self.step % iv as u64 == 0 {
+                self.apply_filter()?;
+            }
+        }
+        self.update_overburden();
+        let t = self.time;
+        self.set_wall_velocities_current(t);
+        // Evaluation at the current state.
+        {
+            let ctx = Ctx {
+                kernel: &self.kernel,
+                materials: &self.materials,
+                phases: &self.phases,
+                config: &self.config,
+                mass: &self.particles.mass,
+                phase: &self.particles.phase,
+                kind: &self.particles.kind,
+                gravity: self.gravity,
+                any_viscosity: self.any_viscosity,
+            };
+            evaluate(
+                &ctx,
+                &mut self.grid,
+                &self.particles.position,
+                &self.particles.velocity,
+                &self.particles.density,
+                &self.overburden,
+                &mut self.pressure,
+                &mut self.viscosity,
+                &mut self.rates,
+            )
+            .map_err(|particle| self.left_domain(particle, &self.particles.position))?;
+        }
+        self.check_rates(false)?;
+        let dt = self.time_step()?;
+        self.half.resize(n);
+        self.next.resize(n);
+        match self.config.integrator {
+            Integrator::Symplectic => self.symplectic(dt)?,
+            Integrator::Verlet { euler_interval } => self.verlet(dt, euler_interval),
+        }
+        self.validate_next()?;
+        // Commit: the next state becomes current.
+        let p = &mut self.particles;
+        if matches!(self.config.integrator, Integrator::Verlet { .. }) {
+            std::mem::swap(&mut p.velocity_prev, &mut p.velocity);
+            std::mem::swap(&mut p.density_prev, &mut p.density);
+        }
+        std::mem::swap(&mut p.position, &mut self.next.position);
+        std::mem::swap(&mut p.velocity, &mut self.next.velocity);
+        std::mem::swap(&mut p.density, &mut self.next.density);
+        self.time += dt;
+        self.step += 1;
+        self.update_pressure_current();
+        Ok(dt)
+    }
+
+    fn set_wall_velocities_current(&mut self, t: f64) {
+        let p = &mut self.particles;
+        for i in 0..p.len() {
+            if p.kind[i] == ParticleKind::MovingWall {
+                p.velocity[i] = self.motions[p.motion[i] as usize].velocity_at(t);
+            }
+        }
+    }
+
+    fn left_domain(&self, particle: usize, pos: &[SVector<f64, D>]) -> SolverError {
+        SolverError::LeftDomain {
+            step: self.step,
+            time: self.time,
+            particle,
+            id: self.particles.id[particle],
+            position: pos[particle].iter().copied().collect(),
+        }
+    }
+
+    fn check_rates(&self, half: bool) -> Result<(), SolverError> {
+        let rates = if half { &self.rates_half } else { &self.rates };
+        let kind = &self.particles.kind;
+        let bad = (0..rates.len()).into_par_iter().find_first(|&i| {
+            let r = &rates[i];
+            !r.density_rate.is_finite()
+                || (kind[i].is_fluid() && !r.acceleration.iter().all(|v| v.is_finite()))
+        });
+        if let Some(i) = bad {
+            let r = &rates[i];
+            let (quantity, value) = if !r.density_rate.is_finite() {
+                ("density rate", r.density_rate)
+            } else {
+                let v = r
+                    .acceleration
+                    .iter()
+                    .copied()
+                    .find(|v| !v.is_finite())
+                    .unwrap_or(f64::NAN);
+                ("acceleration", v)
+            };
+            return Err(SolverError::NonFinite {
+                step: self.step,
+                time: self.time,
+                particle: i,
+                id: self.particles.id[i],
+                quantity,
+                value,
+            });
+        }
+        Ok(())
+    }
+
+    fn time_step(&mut self) -> Result<f64, SolverError> {
+        let p = &self.particles;
+        let rates = &self.rates;
+        let (amax, ia) = (0..p.len())
+            .into_par_iter()
+            .filter(|&i| p.kind[i].is_fluid())
+            .map(|i| (rates[i].acceleration.norm(), i))
+            .reduce(
+                || (0.0, 0),
+                |a, b| {
+                    if b.0 > a.0 || (b.0 == a.0 && b.1 < a.1) {
+                        b
+                    } else {
+                        a
+                    }
+                },
+            );
+        let mu_max = rates.par_iter().map(|r| r.max_mu).reduce(|| 0.0, f64::max);
+        let nu_max = (0..p.len())
+            .into_par_iter()
+            .filter(|&i| p.kind[i].is_fluid())
+            .map(|i| self.viscosity[i] / p.density[i])
+            .reduce(|| 0.0, f64::max);
+        let h = self.kernel.smoothing_length();
+        let c_max = self.phases.sound_speed.iter().copied().fold(0.0, f64::max);
+        let cfl = self.config.cfl;
+        let force = if amax > 0.0 {
+            cfl * (h / amax).sqrt()
+        } else {
+            f64::INFINITY
+        };
+        let acoustic = cfl * h / (c_max + mu_max);
+        let viscous = if nu_max > 0.0 {
+            0.125 * h * h / nu_max
+        } else {
+            f64::INFINITY
+        };
+        let mut dt = match self.config.fixed_dt {
+            Some(dt) => dt,
+            None => force.min(acoustic).min(viscous),
+        };
+        if let Some(m) = self.config.max_dt {
+            dt = dt.min(m);
+        }
+        self.limits = TimeStepLimits {
+            force,
+            acoustic,
+            viscous,
+            dt,
+            max_acceleration: amax,
+            max_acceleration_particle: ia,
+            max_kinematic_viscosity: nu_max,
+        };
+        let floor = self.config.min_dt;
+        let clipped_by_end = self
+            .config
+            .max_dt
+            .is_some_and(|m| dt == m && m < force.min(acoustic).min(viscous));
+        if !dt.is_finite() || (dt < floor && !clipped_by_end) {
+            return Err(SolverError::TimeStepCollapsed {
+                step: self.step,
+                time: self.time,
+                dt,
+                min_dt: floor,
+                dt_force: force,
+                dt_acoustic: acoustic,
+                dt_viscous: viscous,
+                max_acceleration: amax,
+                particle: ia,
+            });
+        }
+        Ok(dt)
+    }
+
+    /// Symplectic predictor–corrector; writes the new state into `next`.
+    fn symplectic(&mut self, dt: f64) -> Result<(), SolverError> {
+        let t = self.time;
+        let hdt = 0.5 * dt;
+        let p = &self.particles;
+        let motions = &self.motions;
+        let rates = &self.rates;
+        let half = &mut self.half;
+        half.position
+            .par_iter_mut()
+            .zip(half.velocity.par_iter_mut())
+            .zip(half.density.par_iter_mut())
+            .enumerate()
+            .for_each(|(i, ((x, v), rho))| {
+                let r = &rates[i];
+                match p.kind[i] {
+                    ParticleKind::Fluid => {
+                        *x = p.position[i] + p.velocity[i] * hdt;
+                        *v = p.velocity[i] + r.acceleration * hdt;
+                    }
+                    ParticleKind::Wall => {
+                        *x = p.position[i];
+                        *v = p.velocity[i];
+                    }
+                    ParticleKind::MovingWall => {
+                        let m = &motions[p.motion[i] as usize];
+                        *x = p.position[i] + (m.displacement_at(t + hdt) - m.displacement_at(t));
+                        *v = m.velocity_at(t + hdt);
+                    }
+                }
+                *rho = p.density[i] + r.density_rate * hdt;
+            });
+        self.wrap_periodic_half();
+        {
+            let ctx = Ctx {
+                kernel: &self.kernel,
+                materials: &self.materials,
+                phases: &self.phases,
+                config: &self.config,
+                mass: &self.particles.mass,
+                phase: &self.particles.phase,
+                kind: &self.particles.kind,
+                gravity: self.gravity,
+                any_viscosity: self.any_viscosity,
+            };
+            evaluate(
+                &ctx,
+                &mut self.grid,
+                &self.half.position,
+                &self.half.velocity,
+                &self.half.density,
+                &self.overburden,
+                &mut self.pressure,
+                &mut self.viscosity,
+                &mut self.rates_half,
+            )
+            .map_err(|particle| self.left_domain(particle, &self.half.position))?;
+        }
+        self.check_rates(true)?;
+        let p = &self.particles;
+        let rates = &self.rates_half;
+        let half = &self.half;
+        let motions = &self.motions;
+        let xsph = self.config.xsph.is_some();
+        let next = &mut self.next;
+        next.position
+            .par_iter_mut()
+            .zip(next.velocity.par_iter_mut())
+            .zip(next.density.par_iter_mut())
+            .enumerate()
+            .for_each(|(i, ((x, v), rho))| {
+                let r = &rates[i];
+                match p.kind[i] {
+                    ParticleKind::Fluid => {
+                        *v = p.velocity[i] + r.acceleration * dt;
+                        let mut vel = (*v + p.velocity[i]) * 0.5;
+                        if xsph {
+                            vel += r.xsph;
+                        }
+                        *x = p.position[i] + vel * dt;
+                    }
+                    ParticleKind::Wall => {
+                        *x = p.position[i];
+                        *v = p.velocity[i];
+                    }
+                    ParticleKind::MovingWall => {
+                        let m = &motions[p.motion[i] as usize];
+                        *x = p.position[i] + (m.displacement_at(t + dt) - m.displacement_at(t));
+                        *v = m.velocity_at(t + dt);
+                    }
+                }
+                let eps = -r.density_rate / half.density[i] * dt;
+                *rho = p.density[i] * (2.0 - eps) / (2.0 + eps);
+            });
+        std::mem::swap(&mut self.rates, &mut self.rates_half);
+        Ok(())
+    }
+
+    /// Leap-frog Verlet with a periodic Euler step; writes into `next`.
+    fn verlet(&mut self, dt: f64, euler_interval: usize) {
+        let t = self.time;
+        let euler = self.step % euler_interval as u64 == 0;
+        let p = &self.particles;
+        let rates = &self.rates;
+        let motions = &self.motions;
+        let xsph = self.config.xsph.is_some();
+        let next = &mut self.next;
+        next.position
+            .par_iter_mut()
+            .zip(next.velocity.par_iter_mut())
+            .zip(next.density.par_iter_mut())
+            .enumerate()
+            .for_each(|(i, ((x, v), rho))| {
+                let r = &rates[i];
+                let (v_base, rho_base, f) = if euler {
+                    (p.velocity[i], p.density[i], 1.0)
+                } else {
+                    (p.velocity_prev[i], p.density_prev[i], 2.0)
+                };
+                match p.kind[i] {
+                    ParticleKind::Fluid => {
+                        let mut vel = p.velocity[i];
+                        if xsph {
+                            vel += r.xsph;
+                        }
+                        *x = p.position[i] + vel * dt + r.acceleration * (0.5 * dt * dt);
+                        *v = v_base + r.acceleration * (f * dt);
+                    }
+                    ParticleKind::Wall => {
+                        *x = p.position[i];
+                        *v = p.velocity[i];
+                    }
+                    ParticleKind::MovingWall => {
+                        let m = &motions[p.motion[i] as usize];
+                        *x = p.position[i] + (m.displacement_at(t + dt) - m.displacement_at(t));
+                        *v = m.velocity_at(t + dt);
+                    }
+                }
+                *rho = rho_base + r.density_rate * (f * dt);
+            });
+    }
+
+    fn wrap(&self, x: &mut SVector<f64, D>) {
+        let len = self.domain_max[0] - self.domain_min[0];
+        if x[0] < self.domain_min[0] {
+            x[0] += len;
+        } else if x[0] >= self.domain_max[0] {
+            x[0] -= len;
+        }
+    }
+
+    fn wrap_periodic_half(&mut self) {
+        if self.periodic_x {
+            let mut pos = std::mem::take(&mut self.half.position);
+            pos.iter_mut().for_each(|x| self.wrap(x));
+            self.half.position = pos;
+        }
+    }
+
+    fn validate_next(&mut self) -> Result<(), SolverError> {
+        if self.periodic_x {
+            let mut pos = std::mem::take(&mut self.next.position);
+            pos.iter_mut().for_each(|x| self.wrap(x));
+            self.next.position = pos;
+        }
+        let p = &self.particles;
+        let next = &self.next;
+        let (lo_f, hi_f) = self.config.density_limits;
+        let rho0 = &self.phases.rest_density;
+        let (dmin, dmax) = (self.domain_min, self.domain_max);
+        let bad = (0..p.len()).into_par_iter().find_first(|&i| {
+            let x = &next.position[i];
+            let v = &next.velocity[i];
+            let r = next.density[i];
+            let r0 = rho0[p.phase[i] as usize];
+            !(x.iter().all(|c| c.is_finite())
+                && v.iter().all(|c| c.is_finite())
+                && r.is_finite()
+                && r >= lo_f * r0
+                && r <= hi_f * r0
+                && (0..D).all(|d| x[d] >= dmin[d] && x[d] <= dmax[d]))
+        });
+        let Some(i) = bad else { return Ok(()) };
+        let (step, time, id) = (self.step, self.time, p.id[i]);
+        let x = &next.position[i];
+        if let Some(&c) = x.iter().find(|c| !c.is_finite()) {
+            return Err(SolverError::NonFinite {
+                step,
+                time,
+                particle: i,
+                id,
+                quantity: "position",
+                value: c,
+            });
+        }
+        if let Some(&c) = next.velocity[i].iter().find(|c| !c.is_finite()) {
+            return Err(SolverError::NonFinite {
+                step,
+                time,
+                particle: i,
+                id,
+                quantity: "velocity",
+                value: c,
+            });
+        }
+        let r = next.density[i];
+        if !r.is_finite() {
+            return Err(SolverError::NonFinite {
+                step,
+                time,
+                particle: i,
+                id,
+                quantity: "density",
+                value: r,
+            });
+        }
+        let r0 = rho0[p.phase[i] as usize];
+        if r < lo_f * r0 || r > hi_f * r0 {
+            return Err(SolverError::DensityOutOfRange {
+                step,
+                time,
+                particle: i,
+                id,
+                value: r,
+                min: lo_f * r0,
+                max: hi_f * r0,
+            });
+        }
+        Err(self.left_domain(i, &next.position))
+    }
+
+    fn reorder(&mut self) -> Result<(), SolverError> {
+        self.grid
+            .build(&self.particles.position)
+            .map_err(|e| self.left_domain(e.particle, &self.particles.position))?;
+        let order = self.grid.cell_order().to_vec();
+        self.particles.permute(&order);
+        // Derived arrays follow the particles (they are also recomputed).
+        let mut tmp = Vec::with_capacity(order.len());
+        for arr in [
+            &mut self.pressure,
+            &mut self.overburden,
+            &mut self.viscosity,
+        ] {
+            tmp.clear();
+            tmp.extend(order.iter().map(|&i| arr[i as usize]));
+            std::mem::swap(arr, &mut tmp);
+        }
+        let mut rt = Vec::with_capacity(order.len());
+        rt.extend(order.iter().map(|&i| self.rates[i as usize]));
+        self.rates = rt;
+        Ok(())
+    }
+
+    /// Re-initialises fluid densities with the density filter (same-phase
+    /// neighbours only).
+    fn apply_filter(&mut self) -> Result<(), SolverError> {
+        let p = &self.particles;
+        self.grid
+            .build(&p.position)
+            .map_err(|e| self.left_domain(e.particle, &p.position))?;
+        let kernel = &self.kernel;
+        let h = kernel.smoothing_length();
+        let grid = &self.grid;
+        let filter = &*self.filter;
+        let outcomes: Vec<FilterOutcome> = (0..p.len())
+            .into_par_iter()
+            .map_init(Vec::new, |buf: &mut Vec<FilterSample<D>>, a| {
+                if !p.kind[a].is_fluid() {
+                    return FilterOutcome::Unchanged;
+                }
+                buf.clear();
+                let pa = p.phase[a];
+                grid.for_each_neighbour(&p.position, a, |b, r, r2| {
+                    if p.kind[b].is_fluid() && p.phase[b] == pa {
+                        buf.push(FilterSample {
+                            offset: r,
+                            w: kernel.w(r2.sqrt()),
+                            mass: p.mass[b],
+                            density: p.density[b],
+                        });
+                    }
+                });
+                filter.filtered_density(buf, h)
+            })
+            .collect();
+        let mut stats = self.filter_stats;
+        stats.applications += 1;
+        let p = &mut self.particles;
+        for (i, o) in outcomes.iter().enumerate() {
+            match o {
+                FilterOutcome::Filtered(_) => stats.filtered += 1,
+                FilterOutcome::Fallback(_) => stats.fallbacks += 1,
+                FilterOutcome::Unchanged => {}
+            }
+            let r = o.density_or(p.density[i]);
+            p.density[i] = r;
+            p.density_prev[i] = r;
+        }
+        self.filter_stats = stats;
+        Ok(())
+    }
+}
+
+/// One force evaluation: grid, pressure, viscosity, rates. Returns the
+/// first particle outside the grid on failure.
+#[allow(clippy::too_many_arguments)]
+fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
+    ctx: &Ctx<'_, K, E, R, D>,
+    grid: &mut NeighbourGrid<D>,
+    pos: &[SVector<f64, D>],
+    vel: &[SVector<f64, D>],
+    rho: &[f64],
+    chi: &[f64],
+    pressure: &mut [f64],
+    viscosity: &mut [f64],
+    rates: &mut [Rates<D>],
+) -> Result<(), usize> {
+    grid.build(pos).map_err(|e| e.particle)?;
+    let grid = &*grid;
+    let mats = ctx.materials;
+    let phase = ctx.phase;
+    let kind = ctx.kind;
+    let mass = ctx.mass;
+    let kernel = ctx.kernel;
+    pressure
+        .par_iter_mut()
+        .enumerate()
+        .for_each(|(i, out)| *out = mats[phase[i] as usize].eos.pressure(rho[i], chi[i]));
+    if R::NEEDS_STRAIN_RATE {
+        viscosity.par_iter_mut().enumerate().for_each(|(a, out)| {
+            if !kind[a].is_fluid() {
+                *out = 0.0;
+                return;
+            }
+            let va = vel[a];
+            let mut gv = SMatrix::<f64, D, D>::zeros();
+            grid.for_each_neighbour(pos, a, |b, r, r2| {
+                if b == a {
+                    return;
+                }
+                let gw = r * kernel.f(r2.sqrt());
+                let vb = mass[b] / rho[b];
+                gv += (vel[b] - va) * (gw.transpose() * vb);
+            });
+            let d = (gv + gv.transpose()) * 0.5;
+            *out = mats[phase[a] as usize]
+                .rheology
+                .effective_viscosity(strain_rate_magnitude(&d));
+        });
+    } else {
+        viscosity.par_iter_mut().enumerate().for_each(|(a, out)| {
+            *out = if kind[a].is_fluid() {
+                mats[phase[a] as usize].rheology.effective_viscosity(0.0)
+            } else {
+                0.0
+            };
+        });
+    }
+    let pressure = &*pressure;
+    let viscosity = &*viscosity;
+    let h = kernel.smoothing_length();
+    let eta2 = 0.01 * h * h;
+    let alpha = ctx.config.artificial_viscosity;
+    let delta = ctx.config.density_diffusion.unwrap_or(0.0);
+    let use_delta = delta > 0.0;
+    let xsph_eps = ctx.config.xsph.unwrap_or(0.0);
+    let use_xsph = xsph_eps > 0.0;
+    let any_visc = ctx.any_viscosity;
+    let c0 = &ctx.phases.sound_speed;
+    let rho0 = &ctx.phases.rest_density;
+    let z = D - 1;
+    let gz = ctx.gravity[z].abs();
+    let gravity = ctx.gravity;
+    rates.par_iter_mut().enumerate().for_each(|(a, out)| {
+        let pa = phase[a] as usize;
+        let va = vel[a];
+        let rhoa = rho[a];
+        let mut drho = 0.0;
+        let mut nb = 0u32;
+        if !kind[a].is_fluid() {
+            // Dynamic boundary particle: continuity with fluid neighbours.
+            grid.for_each_neighbour(pos, a, |b, r, r2| {
+                if !kind[b].is_fluid() {
+                    return;
+                }
+                nb += 1;
+                let gw = r * kernel.f(r2.sqrt());
+                drho += mass[b] / rho[b] * (va - vel[b]).dot(&gw);
+            });
+            *out = Rates {
+                density_rate: rhoa * drho,
+                neighbours: nb,
+                ..Rates::default()
+            };
+            return;
+        }
+        let pra = pressure[a];
+        let mua = viscosity[a];
+        let c0a = c0[pa];
+        let diff_coef = delta * h * c0a;
+        let hydro = rho0[pa] * gz / (c0a * c0a);
+        let mut acc = SVector::<f64, D>::zeros();
+        let mut xs = SVector::<f64, D>::zeros();
+        let mut mu_max = 0.0f64;
+        let mut diff = 0.0;
+        grid.for_each_neighbour(pos, a, |b, r, r2| {
+            if b == a {
+                return;
+            }
+            nb += 1;
+            let rr = r2.sqrt();
+            let f = kernel.f(rr);
+            let gw = r * f;
+            let vab = va - vel[b];
+            let rhob = rho[b];
+            let mb = mass[b];
+            let volb = mb / rhob;
+            drho += volb * vab.dot(&gw);
+            // Pressure (Colagrossi & Landrini) and artificial viscosity.
+            let mut s = -mb * (pra + pressure[b]) / (rhoa * rhob);
+            let vr = vab.dot(&r);
+            let mu_ab = h * vr / (r2 + eta2);
+            mu_max = mu_max.max(mu_ab.abs());
+            if vr < 0.0 && alpha > 0.0 {
+                let cbar = 0.5 * (c0a + c0[phase[b] as usize]);
+                let rhobar = 0.5 * (rhoa + rhob);
+                s += mb * alpha * cbar * mu_ab / rhobar;
+            }
+            acc += gw * s;
+            let b_fluid = kind[b].is_fluid();
+            if any_visc {
+                let mub = if b_fluid { viscosity[b] } else { mua };
+                let sum = mua + mub;
+                if sum > 0.0 {
+                    let mu_pair = 2.0 * mua * mub / sum;
+                    acc += vab * (mb * 2.0 * mu_pair / (rhoa * rhob) * f * r2 / (r2 + eta2));
+                }
+            }
+            if b_fluid && phase[b] as usize == pa {
+                if use_delta {
+                    // Fourtakas et al. (2019): remove the hydrostatic part
+                    // ρ0 g (z_a − z_b)/c0² of the density difference.
+                    let dyn_diff = (rhob - rhoa) - hydro * r[z];
+                    diff += -2.0 * dyn_diff * f * volb;
+                }
+                if use_xsph {
+                    xs -= vab * (mb / (0.5 * (rhoa + rhob)) * kernel.w(rr));
+                }
+            }
+        });
+        *out = Rates {
+            acceleration: acc + gravity,
+            density_rate: rhoa * drho + diff_coef * diff,
+            xsph: xs * xsph_eps,
+            max_mu: mu_max,
+            neighbours: nb,
+        };
+    });
+    Ok(())
+}

@@ -1,0 +1,304 @@
+//! Reference solutions and data: the tables of `shared/validation/` and the
+//! closed-form shallow-water and yield-stress solutions they were computed
+//! from (formulas in `shared/validation/README.txt`).
+
+use std::path::{Path, PathBuf};
+
+/// Folder with the validation tables: `$SPH_VALIDATION_DIR`, else
+/// `<workspace>/../shared/validation`, else `./shared/validation`.
+pub fn validation_dir() -> PathBuf {
+    if let Ok(d) = std::env::var("SPH_VALIDATION_DIR") {
+        return PathBuf::from(d);
+    }
+    let here = Path::new(env!("CARGO_MANIFEST_DIR"));
+    for c in [
+        here.join("../shared/validation"),
+        here.join("shared/validation"),
+        PathBuf::from("shared/validation"),
+    ] {
+        if c.is_dir() {
+            return c;
+        }
+    }
+    here.join("../shared/validation")
+}
+
+/// A numeric CSV table: header names and rows.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table {
+    /// Column names.
+    pub columns: Vec<String>,
+    /// Rows of numbers.
+    pub rows: Vec<Vec<f64>>,
+}
+
+impl Table {
+    /// Reads a CSV whose leading `#` lines are comments, then one header row.
+    pub fn read(path: &Path) -> Result<Self, String> {
+        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let mut lines = text
+            .lines()
+            .filter(|l| !l.starts_with('#') && !l.trim().is_empty());
+        let header = lines
+            .next()
+            .ok_or_else(|| format!("{}: no header row", path.display()))?;
+        let columns: Vec<String> = header.split(',').map(|s| s.trim().to_string()).collect();
+        let mut rows = Vec::new();
+        for (i, l) in lines.enumerate() {
+            let row: Result<Vec<f64>, _> = l.split(',').map(|s| s.trim().parse::<f64>()).collect();
+            let row = row.map_err(|e| format!("{}: data row {}: {e}", path.display(), i + 1))?;
+            if row.len() != columns.len() {
+                return Err(format!(
+                    "{}: data row {} has {} fields, header {}",
+                    path.display(),
+                    i + 1,
+                    row.len(),
+                    columns.len()
+                ));
+            }
+            rows.push(row);
+        }
+        Ok(Self { columns, rows })
+    }
+
+    /// The values of column `name`.
+    pub fn column(&self, name: &str) -> Result<Vec<f64>, String> {
+        let j = self
+            .columns
+            .iter()
+            .position(|c| c == name)
+            .ok_or_else(|| format!("no column {name:?}"))?;
+        Ok(self.rows.iter().map(|r| r[j]).collect())
+    }
+}
+
+/// Linear interpolation of `ys(xs)` at `x` (xs increasing); `None` outside.
+pub fn interpolate(xs: &[f64], ys: &[f64], x: f64) -> Option<f64> {
+    if xs.is_empty() || x < xs[0] || x > xs[xs.len() - 1] {
+        return None;
+    }
+    let k = xs.partition_point(|&v| v < x);
+    if k == 0 {
+        return Some(ys[0]);
+    }
+    let (x0, x1, y0, y1) = (xs[k - 1], xs[k], ys[k - 1], ys[k]);
+    if x1 == x0 {
+        return Some(y1);
+    }
+    Some(y0 + (y1 - y0) * (x - x0) / (x1 - x0))
+}
+
+/// Martin & Moyce (1952) surge front for the a × 2a column: `(T, Z)` with
+/// `T = t sqrt(2g/a)`, `Z = x/a`, the measured points only (the table's
+/// added initial row `T = 0` is dropped).
+pub fn martin_moyce_surge() -> Result<Vec<(f64, f64)>, String> {
+    let t = Table::read(&validation_dir().join("martin_moyce_1952_n2eq2_surge_table.csv"))?;
+    let tt = t.column("T")?;
+    let zz = t.column("Z")?;
+    Ok(tt.into_iter().zip(zz).filter(|(t, _)| *t > 0.0).collect())
+}
+
+/// Front error against Martin & Moyce: the mean absolute error in `Z = x/a`
+/// over the table's points, with the simulated dimensionless time shifted by
+/// `shift` (`T_sim = t sqrt(2g/a) + shift`; 0.175 accounts for the finite
+/// gate release of the experiment). `front` holds `(t, x_front)` with `x`
+/// from the back wall. Table points outside the simulated range are skipped;
+/// returns `(error, points used)`.
+pub fn martin_moyce_error(
+    front: &[(f64, f64)],
+    a: f64,
+    g: f64,
+    shift: f64,
+) -> Result<(f64, usize), String> {
+    let table = martin_moyce_surge()?;
+    let scale = (2.0 * g / a).sqrt();
+    let ts: Vec<f64> = front.iter().map(|(t, _)| t * scale + shift).collect();
+    let zs: Vec<f64> = front.iter().map(|(_, x)| x / a).collect();
+    let mut sum = 0.0;
+    let mut n = 0;
+    for (t, z) in table {
+        if let Some(zsim) = interpolate(&ts, &zs, t) {
+            sum += (zsim - z).abs();
+            n += 1;
+        }
+    }
+    if n == 0 {
+        return Err("no Martin & Moyce point lies inside the simulated time range".into());
+    }
+    Ok((sum / n as f64, n))
+}
+
+/// The intermediate state of Stoker's wet-bed dam break.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stoker {
+    /// Upstream depth h0 (m).
+    pub h0: f64,
+    /// Downstream depth h1 (m); 0 gives Ritter's dry-bed solution.
+    pub h1: f64,
+    /// Gravity (m/s²).
+    pub g: f64,
+    /// Plateau depth h_m (m).
+    pub hm: f64,
+    /// Plateau velocity u_m (m/s).
+    pub um: f64,
+    /// Bore (shock) speed S (m/s); for a dry bed the front speed 2 sqrt(g h0).
+    pub shock_speed: f64,
+}
+
+impl Stoker {
+    /// Solves `2(c0 − c_m) − (h_m − h1) sqrt(g(h_m + h1)/(2 h_m h1)) = 0`
+    /// for `h_m` by bisection on `(h1, h0)`.
+    pub fn new(h0: f64, h1: f64, g: f64) -> Result<Self, String> {
+        if !(h0 > 0.0 && h1 >= 0.0 && h1 < h0 && g > 0.0) {
+            return Err(format!(
+                "Stoker needs h0 > h1 >= 0 and g > 0, got h0 = {h0}, h1 = {h1}, g = {g}"
+            ));
+        }
+        let c0 = (g * h0).sqrt();
+        if h1 == 0.0 {
+            return Ok(Self {
+                h0,
+                h1,
+                g,
+                hm: 0.0,
+                um: 2.0 * c0,
+                shock_speed: 2.0 * c0,
+            });
+        }
+        let f = |hm: f64| {
+            2.0 * (c0 - (g * hm).sqrt()) - (hm - h1) * (g * (hm + h1) / (2.0 * hm * h1)).sqrt()
+        };
+        let (mut lo, mut hi) = (h1, h0);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if f(mid) > 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let hm = 0.5 * (lo + hi);
+        let um = 2.0 * (c0 - (g * hm).sqrt());
+        let shock_speed = (g * hm * (hm + h1) / (2.0 * h1)).sqrt();
+        Ok(Self {
+            h0,
+            h1,
+            g,
+            hm,
+            um,
+            shock_speed,
+        })
+    }
+
+    /// Depth at `x` (m from the dam, reservoir at x < 0) and time `t` (s).
+    pub fn depth(&self, x: f64, t: f64) -> f64 {
+        let c0 = (self.g * self.h0).sqrt();
+        if t <= 0.0 {
+            return if x < 0.0 { self.h0 } else { self.h1 };
+        }
+        let xi = x / t;
+        let cm = (self.g * self.hm).sqrt();
+        if xi <= -c0 {
+            self.h0
+        } else if (self.h1 == 0.0 && xi <= 2.0 * c0) || (self.h1 > 0.0 && xi <= self.um - cm) {
+            (2.0 * c0 - xi).powi(2) / (9.0 * self.g)
+        } else if self.h1 > 0.0 && xi <= self.shock_speed {
+            self.hm
+        } else {
+            self.h1
+        }
+    }
+
+    /// Front (bore) position at time `t`: `S t` from the dam (m).
+    pub fn front(&self, t: f64) -> f64 {
+        self.shock_speed * t.max(0.0)
+    }
+}
+
+/// Runout `x_f` (m, from the wall) of the arrested yield-stress slump of
+/// area `area` (m² per unit width), shallow limit:
+/// `(2/3) sqrt(2τ_y/(ρg)) x_f^{3/2} = A`.
+pub fn bingham_arrested_runout(area: f64, yield_stress: f64, density: f64, g: f64) -> f64 {
+    let k = (2.0 * yield_stress / (density * g)).sqrt();
+    (1.5 * area / k).powf(2.0 / 3.0)
+}
+
+/// Arrested surface height `h(x) = sqrt(2τ_y(x_f − x)/(ρg))` (m).
+pub fn bingham_arrested_height(
+    x: f64,
+    runout: f64,
+    yield_stress: f64,
+    density: f64,
+    g: f64,
+) -> f64 {
+    (2.0 * yield_stress * (runout - x).max(0.0) / (density * g)).sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn stoker_matches_the_shipped_table() {
+        // shared/validation/analytic_stoker_intermediate_state.csv, r = 0.1
+        let s = Stoker::new(1.0, 0.1, 9.81).unwrap();
+        assert!((s.hm - 0.3961748168).abs() < 1e-8, "{}", s.hm);
+        let s = Stoker::new(0.15, 0.018, 9.81).unwrap();
+        assert!((s.hm - 0.06338764).abs() < 1e-7);
+        assert!((s.um - 0.84898059).abs() < 1e-7);
+        assert!((s.shock_speed - 1.18567251).abs() < 1e-7);
+        // Ritter: h(0) = 4 h0 / 9.
+        let r = Stoker::new(0.3, 0.0, 9.81).unwrap();
+        assert!((r.depth(0.0, 1.0) - 4.0 * 0.3 / 9.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn stoker_profile_agrees_with_the_wet_bed_csv() {
+        let t = Table::read(&validation_dir().join("analytic_stoker_wetbed_h0_0.15_h1_0.018.csv"))
+            .unwrap();
+        let s = Stoker::new(0.15, 0.018, 9.81).unwrap();
+        let (tt, xx, hh) = (
+            t.column("t").unwrap(),
+            t.column("x").unwrap(),
+            t.column("h").unwrap(),
+        );
+        let mut worst: f64 = 0.0;
+        for i in 0..tt.len() {
+            // Skip points within 1 cm of the bore (discontinuity).
+            if (xx[i] - s.front(tt[i])).abs() > 0.01 {
+                worst = worst.max((s.depth(xx[i], tt[i]) - hh[i]).abs());
+            }
+        }
+        assert!(worst < 1e-6, "{worst}");
+    }
+
+    #[test]
+    fn interpolation_and_martin_moyce_table() {
+        assert_eq!(interpolate(&[0.0, 1.0], &[0.0, 2.0], 0.25), Some(0.5));
+        assert_eq!(interpolate(&[0.0, 1.0], &[0.0, 2.0], 1.5), None);
+        let mm = martin_moyce_surge().unwrap();
+        assert_eq!(mm.len(), 15);
+        // A perfect front reproduces the table exactly.
+        let a = 0.05715;
+        let g = 9.81;
+        let sc = (2.0 * g / a).sqrt();
+        let front: Vec<(f64, f64)> = mm.iter().map(|(t, z)| (t / sc, z * a)).collect();
+        let (e, n) = martin_moyce_error(&front, a, g, 0.0).unwrap();
+        assert!(e < 1e-12 && n == 15);
+    }
+
+    #[test]
+    fn arrested_slump_area_is_consistent() {
+        let (ty, rho, g) = (25.0, 1452.0, 9.81);
+        let xf = bingham_arrested_runout(0.01, ty, rho, g);
+        // Integrate h(x) over [0, x_f] numerically: equals the area.
+        let n = 200_000;
+        let area: f64 = (0..n)
+            .map(|i| {
+                bingham_arrested_height((i as f64 + 0.5) * xf / n as f64, xf, ty, rho, g) * xf
+                    / n as f64
+            })
+            .sum();
+        assert!((area - 0.01).abs() < 1e-5, "{area}");
+    }
+}

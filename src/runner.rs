@@ -1,0 +1,228 @@
+//! Running a 2-D scene with the outputs every example writes: the gauge
+//! CSV, the VTK series, PNG snapshots at given instants, a PNG plot of the
+//! gauges, progress on stderr, and the last good state when a run fails.
+
+use crate::core::{GaugeWriter, PhaseGauges, Solver, SolverError};
+use crate::eos::Eos;
+use crate::io::image::{line_plot, PlotOptions, Series, SeriesStyle};
+use crate::kernels::Kernel;
+use crate::output::{snapshot, ColourBy, VtkOutput};
+use crate::rheology::Rheology;
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Gauge history sampled during a run.
+#[derive(Debug, Clone, Default)]
+pub struct History {
+    /// Sample times (s).
+    pub time: Vec<f64>,
+    /// Gauges per sample, one entry per phase.
+    pub gauges: Vec<Vec<PhaseGauges>>,
+}
+
+impl History {
+    /// `(t, front_x)` of `phase` (NaN samples dropped).
+    pub fn front(&self, phase: usize) -> Vec<(f64, f64)> {
+        self.series(phase, |g| g.front_x)
+    }
+    /// `(t, max_height)` of `phase`.
+    pub fn max_height(&self, phase: usize) -> Vec<(f64, f64)> {
+        self.series(phase, |g| g.max_height)
+    }
+    /// Any gauge of `phase` over time.
+    pub fn series(&self, phase: usize, f: impl Fn(&PhaseGauges) -> f64) -> Vec<(f64, f64)> {
+        self.time
+            .iter()
+            .zip(&self.gauges)
+            .map(|(&t, g)| (t, f(&g[phase])))
+            .filter(|(_, v)| v.is_finite())
+            .collect()
+    }
+    /// Value of a gauge at the sample nearest to `t`.
+    pub fn at(&self, t: f64, phase: usize, f: impl Fn(&PhaseGauges) -> f64) -> f64 {
+        let k = self
+            .time
+            .iter()
+            .enumerate()
+            .min_by(|a, b| (a.1 - t).abs().total_cmp(&(b.1 - t).abs()))
+            .map_or(0, |(k, _)| k);
+        self.gauges.get(k).map_or(f64::NAN, |g| f(&g[phase]))
+    }
+}
+
+/// Output settings of a run.
+#[derive(Debug, Clone)]
+pub struct Runner {
+    /// Output folder.
+    pub out: PathBuf,
+    /// Base name of files.
+    pub name: String,
+    /// VTK frames over the run (0: none).
+    pub frames: usize,
+    /// Gauge samples over the run.
+    pub gauge_samples: usize,
+    /// Level probes (m).
+    pub level_probes: Vec<f64>,
+    /// Snapshot instants (s) and what they are coloured by.
+    pub snapshots: Vec<(f64, ColourBy)>,
+    /// Snapshot window (m).
+    pub snapshot_box: ((f64, f64), (f64, f64)),
+    /// Title on images.
+    pub title: String,
+    /// Print progress to stderr.
+    pub progress: bool,
+}
+
+impl Runner {
+    /// Defaults: 50 frames, 400 gauge samples, progress on.
+    pub fn new(out: PathBuf, name: &str, snapshot_box: ((f64, f64), (f64, f64))) -> Self {
+        Self {
+            out,
+            name: name.to_string(),
+            frames: 50,
+            gauge_samples: 400,
+            level_probes: Vec::new(),
+            snapshots: Vec::new(),
+            snapshot_box,
+            title: name.to_string(),
+            progress: true,
+        }
+    }
+
+    /// Runs `solver` to `t_end` writing every output. On a solver error the
+    /// last good state is written as `<name>_last_good.vtu` and the error returned.
+    pub fn run<K: Kernel<2>, E: Eos, R: Rheology>(
+        &self,
+        solver: &mut Solver<K, E, R, 2>,
+        t_end: f64,
+    ) -> Result<History, Box<dyn std::error::Error>> {
+        std::fs::create_dir_all(&self.out)?;
+        let nphase = solver.materials().len();
+        let mut gauges =
+            GaugeWriter::create(&self.out.join("gauges.csv"), nphase, &self.level_probes)?;
+        let mut vtk = if self.frames > 0 {
+            Some(VtkOutput::new(&self.out.join("vtk"), &self.name)?)
+        } else {
+            None
+        };
+        let mut history = History::default();
+        let frame_dt = t_end / self.frames.max(1) as f64;
+        let gauge_dt = t_end / self.gauge_samples.max(1) as f64;
+        let (mut next_frame, mut next_gauge, mut next_progress) = (0.0, 0.0, 0.0);
+        let mut snaps: Vec<(f64, ColourBy)> = self.snapshots.clone();
+        snaps.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut snap_k = 0;
+        let mut io_error: Option<Box<dyn std::error::Error>> = None;
+        let started = Instant::now();
+        let (bx, by) = self.snapshot_box;
+        let result = solver.run_until(t_end, |s| {
+            let t = s.time();
+            let eps = 1e-9 * t_end;
+            if t + eps >= next_gauge || t + eps >= t_end {
+                next_gauge += gauge_dt;
+                history.time.push(t);
+                history.gauges.push(s.phase_gauges());
+                if let Err(e) = gauges.record(s) {
+                    io_error.get_or_insert(Box::new(e));
+                }
+            }
+            if let Some(v) = vtk.as_mut() {
+                if t + eps >= next_frame {
+                    next_frame += frame_dt;
+                    if let Err(e) = v.write(s) {
+                        io_error.get_or_insert(Box::new(e));
+                    }
+                }
+            }
+            while snap_k < snaps.len() && t + eps >= snaps[snap_k].0 {
+                let (ts, by_what) = snaps[snap_k];
+                let tag = match by_what {
+                    ColourBy::Phase => "phase",
+                    ColourBy::HorizontalVelocity => "u",
+                };
+                let path = self.out.join(format!("snapshot_{tag}_t{ts:.3}.png"));
+                if let Err(e) = snapshot(s, &path, by_what, bx, by, &self.title) {
+                    io_error.get_or_insert(Box::new(e));
+                }
+                snap_k += 1;
+            }
+            if self.progress && t + eps >= next_progress {
+                next_progress += t_end / 10.0;
+                eprintln!(
+                    "  {:>5.1} %  t = {:.4} s  step {}  dt {:.2e} s  wall {:.1} s",
+                    100.0 * t / t_end,
+                    t,
+                    s.steps(),
+                    s.time_step_limits().dt,
+                    started.elapsed().as_secs_f64()
+                );
+            }
+        });
+        gauges.flush()?;
+        if let Err(e) = result {
+            self.write_last_good(solver, &e);
+            return Err(Box::new(e));
+        }
+        if let Some(e) = io_error {
+            return Err(e);
+        }
+        self.plot_gauges(&history, solver)?;
+        Ok(history)
+    }
+
+    fn write_last_good<K: Kernel<2>, E: Eos, R: Rheology>(
+        &self,
+        solver: &Solver<K, E, R, 2>,
+        e: &SolverError,
+    ) {
+        match VtkOutput::new(&self.out, &format!("{}_last_good", self.name))
+            .and_then(|mut v| v.write(solver))
+        {
+            Ok(p) => eprintln!(
+                "run stopped: {e}\nlast good state (t = {:.6} s) written to {}",
+                solver.time(),
+                p.display()
+            ),
+            Err(w) => eprintln!("run stopped: {e}\n(could not write the last good state: {w})"),
+        }
+    }
+
+    fn plot_gauges<K: Kernel<2>, E: Eos, R: Rheology>(
+        &self,
+        h: &History,
+        solver: &Solver<K, E, R, 2>,
+    ) -> Result<(), Box<dyn std::error::Error>> {
+        let names: Vec<String> = solver.materials().iter().map(|m| m.name.clone()).collect();
+        let mut data: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
+        for (p, n) in names.iter().enumerate() {
+            data.push((format!("front x, {n}"), h.front(p)));
+            data.push((format!("max height, {n}"), h.max_height(p)));
+        }
+        let series: Vec<Series> = data
+            .iter()
+            .filter(|(_, pts)| !pts.is_empty())
+            .map(|(n, pts)| Series {
+                name: n,
+                points: pts,
+                style: SeriesStyle::Line,
+                colour: None,
+            })
+            .collect();
+        if series.is_empty() {
+            return Ok(());
+        }
+        let opts = PlotOptions {
+            width_px: 900,
+            height_px: 600,
+            title: format!("{}: gauges", self.title),
+            x_label: "t (s)".into(),
+            y_label: "m".into(),
+            log_x: false,
+            log_y: false,
+            x_range: None,
+            y_range: None,
+        };
+        line_plot(&self.out.join("gauges.png"), &opts, &series)?;
+        Ok(())
+    }
+}

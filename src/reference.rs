@@ -279,8 +279,8 @@ mod tests {
         let mm = martin_moyce_surge().unwrap();
         assert_eq!(mm.len(), 15);
         // A perfect front reproduces the table exactly.
-        let a = 0.05715;
-        let g = 9.81;
+        let a: f64 = 0.05715;
+        let g: f64 = 9.81;
         let sc = (2.0 * g / a).sqrt();
         let front: Vec<(f64, f64)> = mm.iter().map(|(t, z)| (t / sc, z * a)).collect();
         let (e, n) = martin_moyce_error(&front, a, g, 0.0).unwrap();

@@ -1,1 +1,7 @@
+//! Cross-crate validation and stability tests (run in release mode:
+//! `cargo test --workspace --release`).
 
+mod dam_break;
+mod failure;
+mod hydrostatic;
+mod poiseuille;

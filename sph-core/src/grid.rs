@@ -172,8 +172,28 @@ impl<const D: usize> NeighbourGrid<D> {
         pa: &SVector<f64, D>,
         f: &mut F,
     ) {
+        let ranges = self.ranges(pa);
+        for seg in ranges.as_slice() {
+            for &b in &self.sorted[seg.start as usize..seg.end as usize] {
+                let b = b as usize;
+                let mut r = pa - positions[b];
+                r[0] += seg.shift_x;
+                let r2 = r.norm_squared();
+                if r2 < self.support2 {
+                    f(b, r, r2);
+                }
+            }
+        }
+    }
+
+    /// Indices (into [`sorted`](Self::sorted)) of the candidate neighbours of
+    /// a point: at most `3^D` contiguous segments, each with the x shift to
+    /// add to `r_ab` for periodic images. Hot loops iterate these directly.
+    #[inline(always)]
+    pub fn ranges(&self, pa: &SVector<f64, D>) -> Segments {
+        let mut out = Segments::default();
         let Some(ca) = self.coords_of(pa) else {
-            return;
+            return out;
         };
         let nx = self.dims[0];
         // Iterate over the 3^(D-1) rows of cells in the higher dimensions;
@@ -198,55 +218,87 @@ impl<const D: usize> NeighbourGrid<D> {
             }
             let x0 = ca[0] as isize - 1;
             let x1 = ca[0] as isize + 1;
+            let lo = x0.max(0) as usize;
+            let hi = (x1 as usize).min(nx - 1);
             match self.periodic_length {
-                None => {
-                    let lo = x0.max(0) as usize;
-                    let hi = (x1 as usize).min(nx - 1);
-                    self.visit_range(positions, pa, &c, lo, hi, 0.0, f);
-                }
+                None => self.push_segment(&mut out, &c, lo, hi, 0.0),
                 Some(len) => {
-                    // nx >= 3 is guaranteed by the scene builder.
-                    let lo = x0.max(0) as usize;
-                    let hi = (x1 as usize).min(nx - 1);
+                    // nx >= 3 is guaranteed by the solver.
                     if x0 < 0 {
                         // Image of the last column, shifted by −L: r_ab gets +L.
-                        self.visit_range(positions, pa, &c, nx - 1, nx - 1, len, f);
+                        self.push_segment(&mut out, &c, nx - 1, nx - 1, len);
                     }
-                    self.visit_range(positions, pa, &c, lo, hi, 0.0, f);
+                    self.push_segment(&mut out, &c, lo, hi, 0.0);
                     if x1 as usize >= nx {
-                        self.visit_range(positions, pa, &c, 0, 0, -len, f);
+                        self.push_segment(&mut out, &c, 0, 0, -len);
                     }
                 }
             }
         }
+        out
     }
 
     #[inline(always)]
-    fn visit_range<F: FnMut(usize, SVector<f64, D>, f64)>(
+    fn push_segment(
         &self,
-        positions: &[SVector<f64, D>],
-        pa: &SVector<f64, D>,
+        out: &mut Segments,
         row: &[usize; D],
         x_lo: usize,
         x_hi: usize,
         shift_x: f64,
-        f: &mut F,
     ) {
         let mut c0 = *row;
         c0[0] = x_lo;
         let mut c1 = *row;
         c1[0] = x_hi;
-        let start = self.cell_start[self.linear(&c0)] as usize;
-        let end = self.cell_start[self.linear(&c1) + 1] as usize;
-        for &b in &self.sorted[start..end] {
-            let b = b as usize;
-            let mut r = pa - positions[b];
-            r[0] += shift_x;
-            let r2 = r.norm_squared();
-            if r2 < self.support2 {
-                f(b, r, r2);
-            }
+        let start = self.cell_start[self.linear(&c0)];
+        let end = self.cell_start[self.linear(&c1) + 1];
+        if end > start {
+            out.seg[out.len] = Segment {
+                start,
+                end,
+                shift_x,
+            };
+            out.len += 1;
         }
+    }
+
+    /// Particle indices sorted by cell (what [`Segment`]s index into).
+    #[inline(always)]
+    pub fn sorted(&self) -> &[u32] {
+        &self.sorted
+    }
+
+    /// Squared support radius (m²).
+    #[inline(always)]
+    pub fn support_squared(&self) -> f64 {
+        self.support2
+    }
+}
+
+/// A contiguous run of candidate neighbours in [`NeighbourGrid::sorted`].
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Segment {
+    /// First index into `sorted`.
+    pub start: u32,
+    /// One past the last index.
+    pub end: u32,
+    /// Added to `r_ab.x` for a periodic image (m).
+    pub shift_x: f64,
+}
+
+/// Up to 27 segments (3-D with periodic images).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Segments {
+    seg: [Segment; 27],
+    len: usize,
+}
+
+impl Segments {
+    /// The filled segments.
+    #[inline(always)]
+    pub fn as_slice(&self) -> &[Segment] {
+        &self.seg[..self.len]
     }
 }
 

@@ -172,6 +172,8 @@ pub struct Solver<K, E, R, const D: usize> {
     pressure: Vec<f64>,
     overburden: Vec<f64>,
     viscosity: Vec<f64>,
+    volume: Vec<f64>,
+    wall_velocity: Vec<SVector<f64, D>>,
     rates: Vec<Rates<D>>,
     rates_half: Vec<Rates<D>>,
     half: StateBuf<D>,
@@ -273,6 +275,8 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             pressure: vec![0.0; n],
             overburden: vec![0.0; n],
             viscosity: vec![0.0; n],
+            volume: vec![0.0; n],
+            wall_velocity: vec![SVector::zeros(); n],
             rates: vec![Rates::default(); n],
             rates_half: vec![Rates::default(); n],
             half: StateBuf::default(),
@@ -483,6 +487,8 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
                 &self.overburden,
                 &mut self.pressure,
                 &mut self.viscosity,
+                &mut self.volume,
+                &mut self.wall_velocity,
                 &mut self.rates,
             )
             .map_err(|particle| self.left_domain(particle, &self.particles.position))?;
@@ -691,6 +697,8 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
                 &self.overburden,
                 &mut self.pressure,
                 &mut self.viscosity,
+                &mut self.volume,
+                &mut self.wall_velocity,
                 &mut self.rates_half,
             )
             .map_err(|particle| self.left_domain(particle, &self.half.position))?;
@@ -953,6 +961,8 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
     chi: &[f64],
     pressure: &mut [f64],
     viscosity: &mut [f64],
+    volume: &mut [f64],
+    wall_velocity: &mut [SVector<f64, D>],
     rates: &mut [Rates<D>],
 ) -> Result<(), usize> {
     grid.build(pos).map_err(|e| e.particle)?;
@@ -964,8 +974,56 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
     let kernel = ctx.kernel;
     pressure
         .par_iter_mut()
+        .zip(volume.par_iter_mut())
         .enumerate()
-        .for_each(|(i, out)| *out = mats[phase[i] as usize].eos.pressure(rho[i], chi[i]));
+        .for_each(|(i, (out, vol))| {
+            *out = mats[phase[i] as usize].eos.pressure(rho[i], chi[i]);
+            *vol = mass[i] / rho[i];
+        });
+    let volume = &*volume;
+    // Boundary particles: continuity with fluid neighbours (DBC), and for
+    // the viscous terms the no-slip velocity of Adami et al. (2012),
+    // v_w = 2 v_prescribed − ṽ, ṽ the Shepard average of the fluid around.
+    let needs_wall_velocity = ctx.any_viscosity || R::NEEDS_STRAIN_RATE;
+    rates
+        .par_iter_mut()
+        .zip(wall_velocity.par_iter_mut())
+        .enumerate()
+        .for_each(|(a, (out, vw))| {
+            if kind[a].is_fluid() {
+                return;
+            }
+            let va = vel[a];
+            let mut drho = 0.0;
+            let mut nb = 0u32;
+            let mut vsum = SVector::<f64, D>::zeros();
+            let mut wsum = 0.0;
+            grid.for_each_neighbour(pos, a, |b, r, r2| {
+                if !kind[b].is_fluid() {
+                    return;
+                }
+                nb += 1;
+                let rr = r2.sqrt();
+                let gw = r * kernel.f(rr);
+                drho += volume[b] * (va - vel[b]).dot(&gw);
+                if needs_wall_velocity {
+                    let w = kernel.w(rr);
+                    vsum += vel[b] * w;
+                    wsum += w;
+                }
+            });
+            *vw = if wsum > 0.0 {
+                va * 2.0 - vsum / wsum
+            } else {
+                va
+            };
+            *out = Rates {
+                density_rate: rho[a] * drho,
+                neighbours: nb,
+                ..Rates::default()
+            };
+        });
+    let wall_velocity = &*wall_velocity;
     if R::NEEDS_STRAIN_RATE {
         viscosity.par_iter_mut().enumerate().for_each(|(a, out)| {
             if !kind[a].is_fluid() {
@@ -979,8 +1037,12 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
                     return;
                 }
                 let gw = r * kernel.f(r2.sqrt());
-                let vb = mass[b] / rho[b];
-                gv += (vel[b] - va) * (gw.transpose() * vb);
+                let vb = if kind[b].is_fluid() {
+                    vel[b]
+                } else {
+                    wall_velocity[b]
+                };
+                gv += (vb - va) * (gw.transpose() * volume[b]);
             });
             let d = (gv + gv.transpose()) * 0.5;
             *out = mats[phase[a] as usize]
@@ -1018,20 +1080,6 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
         let mut drho = 0.0;
         let mut nb = 0u32;
         if !kind[a].is_fluid() {
-            // Dynamic boundary particle: continuity with fluid neighbours.
-            grid.for_each_neighbour(pos, a, |b, r, r2| {
-                if !kind[b].is_fluid() {
-                    return;
-                }
-                nb += 1;
-                let gw = r * kernel.f(r2.sqrt());
-                drho += mass[b] / rho[b] * (va - vel[b]).dot(&gw);
-            });
-            *out = Rates {
-                density_rate: rhoa * drho,
-                neighbours: nb,
-                ..Rates::default()
-            };
             return;
         }
         let pra = pressure[a];
@@ -1039,55 +1087,70 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
         let c0a = c0[pa];
         let diff_coef = delta * h * c0a;
         let hydro = rho0[pa] * gz / (c0a * c0a);
-        let mut acc = SVector::<f64, D>::zeros();
+        let pos_a = pos[a];
+        // Sums without the 1/ρ_a factors, applied once at the end.
+        let mut acc_p = SVector::<f64, D>::zeros(); // Σ (P_a + P_b) V_b ∇W
+        let mut acc_v = SVector::<f64, D>::zeros(); // Σ m_b Π_ab ∇W
+        let mut acc_l = SVector::<f64, D>::zeros(); // Σ 2μ̃ V_b F r²/(r²+η²) v_ab
         let mut xs = SVector::<f64, D>::zeros();
         let mut mu_max = 0.0f64;
         let mut diff = 0.0;
-        grid.for_each_neighbour(pos, a, |b, r, r2| {
-            if b == a {
-                return;
-            }
-            nb += 1;
-            let rr = r2.sqrt();
-            let f = kernel.f(rr);
-            let gw = r * f;
-            let vab = va - vel[b];
-            let rhob = rho[b];
-            let mb = mass[b];
-            let volb = mb / rhob;
-            drho += volb * vab.dot(&gw);
-            // Pressure (Colagrossi & Landrini) and artificial viscosity.
-            let mut s = -mb * (pra + pressure[b]) / (rhoa * rhob);
-            let vr = vab.dot(&r);
-            let mu_ab = h * vr / (r2 + eta2);
-            mu_max = mu_max.max(mu_ab.abs());
-            if vr < 0.0 && alpha > 0.0 {
-                let cbar = 0.5 * (c0a + c0[phase[b] as usize]);
-                let rhobar = 0.5 * (rhoa + rhob);
-                s += mb * alpha * cbar * mu_ab / rhobar;
-            }
-            acc += gw * s;
-            let b_fluid = kind[b].is_fluid();
-            if any_visc {
-                let mub = if b_fluid { viscosity[b] } else { mua };
-                let sum = mua + mub;
-                if sum > 0.0 {
-                    let mu_pair = 2.0 * mua * mub / sum;
-                    acc += vab * (mb * 2.0 * mu_pair / (rhoa * rhob) * f * r2 / (r2 + eta2));
+        let sorted = grid.sorted();
+        let s2 = grid.support_squared();
+        for seg in grid.ranges(&pos_a).as_slice() {
+            for &b in &sorted[seg.start as usize..seg.end as usize] {
+                let b = b as usize;
+                let mut r = pos_a - pos[b];
+                r[0] += seg.shift_x;
+                let r2 = r.norm_squared();
+                if r2 >= s2 || b == a {
+                    continue;
+                }
+                nb += 1;
+                let rr = r2.sqrt();
+                let f = kernel.f(rr);
+                let gw = r * f;
+                let vab = va - vel[b];
+                let volb = volume[b];
+                drho += volb * vab.dot(&gw);
+                acc_p += gw * ((pra + pressure[b]) * volb);
+                let vr = vab.dot(&r);
+                let inv_r2e = 1.0 / (r2 + eta2);
+                let mu_ab = h * vr * inv_r2e;
+                mu_max = mu_max.max(mu_ab.abs());
+                if vr < 0.0 && alpha > 0.0 {
+                    let cbar = 0.5 * (c0a + c0[phase[b] as usize]);
+                    let rhob = rho[b];
+                    acc_v += gw * (mass[b] * alpha * cbar * mu_ab / (0.5 * (rhoa + rhob)));
+                }
+                let b_fluid = kind[b].is_fluid();
+                if any_visc {
+                    let (mub, vab_visc) = if b_fluid {
+                        (viscosity[b], vab)
+                    } else {
+                        (mua, va - wall_velocity[b])
+                    };
+                    let sum = mua + mub;
+                    if sum > 0.0 {
+                        let mu_pair = 2.0 * mua * mub / sum;
+                        acc_l += vab_visc * (2.0 * mu_pair * volb * f * r2 * inv_r2e);
+                    }
+                }
+                if b_fluid && phase[b] as usize == pa {
+                    if use_delta {
+                        // Fourtakas et al. (2019): remove the hydrostatic part
+                        // ρ0 g (z_a − z_b)/c0² of the density difference.
+                        let dyn_diff = (rho[b] - rhoa) - hydro * r[z];
+                        diff += -2.0 * dyn_diff * f * volb;
+                    }
+                    if use_xsph {
+                        xs -= vab * (mass[b] / (0.5 * (rhoa + rho[b])) * kernel.w(rr));
+                    }
                 }
             }
-            if b_fluid && phase[b] as usize == pa {
-                if use_delta {
-                    // Fourtakas et al. (2019): remove the hydrostatic part
-                    // ρ0 g (z_a − z_b)/c0² of the density difference.
-                    let dyn_diff = (rhob - rhoa) - hydro * r[z];
-                    diff += -2.0 * dyn_diff * f * volb;
-                }
-                if use_xsph {
-                    xs -= vab * (mb / (0.5 * (rhoa + rhob)) * kernel.w(rr));
-                }
-            }
-        });
+        }
+        let inv_rhoa = 1.0 / rhoa;
+        let acc = (acc_l - acc_p) * inv_rhoa + acc_v;
         *out = Rates {
             acceleration: acc + gravity,
             density_rate: rhoa * drho + diff_coef * diff,

@@ -18,6 +18,18 @@
 //! `F(r) = (1/r) dW/dr`, which is finite at `r = 0` and lets the solver form
 //! the gradient as `F(r) r_ab` without dividing by `r`.
 //!
+//! On a particle lattice of spacing `dx` (volumes `V_b = dx^D`) the discrete
+//! sums approximate their continuum values `Σ_b W_ab V_b ≈ 1`,
+//! `Σ_b ∇_a W_ab V_b ≈ 0` and `Σ_b (r_b − r_a) ⊗ ∇_a W_ab V_b ≈ I` (note the
+//! sign: `−Σ_b r_ab ⊗ ∇_a W_ab V_b ≈ I`). On a perfect lattice with
+//! `h/dx ∈ [1.2, 2]` the partition of unity is within 1.8 % (Wendland) and
+//! 0.5 % (cubic spline) in 1-, 2- and 3-D; the identity within 2.4 % for the
+//! cubic spline, while the more sharply peaked Wendland kernel reaches
+//! 3.6 % (2-D) and 5.8 % (1-D) at `h/dx = 1.2` and is within 3 % only from
+//! `h/dx ≈ 1.28` (2-D) / 1.34 (1-D). Disordered particles add a
+//! quadrature noise that dominates at small `h/dx`: see
+//! `tests/lattice.rs`.
+//!
 //! ```
 //! use sph_kernels::{Kernel, WendlandC2};
 //! let k = WendlandC2::<2>::new(0.01).unwrap();

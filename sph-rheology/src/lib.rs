@@ -10,6 +10,9 @@
 //!   `τ = 2αμ D` for `|D| ≤ τ_y/(2αμ)`, `τ = (τ_y/|D| + 2μ) D` above, i.e.
 //!   `μ_eff = αμ` in the unyielded region and `μ_eff = μ + τ_y/(2|D|)` in the
 //!   yielded one. In simple shear above yield this is `τ_xy = τ_y + μγ̇`.
+//!   `|τ|` is non-decreasing in `|D|` but jumps by `τ_y/α` at the switch
+//!   (from `τ_y` to `τ_y(1 + 1/α)`), and `μ_eff` peaks at `(1 + α)μ` just
+//!   above it, which is what [`Rheology::max_viscosity`] reports.
 //!
 //! [`Rheology::NEEDS_STRAIN_RATE`] tells the solver whether it has to compute
 //! strain rates at all: a Newtonian fluid's viscosity does not depend on them.

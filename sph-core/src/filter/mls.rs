@@ -274,7 +274,10 @@ mod tests {
         };
         assert!(r.is_finite() && (r - 1000.0).abs() < 2.0);
         // Nothing at all: unchanged, never NaN.
-        assert_eq!(f.filtered_density(&[], h), FilterOutcome::Unchanged);
+        assert_eq!(
+            DensityFilter::<2>::filtered_density(&f, &[], h),
+            FilterOutcome::Unchanged
+        );
         assert_eq!(FilterOutcome::Unchanged.density_or(999.0), 999.0);
     }
 

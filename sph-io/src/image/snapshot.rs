@@ -288,7 +288,7 @@ fn draw_colour_bar(
     let lw = Canvas::text_width(&opts.value_label, s) as i32;
     let minw = Canvas::text_width(&min_label, s) as i32;
     let maxw = Canvas::text_width(&max_label, s) as i32;
-    let label_part = if lw > 0 { lw + 2 * gap } else { 0 };
+    let label_part = if lw > 0 { lw + 4 * gap } else { 0 };
     let fixed = label_part + minw + maxw + 2 * gap;
     let avail = c.width() as i32 - 2 * gap - fixed;
     let bw = (f.width as i32 / 2).min(avail).max(40);
@@ -298,7 +298,7 @@ fn draw_colour_bar(
     let text_y = y + (th - (crate::font::CAP_HEIGHT * s) as i32) / 2;
     if lw > 0 {
         c.draw_text(x, text_y, &opts.value_label, TEXT, s);
-        x += lw + 2 * gap;
+        x += lw + 4 * gap;
     }
     c.draw_text(x, text_y, &min_label, TEXT, s);
     x += minw + gap;
@@ -347,7 +347,7 @@ fn draw_phase_legend(
 
     let labels: Vec<String> = phases.iter().map(|p| p.to_string()).collect();
     let lw = Canvas::text_width(&opts.value_label, s) as i32;
-    let mut total = if lw > 0 { lw + 2 * gap } else { 0 };
+    let mut total = if lw > 0 { lw + 4 * gap } else { 0 };
     for l in &labels {
         total += th + gap + Canvas::text_width(l, s) as i32 + 3 * gap;
     }
@@ -359,7 +359,7 @@ fn draw_phase_legend(
     let text_y = y + (th - (crate::font::CAP_HEIGHT * s) as i32) / 2;
     if lw > 0 {
         c.draw_text(x, text_y, &opts.value_label, TEXT, s);
-        x += lw + 2 * gap;
+        x += lw + 4 * gap;
     }
     for (p, l) in phases.iter().zip(&labels) {
         c.fill_rect(x, y, th as u32, th as u32, phase_colour(*p));

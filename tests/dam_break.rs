@@ -1,0 +1,106 @@
+//! Martin & Moyce (1952) dam-break front, and determinism across threads.
+
+use sph::core::{Integrator, Material, SceneBuilder, Solver, SolverConfig};
+use sph::eos::Tait;
+use sph::kernels::WendlandC2;
+use sph::reference::martin_moyce_error;
+use sph::rheology::Newtonian;
+
+const A: f64 = 0.05715;
+
+fn dam_break(
+    dx: f64,
+    threads: Option<usize>,
+    integrator: Integrator,
+) -> Solver<WendlandC2<2>, Tait, Newtonian, 2> {
+    let g: f64 = 9.81;
+    let c0 = 10.0 * (2.0 * g * 2.0 * A).sqrt();
+    let tank = 6.0 * A;
+    let m = 4.0 * dx;
+    let mut b =
+        SceneBuilder::<2, Tait, Newtonian>::new(dx, [-m, -m], [tank + m, 4.0 * A + m]).unwrap();
+    let water = b
+        .add_material(Material::new(
+            "water",
+            Tait::new(1000.0, c0).unwrap(),
+            Newtonian::new(1e-3).unwrap(),
+        ))
+        .unwrap();
+    b.fill_box("column", water, [0.0, 0.0], [A, 2.0 * A])
+        .unwrap();
+    b.add_tank("tank", water, [0.0, 0.0], [tank, 4.0 * A], 3)
+        .unwrap();
+    let config = SolverConfig {
+        integrator,
+        artificial_viscosity: 0.02,
+        density_diffusion: Some(0.1),
+        threads,
+        ..SolverConfig::default()
+    };
+    Solver::new(
+        b.build().unwrap(),
+        WendlandC2::<2>::new(1.5 * dx).unwrap(),
+        config,
+    )
+    .unwrap()
+}
+
+#[test]
+fn dam_break_front_follows_martin_and_moyce() {
+    let mut s = dam_break(A / 20.0, None, Integrator::Symplectic);
+    let mass0 = s.phase_gauges()[0].mass;
+    let mut front = Vec::new();
+    s.run_until(0.19, |s| {
+        front.push((s.time(), s.phase_gauges()[0].front_x))
+    })
+    .unwrap();
+    let (shifted, n) = martin_moyce_error(&front, A, 9.81, 0.175).unwrap();
+    let (unshifted, _) = martin_moyce_error(&front, A, 9.81, 0.0).unwrap();
+    println!("dam break dx = a/20: front error {shifted:.3} a shifted, {unshifted:.3} a unshifted over {n} points; {}", s.summary());
+    assert_eq!(n, 15, "the run must cover every table point");
+    assert!(shifted < 0.15, "front error {shifted} a");
+    assert_eq!(s.phase_gauges()[0].mass, mass0);
+    // No particle penetrated a wall: none crossed the centre line of the
+    // first layer of boundary particles (Δx/2 behind the wall face).
+    let p = s.particles();
+    let half = 0.5 * A / 20.0;
+    for i in 0..p.len() {
+        if p.kind[i].is_fluid() {
+            let x = p.position[i];
+            assert!(
+                x[0] > -half && x[0] < 6.0 * A + half && x[1] > -half,
+                "particle {i} at {x:?} crossed a wall (dx {})",
+                A / 20.0
+            );
+        }
+    }
+}
+
+#[test]
+fn results_are_bitwise_identical_on_one_and_two_threads() {
+    for integrator in [
+        Integrator::Symplectic,
+        Integrator::Verlet { euler_interval: 40 },
+    ] {
+        let mut one = dam_break(A / 12.0, Some(1), integrator);
+        let mut two = dam_break(A / 12.0, Some(2), integrator);
+        for _ in 0..150 {
+            one.step().unwrap();
+            two.step().unwrap();
+        }
+        let (p1, p2) = (one.particles(), two.particles());
+        assert_eq!(one.time().to_bits(), two.time().to_bits());
+        assert_eq!(p1.id, p2.id);
+        for i in 0..p1.len() {
+            for d in 0..2 {
+                assert_eq!(
+                    p1.position[i][d].to_bits(),
+                    p2.position[i][d].to_bits(),
+                    "{integrator:?} particle {i}"
+                );
+                assert_eq!(p1.velocity[i][d].to_bits(), p2.velocity[i][d].to_bits());
+            }
+            assert_eq!(p1.density[i].to_bits(), p2.density[i].to_bits());
+        }
+    }
+}

@@ -1,0 +1,103 @@
+//! Newtonian start-up Poiseuille flow between fixed plates (Morris, Fox &
+//! Zhu 1997 parameters) against the analytic series solution.
+
+use sph::core::{Material, SceneBuilder, Solver, SolverConfig};
+use sph::eos::Tait;
+use sph::kernels::WendlandC2;
+use sph::rheology::Newtonian;
+use std::f64::consts::PI;
+
+/// u(y, t) for plates at y = 0 and y = L, body force F, from rest.
+fn analytic(y: f64, t: f64, f: f64, nu: f64, l: f64) -> f64 {
+    let mut u = f / (2.0 * nu) * y * (l - y);
+    for n in 0..200 {
+        let k = (2 * n + 1) as f64;
+        u -= 4.0 * f * l * l / (nu * PI.powi(3) * k.powi(3))
+            * (k * PI * y / l).sin()
+            * (-k * k * PI * PI * nu * t / (l * l)).exp();
+    }
+    u
+}
+
+/// L2 error of the row-averaged x velocity against the analytic profile,
+/// relative to `scale`.
+fn profile_error(
+    s: &Solver<WendlandC2<2>, Tait, Newtonian, 2>,
+    rows: usize,
+    dx: f64,
+    f: f64,
+    nu: f64,
+    l: f64,
+    scale: f64,
+) -> f64 {
+    let p = s.particles();
+    let mut sum = vec![0.0; rows];
+    let mut cnt = vec![0usize; rows];
+    for i in 0..p.len() {
+        if p.kind[i].is_fluid() {
+            let r = ((p.position[i][1] / dx).floor() as isize).clamp(0, rows as isize - 1) as usize;
+            sum[r] += p.velocity[i][0];
+            cnt[r] += 1;
+        }
+    }
+    let mut e2 = 0.0;
+    for r in 0..rows {
+        let y = (r as f64 + 0.5) * dx;
+        let u = sum[r] / cnt[r] as f64;
+        e2 += (u - analytic(y, s.time(), f, nu, l)).powi(2);
+    }
+    (e2 / rows as f64).sqrt() / scale
+}
+
+#[test]
+fn poiseuille_start_up_and_steady_profiles_match_morris_1997() {
+    let (l, nu, f, rho0) = (1e-3, 1e-6, 2e-4, 1000.0);
+    let rows = 30;
+    let dx = l / rows as f64;
+    let u_max = f * l * l / (8.0 * nu);
+    let length = 16.0 * dx;
+    let layers = 3.0 * dx;
+    let mut b =
+        SceneBuilder::<2, Tait, Newtonian>::new(dx, [0.0, -layers - dx], [length, l + layers + dx])
+            .unwrap();
+    b.periodic_x(true);
+    b.gravity([f, 0.0]).unwrap();
+    let c0 = 100.0 * u_max; // Mach 0.01
+    let fluid = b
+        .add_material(Material::new(
+            "fluid",
+            Tait::new(rho0, c0).unwrap(),
+            Newtonian::new(nu * rho0).unwrap(),
+        ))
+        .unwrap();
+    b.fill_box("fluid", fluid, [0.0, 0.0], [length, l]).unwrap();
+    b.add_wall_box("lower plate", fluid, [0.0, -layers], [length, 0.0])
+        .unwrap();
+    b.add_wall_box("upper plate", fluid, [0.0, l], [length, l + layers])
+        .unwrap();
+    let config = SolverConfig {
+        artificial_viscosity: 0.0,
+        ..SolverConfig::default()
+    };
+    let mut s = Solver::new(
+        b.build().unwrap(),
+        WendlandC2::<2>::new(1.5 * dx).unwrap(),
+        config,
+    )
+    .unwrap();
+    let mut errors = Vec::new();
+    for &(t, tol) in &[(0.0225, 0.05), (0.1125, 0.05), (1.0, 0.02)] {
+        s.run_until(t, |_| {}).unwrap();
+        let scale = analytic(0.5 * l, t, f, nu, l);
+        let e = profile_error(&s, rows, dx, f, nu, l, scale);
+        println!(
+            "poiseuille: t = {t} s, L2 error {:.3} % of the centreline velocity ({} steps)",
+            100.0 * e,
+            s.steps()
+        );
+        errors.push((t, e, tol));
+    }
+    for (t, e, tol) in errors {
+        assert!(e < tol, "t = {t}: L2 error {e} above {tol}");
+    }
+}

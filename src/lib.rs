@@ -41,3 +41,4 @@ pub mod cli;
 pub mod output;
 pub mod reference;
 pub mod runner;
+pub mod scenes;

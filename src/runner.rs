@@ -96,6 +96,16 @@ impl Runner {
         solver: &mut Solver<K, E, R, 2>,
         t_end: f64,
     ) -> Result<History, Box<dyn std::error::Error>> {
+        self.run_with(solver, t_end, &mut |_| {})
+    }
+
+    /// As [`run`](Self::run), also calling `each_step` after every step.
+    pub fn run_with<K: Kernel<2>, E: Eos, R: Rheology>(
+        &self,
+        solver: &mut Solver<K, E, R, 2>,
+        t_end: f64,
+        each_step: &mut dyn FnMut(&Solver<K, E, R, 2>),
+    ) -> Result<History, Box<dyn std::error::Error>> {
         std::fs::create_dir_all(&self.out)?;
         let nphase = solver.materials().len();
         let mut gauges =
@@ -116,6 +126,7 @@ impl Runner {
         let started = Instant::now();
         let (bx, by) = self.snapshot_box;
         let result = solver.run_until(t_end, |s| {
+            each_step(s);
             let t = s.time();
             let eps = 1e-9 * t_end;
             if t + eps >= next_gauge || t + eps >= t_end {

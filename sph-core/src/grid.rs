@@ -177,7 +177,9 @@ impl<const D: usize> NeighbourGrid<D> {
             for &b in &self.sorted[seg.start as usize..seg.end as usize] {
                 let b = b as usize;
                 let mut r = pa - positions[b];
-                r[0] += seg.shift_x;
+                if seg.shift != 0 {
+                    r[0] += seg.shift as f64 * self.periodic_length.unwrap_or(0.0);
+                }
                 let r2 = r.norm_squared();
                 if r2 < self.support2 {
                     f(b, r, r2);
@@ -221,16 +223,16 @@ impl<const D: usize> NeighbourGrid<D> {
             let lo = x0.max(0) as usize;
             let hi = (x1 as usize).min(nx - 1);
             match self.periodic_length {
-                None => self.push_segment(&mut out, &c, lo, hi, 0.0),
-                Some(len) => {
+                None => self.push_segment(&mut out, &c, lo, hi, 0),
+                Some(_) => {
                     // nx >= 3 is guaranteed by the solver.
                     if x0 < 0 {
                         // Image of the last column, shifted by −L: r_ab gets +L.
-                        self.push_segment(&mut out, &c, nx - 1, nx - 1, len);
+                        self.push_segment(&mut out, &c, nx - 1, nx - 1, 1);
                     }
-                    self.push_segment(&mut out, &c, lo, hi, 0.0);
+                    self.push_segment(&mut out, &c, lo, hi, 0);
                     if x1 as usize >= nx {
-                        self.push_segment(&mut out, &c, 0, 0, -len);
+                        self.push_segment(&mut out, &c, 0, 0, -1);
                     }
                 }
             }
@@ -245,7 +247,7 @@ impl<const D: usize> NeighbourGrid<D> {
         row: &[usize; D],
         x_lo: usize,
         x_hi: usize,
-        shift_x: f64,
+        shift: i8,
     ) {
         let mut c0 = *row;
         c0[0] = x_lo;
@@ -254,11 +256,7 @@ impl<const D: usize> NeighbourGrid<D> {
         let start = self.cell_start[self.linear(&c0)];
         let end = self.cell_start[self.linear(&c1) + 1];
         if end > start {
-            out.seg[out.len] = Segment {
-                start,
-                end,
-                shift_x,
-            };
+            out.seg[out.len] = Segment { start, end, shift };
             out.len += 1;
         }
     }
@@ -267,6 +265,12 @@ impl<const D: usize> NeighbourGrid<D> {
     #[inline(always)]
     pub fn sorted(&self) -> &[u32] {
         &self.sorted
+    }
+
+    /// Period along x (m), if periodic.
+    #[inline(always)]
+    pub fn periodic_length(&self) -> Option<f64> {
+        self.periodic_length
     }
 
     /// Squared support radius (m²).
@@ -283,8 +287,8 @@ pub struct Segment {
     pub start: u32,
     /// One past the last index.
     pub end: u32,
-    /// Added to `r_ab.x` for a periodic image (m).
-    pub shift_x: f64,
+    /// Periodic image: `r_ab.x` gets `shift · L` added (−1, 0 or +1).
+    pub shift: i8,
 }
 
 /// Up to 27 segments (3-D with periodic images).

@@ -709,6 +709,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         let half = &self.half;
         let motions = &self.motions;
         let xsph = self.config.xsph.is_some();
+        let rho0 = &self.phases.rest_density;
         let next = &mut self.next;
         next.position
             .par_iter_mut()
@@ -738,6 +739,12 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
                 }
                 let eps = -r.density_rate / half.density[i] * dt;
                 *rho = p.density[i] * (2.0 - eps) / (2.0 + eps);
+                if !p.kind[i].is_fluid() {
+                    // Boundary particles never go below rest density: no
+                    // suction that would glue fluid to a receding wall or gate
+                    // (as DualSPHysics does for DBC).
+                    *rho = rho.max(rho0[p.phase[i] as usize]);
+                }
             });
         std::mem::swap(&mut self.rates, &mut self.rates_half);
         Ok(())
@@ -751,6 +758,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         let rates = &self.rates;
         let motions = &self.motions;
         let xsph = self.config.xsph.is_some();
+        let rho0 = &self.phases.rest_density;
         let next = &mut self.next;
         next.position
             .par_iter_mut()
@@ -784,6 +792,9 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
                     }
                 }
                 *rho = rho_base + r.density_rate * (f * dt);
+                if !p.kind[i].is_fluid() {
+                    *rho = rho.max(rho0[p.phase[i] as usize]);
+                }
             });
     }
 
@@ -1097,11 +1108,14 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
         let mut diff = 0.0;
         let sorted = grid.sorted();
         let s2 = grid.support_squared();
+        let period = grid.periodic_length().unwrap_or(0.0);
         for seg in grid.ranges(&pos_a).as_slice() {
             for &b in &sorted[seg.start as usize..seg.end as usize] {
                 let b = b as usize;
                 let mut r = pos_a - pos[b];
-                r[0] += seg.shift_x;
+                if seg.shift != 0 {
+                    r[0] += seg.shift as f64 * period;
+                }
                 let r2 = r.norm_squared();
                 if r2 >= s2 || b == a {
                     continue;

@@ -1,0 +1,172 @@
+//! The study's scenes (shared/paper.md §3) as reusable builders, shared by
+//! the examples and the tests.
+
+use crate::core::{LinearMotion, Material, Scene, SceneBuilder, SceneError};
+use crate::eos::Tait;
+use crate::rheology::{Bingham, Newtonian, Rheology, RheologyError};
+use nalgebra::Vector2;
+
+/// Rheology of a scene phase built from parameters: lets one scene be run
+/// with a Newtonian-only type (no strain-rate pass) or with Bingham.
+pub trait SceneRheology: Rheology {
+    /// A Newtonian fluid of dynamic viscosity `mu` (Pa·s).
+    fn newtonian(mu: f64) -> Result<Self, RheologyError>;
+    /// A regularised Bingham fluid; `None` when the type cannot represent one.
+    fn bingham(mu: f64, yield_stress: f64, alpha: f64) -> Option<Result<Self, RheologyError>>;
+}
+
+impl SceneRheology for Newtonian {
+    fn newtonian(mu: f64) -> Result<Self, RheologyError> {
+        Newtonian::new(mu)
+    }
+    fn bingham(_: f64, _: f64, _: f64) -> Option<Result<Self, RheologyError>> {
+        None
+    }
+}
+
+impl SceneRheology for Bingham {
+    fn newtonian(mu: f64) -> Result<Self, RheologyError> {
+        Bingham::new(mu, 0.0, Bingham::DEFAULT_ALPHA)
+    }
+    fn bingham(mu: f64, yield_stress: f64, alpha: f64) -> Option<Result<Self, RheologyError>> {
+        Some(Bingham::new(mu, yield_stress, alpha))
+    }
+}
+
+/// What lies on the channel bed downstream of the gate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum BedKind {
+    /// PEO solution (density of water, ν = 0.935e-6 m²/s), as in the study.
+    Peo,
+    /// Saturated sand as a regularised Bingham fluid with overburden χ.
+    Sediment {
+        /// Bed density (kg/m³): 1890 for sand of grain density 2683 kg/m³ at porosity 0.47.
+        density: f64,
+        /// Yield stress τ_y (Pa).
+        yield_stress: f64,
+        /// Plastic viscosity μ (Pa·s).
+        viscosity: f64,
+        /// Regularisation α.
+        alpha: f64,
+    },
+}
+
+/// Dam break over a mobile (wet) bed, shared/paper.md §3.3 (Janosi et al.
+/// 2004, SPHERIC test 5): reservoir 0.38 m × 0.15 m behind a gate lifted at
+/// 1.5 m/s, a bed layer downstream.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DamBreakBed {
+    /// Particle spacing (m).
+    pub dx: f64,
+    /// Reservoir length (m).
+    pub reservoir_length: f64,
+    /// Reservoir water depth h0 (m).
+    pub water_depth: f64,
+    /// Bed layer depth (m).
+    pub bed_depth: f64,
+    /// Channel length downstream of the gate (m).
+    pub channel_length: f64,
+    /// Gate lift speed (m/s).
+    pub gate_speed: f64,
+    /// Reference sound speed of every phase (m/s).
+    pub sound_speed: f64,
+    /// Bed material.
+    pub bed: BedKind,
+}
+
+impl DamBreakBed {
+    /// Wall layers.
+    pub const LAYERS: usize = 3;
+
+    /// The study's set-up with the given bed depth; Δx chosen so the bed has
+    /// a whole number of particle layers near 3.4 mm (about 7 000 particles).
+    pub fn study(bed_depth: f64) -> Self {
+        let layers = (bed_depth / 0.0034).round().max(2.0);
+        Self {
+            dx: bed_depth / layers,
+            reservoir_length: 0.38,
+            water_depth: 0.15,
+            bed_depth,
+            channel_length: 1.5,
+            gate_speed: 1.5,
+            sound_speed: 15.0,
+            bed: BedKind::Peo,
+        }
+    }
+
+    /// x of the gate's downstream face (m): where the bed starts.
+    pub fn gate_face(&self) -> f64 {
+        self.reservoir_length + Self::LAYERS as f64 * self.dx
+    }
+
+    /// Total tank length (m).
+    pub fn tank_length(&self) -> f64 {
+        self.gate_face() + self.channel_length
+    }
+
+    /// Builds the scene: phase 0 water, phase 1 the bed.
+    pub fn build<R: SceneRheology>(&self) -> Result<Scene<2, Tait, R>, Box<dyn std::error::Error>> {
+        let dx = self.dx;
+        let l = self.tank_length();
+        let tank_h = 2.0 * self.water_depth;
+        let m = (Self::LAYERS + 1) as f64 * dx;
+        let mut b = SceneBuilder::<2, Tait, R>::new(
+            dx,
+            [-m, -m],
+            [l + m, tank_h + 3.0 * self.water_depth],
+        )?;
+        let c0 = self.sound_speed;
+        let water = b.add_material(Material::new(
+            "water",
+            Tait::new(1000.0, c0)?,
+            R::newtonian(1e-3)?,
+        ))?;
+        let bed = match self.bed {
+            BedKind::Peo => b.add_material(Material::new(
+                "PEO",
+                Tait::new(1000.0, c0)?,
+                R::newtonian(0.935e-6 * 1000.0)?,
+            ))?,
+            BedKind::Sediment {
+                density,
+                yield_stress,
+                viscosity,
+                alpha,
+            } => {
+                let rh = R::bingham(viscosity, yield_stress, alpha)
+                    .ok_or("the sediment bed needs a Bingham rheology")??;
+                let unit_weight = (density - 1000.0) * 9.81;
+                b.add_material(
+                    Material::new("sediment", Tait::new(density, c0)?, rh)
+                        .with_overburden(unit_weight.max(0.0)),
+                )?
+            }
+        };
+        b.fill_box(
+            "reservoir",
+            water,
+            [0.0, 0.0],
+            [self.reservoir_length, self.water_depth],
+        )?;
+        b.fill_box("bed", bed, [self.gate_face(), 0.0], [l, self.bed_depth])?;
+        b.add_tank("channel", water, [0.0, 0.0], [l, tank_h], Self::LAYERS)?;
+        // The gate: 3 layers, from the floor to above the water; lifted from
+        // t = 0 until it is well clear of the flow.
+        let lift = 2.0 * self.water_depth / self.gate_speed;
+        let gate = b.add_motion(
+            "gate",
+            LinearMotion::new(0.0, Vector2::new(0.0, self.gate_speed)).until(lift),
+        )?;
+        b.add_moving_box(
+            "gate",
+            water,
+            [self.reservoir_length, 0.0],
+            [self.gate_face(), self.water_depth + 3.0 * dx],
+            gate,
+        )?;
+        Ok(b.build()?)
+    }
+}
+
+/// Error of the scene builder, re-exported for examples.
+pub type BuildError = SceneError;

@@ -177,7 +177,9 @@ fn simulate<K: Kernel<2>, R: SceneRheology>(
         let mut step_cb = |s: &Solver<K, Tait, R, 2>| {
             while k < INSTANTS.len() && s.time() + 1e-12 >= INSTANTS[k] {
                 let mut x = l;
-                while x > gate && !(s.level_at(x) > threshold) {
+                while x > gate
+                    && s.level_at(x).partial_cmp(&threshold) != Some(std::cmp::Ordering::Greater)
+                {
                     x -= 0.5 * case.dx;
                 }
                 let plateau = s.level_at(gate + 0.5 * (x - gate).max(0.0));
@@ -185,8 +187,7 @@ fn simulate<K: Kernel<2>, R: SceneRheology>(
                 k += 1;
             }
         };
-        let h = runner.run_with(&mut solver, t_end, &mut step_cb)?;
-        h
+        runner.run_with(&mut solver, t_end, &mut step_cb)?
     };
     println!("  t (s) | water front x-x_gate (m) | max height (m) | bore front (m) | Stoker S t (m) | plateau (m) | Stoker h_m (m)");
     let mut front_err = Vec::new();

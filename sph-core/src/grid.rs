@@ -75,7 +75,7 @@ impl<const D: usize> NeighbourGrid<D> {
         let mut c = [0usize; D];
         for d in 0..D {
             let t = (p[d] - self.lo[d]) * self.inv_cell[d];
-            if !(t >= 0.0) {
+            if t.is_nan() || t < 0.0 {
                 return None;
             }
             let i = t as usize;

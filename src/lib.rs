@@ -4,7 +4,7 @@
 //!
 //! This facade re-exports the member crates and adds what the shipped
 //! scenes share: command-line options ([`cli`]), output ([`output`]) and
-//! reference solutions ([`reference`]).
+//! reference solutions ([`reference`](mod@reference)).
 //!
 //! | crate | holds |
 //! |---|---|

@@ -1,0 +1,35 @@
+//! The study's scenes (shared/paper.md §3) as reusable builders, shared by
+//! the examples and the tests. One file per scene.
+
+mod dam_break_bed;
+
+pub use dam_break_bed::{BedKind, DamBreakBed};
+
+use crate::rheology::{Bingham, Newtonian, Rheology, RheologyError};
+
+/// Rheology of a scene phase built from parameters: lets one scene be run
+/// with a Newtonian-only type (no strain-rate pass) or with Bingham.
+pub trait SceneRheology: Rheology {
+    /// A Newtonian fluid of dynamic viscosity `mu` (Pa·s).
+    fn newtonian(mu: f64) -> Result<Self, RheologyError>;
+    /// A regularised Bingham fluid; `None` when the type cannot represent one.
+    fn bingham(mu: f64, yield_stress: f64, alpha: f64) -> Option<Result<Self, RheologyError>>;
+}
+
+impl SceneRheology for Newtonian {
+    fn newtonian(mu: f64) -> Result<Self, RheologyError> {
+        Newtonian::new(mu)
+    }
+    fn bingham(_: f64, _: f64, _: f64) -> Option<Result<Self, RheologyError>> {
+        None
+    }
+}
+
+impl SceneRheology for Bingham {
+    fn newtonian(mu: f64) -> Result<Self, RheologyError> {
+        Bingham::new(mu, 0.0, Bingham::DEFAULT_ALPHA)
+    }
+    fn bingham(mu: f64, yield_stress: f64, alpha: f64) -> Option<Result<Self, RheologyError>> {
+        Some(Bingham::new(mu, yield_stress, alpha))
+    }
+}

@@ -211,16 +211,22 @@ fn simulate<K: Kernel<2>>(
     let mut err_text = String::from("no reference for this geometry (needs height = 2 x width)");
     if ((height / a) - 2.0).abs() < 1e-9 {
         let front = history.front(0);
-        let (shifted, n) = martin_moyce_error(&front, a, 9.81, 0.175)?;
-        let (unshifted, _) = martin_moyce_error(&front, a, 9.81, 0.0)?;
-        err_text = format!(
-            "front error vs Martin & Moyce (1952): {:.3} a with T shifted by +0.175, {:.3} a unshifted (mean |ΔZ| over {n} table points)",
-            shifted, unshifted
-        );
+        err_text = match (martin_moyce_error(&front, a, 9.81, 0.175), martin_moyce_error(&front, a, 9.81, 0.0)) {
+            (Ok((shifted, n)), Ok((unshifted, _))) => format!(
+                "front error vs Martin & Moyce (1952): {shifted:.3} a with T shifted by +0.175, {unshifted:.3} a unshifted (mean |ΔZ| over {n} table points)"
+            ),
+            (Err(e), _) | (_, Err(e)) => format!("front error vs Martin & Moyce (1952): n/a ({e})"),
+        };
     }
     println!(
         "{summary}; wall per simulated second {:.1} s",
         summary.wall_time / summary.simulated_time
+    );
+    let pr = solver.profile();
+    let share = |x: f64| 100.0 * x / pr.total().max(1e-300);
+    println!(
+        "profile: grid {:.0} %, pressure {:.0} %, boundary {:.0} %, viscosity {:.0} %, fluid forces {:.0} %, integration {:.0} %",
+        share(pr.grid), share(pr.pressure), share(pr.boundary), share(pr.viscosity), share(pr.fluid), share(pr.integration)
     );
     println!("{err_text}; wall {:.2} s", summary.wall_time);
     println!("outputs in {}", args.out.display());

@@ -2,6 +2,7 @@
 //! `cargo test --workspace --release`).
 
 mod dam_break;
+mod dam_break_bed;
 mod failure;
 mod hydrostatic;
 mod poiseuille;

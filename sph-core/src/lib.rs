@@ -54,4 +54,4 @@ pub use material::{Material, PhaseId};
 pub use motion::LinearMotion;
 pub use particles::{ParticleKind, Particles, NO_MOTION};
 pub use scene::{Scene, SceneBuilder};
-pub use solver::{FilterStats, Rates, Solver, TimeStepLimits};
+pub use solver::{FilterStats, Rates, Solver, StepProfile, TimeStepLimits};

@@ -88,6 +88,31 @@ pub struct TimeStepLimits {
     pub max_kinematic_viscosity: f64,
 }
 
+/// Wall time (s) spent in each part of the step so far: what a profile of
+/// the solver shows without a profiler.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct StepProfile {
+    /// Neighbour-grid builds (counting sort) and particle reordering.
+    pub grid: f64,
+    /// EOS pressure and particle volumes.
+    pub pressure: f64,
+    /// Boundary-particle pass (DBC continuity, no-slip wall velocity).
+    pub boundary: f64,
+    /// Strain-rate / effective-viscosity pass.
+    pub viscosity: f64,
+    /// Fluid force pass (continuity, momentum, δ-SPH, XSPH).
+    pub fluid: f64,
+    /// Time-step limits, integration, validation, filters, overburden.
+    pub integration: f64,
+}
+
+impl StepProfile {
+    /// Sum of all parts (s).
+    pub fn total(&self) -> f64 {
+        self.grid + self.pressure + self.boundary + self.viscosity + self.fluid + self.integration
+    }
+}
+
 /// Counters of the density filter.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct FilterStats {
@@ -97,6 +122,40 @@ pub struct FilterStats {
     pub filtered: u64,
     /// Particle updates that fell back to a lower order.
     pub fallbacks: u64,
+}
+
+/// What the fluid pair loop reads about a neighbour, in cell order.
+#[derive(Debug, Clone, Copy)]
+struct Packed<const D: usize> {
+    position: SVector<f64, D>,
+    velocity: SVector<f64, D>,
+    viscous_velocity: SVector<f64, D>,
+    volume: f64,
+    pressure: f64,
+    density: f64,
+    mass: f64,
+    viscosity: f64,
+    sound_speed: f64,
+    phase: u8,
+    fluid: bool,
+}
+
+impl<const D: usize> Default for Packed<D> {
+    fn default() -> Self {
+        Self {
+            position: SVector::zeros(),
+            velocity: SVector::zeros(),
+            viscous_velocity: SVector::zeros(),
+            volume: 0.0,
+            pressure: 0.0,
+            density: 0.0,
+            mass: 0.0,
+            viscosity: 0.0,
+            sound_speed: 0.0,
+            phase: 0,
+            fluid: false,
+        }
+    }
 }
 
 #[derive(Debug, Clone, Default)]
@@ -174,6 +233,7 @@ pub struct Solver<K, E, R, const D: usize> {
     viscosity: Vec<f64>,
     volume: Vec<f64>,
     wall_velocity: Vec<SVector<f64, D>>,
+    packed: Vec<Packed<D>>,
     rates: Vec<Rates<D>>,
     rates_half: Vec<Rates<D>>,
     half: StateBuf<D>,
@@ -184,6 +244,7 @@ pub struct Solver<K, E, R, const D: usize> {
     filter_stats: FilterStats,
     pool: Option<rayon::ThreadPool>,
     wall_time: f64,
+    profile: StepProfile,
 }
 
 impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
@@ -277,6 +338,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             viscosity: vec![0.0; n],
             volume: vec![0.0; n],
             wall_velocity: vec![SVector::zeros(); n],
+            packed: vec![Packed::default(); n],
             rates: vec![Rates::default(); n],
             rates_half: vec![Rates::default(); n],
             half: StateBuf::default(),
@@ -287,6 +349,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             filter_stats: FilterStats::default(),
             pool,
             wall_time: 0.0,
+            profile: StepProfile::default(),
         };
         s.half.resize(n);
         s.next.resize(n);
@@ -306,7 +369,8 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
     pub fn particles(&self) -> &Particles<D> {
         &self.particles
     }
-    /// Pressure of each particle at the current state (Pa).
+    /// Pressure of each particle (Pa) at the last force evaluation (the
+    /// half step of the Symplectic scheme; the start of the step for Verlet).
     pub fn pressure(&self) -> &[f64] {
         &self.pressure
     }
@@ -379,6 +443,12 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
     /// Wall-clock seconds spent in [`step`](Self::step) so far.
     pub fn wall_time(&self) -> f64 {
         self.wall_time
+    }
+    /// Wall time per part of the step so far.
+    pub fn profile(&self) -> StepProfile {
+        let mut p = self.profile;
+        p.integration = (self.wall_time - p.total()).max(0.0);
+        p
     }
     /// Force evaluations per step of the configured integrator.
     pub fn evaluations_per_step(&self) -> usize {
@@ -489,7 +559,9 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
                 &mut self.viscosity,
                 &mut self.volume,
                 &mut self.wall_velocity,
+                &mut self.packed,
                 &mut self.rates,
+                &mut self.profile,
             )
             .map_err(|particle| self.left_domain(particle, &self.particles.position))?;
         }
@@ -513,7 +585,6 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         std::mem::swap(&mut p.density, &mut self.next.density);
         self.time += dt;
         self.step += 1;
-        self.update_pressure_current();
         Ok(dt)
     }
 
@@ -572,26 +643,30 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
     fn time_step(&mut self) -> Result<f64, SolverError> {
         let p = &self.particles;
         let rates = &self.rates;
-        let (amax, ia) = (0..p.len())
+        let visc = &self.viscosity;
+        // One deterministic reduction: (max |a|, its particle, max μ_ab, max ν).
+        let (amax, ia, mu_max, nu_max) = (0..p.len())
             .into_par_iter()
-            .filter(|&i| p.kind[i].is_fluid())
-            .map(|i| (rates[i].acceleration.norm(), i))
+            .map(|i| {
+                let r = &rates[i];
+                if p.kind[i].is_fluid() {
+                    (r.acceleration.norm(), i, r.max_mu, visc[i] / p.density[i])
+                } else {
+                    (0.0, usize::MAX, r.max_mu, 0.0)
+                }
+            })
             .reduce(
-                || (0.0, 0),
+                || (0.0, usize::MAX, 0.0, 0.0),
                 |a, b| {
-                    if b.0 > a.0 || (b.0 == a.0 && b.1 < a.1) {
-                        b
+                    let (am, ai) = if b.0 > a.0 || (b.0 == a.0 && b.1 < a.1) {
+                        (b.0, b.1)
                     } else {
-                        a
-                    }
+                        (a.0, a.1)
+                    };
+                    (am, ai, a.2.max(b.2), a.3.max(b.3))
                 },
             );
-        let mu_max = rates.par_iter().map(|r| r.max_mu).reduce(|| 0.0, f64::max);
-        let nu_max = (0..p.len())
-            .into_par_iter()
-            .filter(|&i| p.kind[i].is_fluid())
-            .map(|i| self.viscosity[i] / p.density[i])
-            .reduce(|| 0.0, f64::max);
+        let ia = if ia == usize::MAX { 0 } else { ia };
         let h = self.kernel.smoothing_length();
         let c_max = self.phases.sound_speed.iter().copied().fold(0.0, f64::max);
         let cfl = self.config.cfl;
@@ -699,7 +774,9 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
                 &mut self.viscosity,
                 &mut self.volume,
                 &mut self.wall_velocity,
+                &mut self.packed,
                 &mut self.rates_half,
+                &mut self.profile,
             )
             .map_err(|particle| self.left_domain(particle, &self.half.position))?;
         }
@@ -974,9 +1051,18 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
     viscosity: &mut [f64],
     volume: &mut [f64],
     wall_velocity: &mut [SVector<f64, D>],
+    packed: &mut [Packed<D>],
     rates: &mut [Rates<D>],
+    prof: &mut StepProfile,
 ) -> Result<(), usize> {
+    let mut clock = Instant::now();
+    let mut lap = |slot: &mut f64| {
+        let now = Instant::now();
+        *slot += (now - clock).as_secs_f64();
+        clock = now;
+    };
     grid.build(pos).map_err(|e| e.particle)?;
+    lap(&mut prof.grid);
     let grid = &*grid;
     let mats = ctx.materials;
     let phase = ctx.phase;
@@ -992,6 +1078,7 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
             *vol = mass[i] / rho[i];
         });
     let volume = &*volume;
+    lap(&mut prof.pressure);
     // Boundary particles: continuity with fluid neighbours (DBC), and for
     // the viscous terms the no-slip velocity of Adami et al. (2012),
     // v_w = 2 v_prescribed − ṽ, ṽ the Shepard average of the fluid around.
@@ -1035,6 +1122,7 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
             };
         });
     let wall_velocity = &*wall_velocity;
+    lap(&mut prof.boundary);
     if R::NEEDS_STRAIN_RATE {
         viscosity.par_iter_mut().enumerate().for_each(|(a, out)| {
             if !kind[a].is_fluid() {
@@ -1069,6 +1157,7 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
             };
         });
     }
+    lap(&mut prof.viscosity);
     let pressure = &*pressure;
     let viscosity = &*viscosity;
     let h = kernel.smoothing_length();
@@ -1084,21 +1173,44 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
     let z = D - 1;
     let gz = ctx.gravity[z].abs();
     let gravity = ctx.gravity;
+    // Gather what the pair loop reads about a neighbour into one record per
+    // particle, stored in cell order: the loop then streams through memory.
+    let sorted = grid.sorted();
+    packed.par_iter_mut().enumerate().for_each(|(k, out)| {
+        let b = sorted[k] as usize;
+        let fluid = kind[b].is_fluid();
+        *out = Packed {
+            position: pos[b],
+            velocity: vel[b],
+            viscous_velocity: if fluid { vel[b] } else { wall_velocity[b] },
+            volume: volume[b],
+            pressure: pressure[b],
+            density: rho[b],
+            mass: mass[b],
+            viscosity: viscosity[b],
+            sound_speed: c0[phase[b] as usize],
+            phase: phase[b],
+            fluid,
+        };
+    });
+    lap(&mut prof.grid);
+    let packed = &*packed;
     rates.par_iter_mut().enumerate().for_each(|(a, out)| {
-        let pa = phase[a] as usize;
-        let va = vel[a];
-        let rhoa = rho[a];
-        let mut drho = 0.0;
-        let mut nb = 0u32;
         if !kind[a].is_fluid() {
             return;
         }
+        let pa = phase[a] as usize;
+        let pha = phase[a];
+        let va = vel[a];
+        let rhoa = rho[a];
         let pra = pressure[a];
         let mua = viscosity[a];
         let c0a = c0[pa];
         let diff_coef = delta * h * c0a;
         let hydro = rho0[pa] * gz / (c0a * c0a);
         let pos_a = pos[a];
+        let mut drho = 0.0;
+        let mut nb = 0u32;
         // Sums without the 1/ρ_a factors, applied once at the end.
         let mut acc_p = SVector::<f64, D>::zeros(); // Σ (P_a + P_b) V_b ∇W
         let mut acc_v = SVector::<f64, D>::zeros(); // Σ m_b Π_ab ∇W
@@ -1106,59 +1218,55 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
         let mut xs = SVector::<f64, D>::zeros();
         let mut mu_max = 0.0f64;
         let mut diff = 0.0;
-        let sorted = grid.sorted();
         let s2 = grid.support_squared();
         let period = grid.periodic_length().unwrap_or(0.0);
         for seg in grid.ranges(&pos_a).as_slice() {
-            for &b in &sorted[seg.start as usize..seg.end as usize] {
-                let b = b as usize;
-                let mut r = pos_a - pos[b];
-                if seg.shift != 0 {
-                    r[0] += seg.shift as f64 * period;
-                }
+            let shift = seg.shift as f64 * period;
+            for nbr in &packed[seg.start as usize..seg.end as usize] {
+                let mut r = pos_a - nbr.position;
+                r[0] += shift;
                 let r2 = r.norm_squared();
-                if r2 >= s2 || b == a {
+                // The particle itself (r = 0) adds nothing to any sum below
+                // except the neighbour count, corrected after the loop.
+                if r2 >= s2 {
                     continue;
                 }
                 nb += 1;
                 let rr = r2.sqrt();
                 let f = kernel.f(rr);
                 let gw = r * f;
-                let vab = va - vel[b];
-                let volb = volume[b];
+                let vab = va - nbr.velocity;
+                let volb = nbr.volume;
                 drho += volb * vab.dot(&gw);
-                acc_p += gw * ((pra + pressure[b]) * volb);
+                acc_p += gw * ((pra + nbr.pressure) * volb);
                 let vr = vab.dot(&r);
-                let inv_r2e = 1.0 / (r2 + eta2);
-                let mu_ab = h * vr * inv_r2e;
-                mu_max = mu_max.max(mu_ab.abs());
-                if vr < 0.0 && alpha > 0.0 {
-                    let cbar = 0.5 * (c0a + c0[phase[b] as usize]);
-                    let rhob = rho[b];
-                    acc_v += gw * (mass[b] * alpha * cbar * mu_ab / (0.5 * (rhoa + rhob)));
+                if vr < 0.0 {
+                    let mu_ab = h * vr / (r2 + eta2);
+                    mu_max = mu_max.max(-mu_ab);
+                    if alpha > 0.0 {
+                        let cbar = 0.5 * (c0a + nbr.sound_speed);
+                        acc_v +=
+                            gw * (nbr.mass * alpha * cbar * mu_ab / (0.5 * (rhoa + nbr.density)));
+                    }
                 }
-                let b_fluid = kind[b].is_fluid();
                 if any_visc {
-                    let (mub, vab_visc) = if b_fluid {
-                        (viscosity[b], vab)
-                    } else {
-                        (mua, va - wall_velocity[b])
-                    };
+                    let mub = if nbr.fluid { nbr.viscosity } else { mua };
                     let sum = mua + mub;
                     if sum > 0.0 {
                         let mu_pair = 2.0 * mua * mub / sum;
-                        acc_l += vab_visc * (2.0 * mu_pair * volb * f * r2 * inv_r2e);
+                        acc_l += (va - nbr.viscous_velocity)
+                            * (2.0 * mu_pair * volb * f * r2 / (r2 + eta2));
                     }
                 }
-                if b_fluid && phase[b] as usize == pa {
+                if nbr.fluid && nbr.phase == pha {
                     if use_delta {
                         // Fourtakas et al. (2019): remove the hydrostatic part
                         // ρ0 g (z_a − z_b)/c0² of the density difference.
-                        let dyn_diff = (rho[b] - rhoa) - hydro * r[z];
+                        let dyn_diff = (nbr.density - rhoa) - hydro * r[z];
                         diff += -2.0 * dyn_diff * f * volb;
                     }
                     if use_xsph {
-                        xs -= vab * (mass[b] / (0.5 * (rhoa + rho[b])) * kernel.w(rr));
+                        xs -= vab * (nbr.mass / (0.5 * (rhoa + nbr.density)) * kernel.w(rr));
                     }
                 }
             }
@@ -1170,8 +1278,9 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
             density_rate: rhoa * drho + diff_coef * diff,
             xsph: xs * xsph_eps,
             max_mu: mu_max,
-            neighbours: nb,
+            neighbours: nb.saturating_sub(1),
         };
     });
+    lap(&mut prof.fluid);
     Ok(())
 }

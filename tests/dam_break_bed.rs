@@ -120,3 +120,15 @@ fn density_ratio_2_5_sediment_bed_is_stable_with_mls() {
         Err(e) => println!("ratio 2.5 without MLS: stopped with the documented error: {e}"),
     }
 }
+
+#[test]
+fn gate_lifted_fast_at_5_m_per_s_holds_the_water() {
+    let mut case = DamBreakBed::study(0.015);
+    case.dx = 0.015 / 2.0;
+    case.gate_speed = 5.0;
+    let (r, violation, s, mass0) = run_checked::<Newtonian>(&case, false, 0.2);
+    r.unwrap();
+    assert_eq!(violation, None);
+    assert_eq!(s.phase_gauges()[0].mass, mass0[0]);
+    println!("gate at 5 m/s: no penetration to 0.2 s; {}", s.summary());
+}

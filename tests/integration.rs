@@ -6,3 +6,5 @@ mod dam_break_bed;
 mod failure;
 mod hydrostatic;
 mod poiseuille;
+mod stability;
+mod three_d;

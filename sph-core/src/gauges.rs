@@ -183,11 +183,24 @@ pub struct GaugeWriter {
     out: BufWriter<File>,
     phases: usize,
     probes: Vec<f64>,
+    pressure_probes: Vec<Vec<f64>>,
 }
 
 impl GaugeWriter {
     /// Creates the file and writes the header.
     pub fn create(path: &Path, phases: usize, level_probes: &[f64]) -> std::io::Result<Self> {
+        Self::with_pressure_probes(path, phases, level_probes, &[])
+    }
+
+    /// As [`create`](Self::create), adding one `pressure_<x>_<y>[_<z>]_pa`
+    /// column per point (Shepard-interpolated fluid pressure, Pa; empty
+    /// where no fluid is within the kernel support).
+    pub fn with_pressure_probes(
+        path: &Path,
+        phases: usize,
+        level_probes: &[f64],
+        pressure_probes: &[Vec<f64>],
+    ) -> std::io::Result<Self> {
         if let Some(dir) = path.parent() {
             std::fs::create_dir_all(dir)?;
         }
@@ -207,11 +220,16 @@ impl GaugeWriter {
         for x in level_probes {
             header.push(format!("level_{x}_m"));
         }
+        for p in pressure_probes {
+            let coords: Vec<String> = p.iter().map(|c| c.to_string()).collect();
+            header.push(format!("pressure_{}_pa", coords.join("_")));
+        }
         writeln!(out, "{}", header.join(","))?;
         Ok(Self {
             out,
             phases,
             probes: level_probes.to_vec(),
+            pressure_probes: pressure_probes.to_vec(),
         })
     }
 
@@ -230,6 +248,13 @@ impl GaugeWriter {
         }
         for &x in &self.probes {
             row.push(format!("{:.6e}", solver.level_at(x)));
+        }
+        for p in &self.pressure_probes {
+            let mut point = SVector::<f64, D>::zeros();
+            for (d, c) in p.iter().take(D).enumerate() {
+                point[d] = *c;
+            }
+            row.push(solver.pressure_at(&point).map_or(String::new(), |v| format!("{v:.6e}")));
         }
         writeln!(self.out, "{}", row.join(","))
     }

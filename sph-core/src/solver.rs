@@ -355,6 +355,42 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         s.next.resize(n);
         s.update_overburden();
         s.update_pressure_current();
+        // One evaluation of the initial state, so that gauges (neighbour
+        // counts) and rates are defined before the first step.
+        let ctx = Ctx {
+            kernel: &s.kernel,
+            materials: &s.materials,
+            phases: &s.phases,
+            config: &s.config,
+            mass: &s.particles.mass,
+            phase: &s.particles.phase,
+            kind: &s.particles.kind,
+            gravity: s.gravity,
+            any_viscosity: s.any_viscosity,
+        };
+        let mut prof = StepProfile::default();
+        evaluate(
+            &ctx,
+            &mut s.grid,
+            &s.particles.position,
+            &s.particles.velocity,
+            &s.particles.density,
+            &s.overburden,
+            &mut s.pressure,
+            &mut s.viscosity,
+            &mut s.volume,
+            &mut s.wall_velocity,
+            &mut s.packed,
+            &mut s.rates,
+            &mut prof,
+        )
+        .map_err(|particle| SolverError::LeftDomain {
+            step: 0,
+            time: 0.0,
+            particle,
+            id: s.particles.id[particle],
+            position: s.particles.position[particle].iter().copied().collect(),
+        })?;
         Ok(s)
     }
 

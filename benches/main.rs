@@ -5,39 +5,26 @@
 //! `cargo bench --bench benches`
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use sph::core::{Integrator, Material, SceneBuilder, Solver, SolverConfig};
+use sph::core::{Integrator, Solver, SolverConfig};
 use sph::eos::Tait;
 use sph::kernels::WendlandC2;
 use sph::rheology::Newtonian;
+use sph::scenes::MartinMoyce;
 
 fn dam_break(dx: f64, integrator: Integrator) -> Solver<WendlandC2<2>, Tait, Newtonian, 2> {
-    let a: f64 = 0.05715;
-    let c0 = 10.0 * (2.0 * 9.81 * 2.0 * a).sqrt();
-    let m = 4.0 * dx;
-    let mut b =
-        SceneBuilder::<2, Tait, Newtonian>::new(dx, [-m, -m], [6.0 * a + m, 4.0 * a + m]).unwrap();
-    let w = b
-        .add_material(Material::new(
-            "water",
-            Tait::new(1000.0, c0).unwrap(),
-            Newtonian::new(1e-3).unwrap(),
-        ))
-        .unwrap();
-    b.fill_box("column", w, [0.0, 0.0], [a, 2.0 * a]).unwrap();
-    b.add_tank("tank", w, [0.0, 0.0], [6.0 * a, 4.0 * a], 3)
-        .unwrap();
+    let scene = MartinMoyce {
+        dx,
+        a: MartinMoyce::A,
+    }
+    .build::<Newtonian>()
+    .unwrap();
     let config = SolverConfig {
         integrator,
         artificial_viscosity: 0.02,
         density_diffusion: Some(0.1),
         ..SolverConfig::default()
     };
-    let mut s = Solver::new(
-        b.build().unwrap(),
-        WendlandC2::new(1.5 * dx).unwrap(),
-        config,
-    )
-    .unwrap();
+    let mut s = Solver::new(scene, WendlandC2::new(1.5 * dx).unwrap(), config).unwrap();
     // Get the flow going so the step is representative.
     for _ in 0..200 {
         s.step().unwrap();

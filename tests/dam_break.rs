@@ -1,10 +1,11 @@
 //! Martin & Moyce (1952) dam-break front, and determinism across threads.
 
-use sph::core::{Integrator, Material, SceneBuilder, Solver, SolverConfig};
+use sph::core::{Integrator, Solver, SolverConfig};
 use sph::eos::Tait;
 use sph::kernels::WendlandC2;
 use sph::reference::martin_moyce_error;
 use sph::rheology::Newtonian;
+use sph::scenes::MartinMoyce;
 
 const A: f64 = 0.05715;
 
@@ -13,23 +14,7 @@ fn dam_break(
     threads: Option<usize>,
     integrator: Integrator,
 ) -> Solver<WendlandC2<2>, Tait, Newtonian, 2> {
-    let g: f64 = 9.81;
-    let c0 = 10.0 * (2.0 * g * 2.0 * A).sqrt();
-    let tank = 6.0 * A;
-    let m = 4.0 * dx;
-    let mut b =
-        SceneBuilder::<2, Tait, Newtonian>::new(dx, [-m, -m], [tank + m, 4.0 * A + m]).unwrap();
-    let water = b
-        .add_material(Material::new(
-            "water",
-            Tait::new(1000.0, c0).unwrap(),
-            Newtonian::new(1e-3).unwrap(),
-        ))
-        .unwrap();
-    b.fill_box("column", water, [0.0, 0.0], [A, 2.0 * A])
-        .unwrap();
-    b.add_tank("tank", water, [0.0, 0.0], [tank, 4.0 * A], 3)
-        .unwrap();
+    let scene = MartinMoyce { dx, a: A }.build::<Newtonian>().unwrap();
     let config = SolverConfig {
         integrator,
         artificial_viscosity: 0.02,
@@ -37,12 +22,7 @@ fn dam_break(
         threads,
         ..SolverConfig::default()
     };
-    Solver::new(
-        b.build().unwrap(),
-        WendlandC2::<2>::new(1.5 * dx).unwrap(),
-        config,
-    )
-    .unwrap()
+    Solver::new(scene, WendlandC2::<2>::new(1.5 * dx).unwrap(), config).unwrap()
 }
 
 #[test]

@@ -20,16 +20,15 @@ fn config() -> SolverConfig {
 /// Runs to `t_end`, checking at every step that no fluid particle is past
 /// the centre line of the first wall layer (Δx/2 behind a wall face) or
 /// inside the gate. Returns the run's result and the first violation.
-fn run_checked<R: SceneRheology>(
-    case: &DamBreakBed,
-    mls: bool,
-    t_end: f64,
-) -> (
+/// Outcome of a checked run: result, first wall violation, solver, initial phase masses.
+type Checked<R> = (
     Result<(), SolverError>,
     Option<String>,
     Solver<WendlandC2<2>, Tait, R, 2>,
     Vec<f64>,
-) {
+);
+
+fn run_checked<R: SceneRheology>(case: &DamBreakBed, mls: bool, t_end: f64) -> Checked<R> {
     let scene = case.build::<R>().unwrap();
     let mut s = Solver::new(scene, WendlandC2::new(1.5 * case.dx).unwrap(), config()).unwrap();
     if mls {

@@ -2,41 +2,25 @@
 //! spurious motion, no wall penetration.
 
 use nalgebra::Vector2;
-use sph::core::{Material, SceneBuilder, Solver, SolverConfig};
-use sph::eos::Tait;
+use sph::core::{Solver, SolverConfig};
 use sph::kernels::WendlandC2;
 use sph::rheology::Newtonian;
+use sph::scenes::HydrostaticTank;
 
 #[test]
 fn hydrostatic_tank_stays_at_rest_for_two_seconds() {
     // Water 0.4 m deep, 40 particles over the depth, 0.2 m wide.
     let (dx, depth, width) = (0.01, 0.4, 0.2);
     let g: f64 = 9.81;
-    let c0 = 10.0 * (g * depth).sqrt();
-    let mut b =
-        SceneBuilder::<2, Tait, Newtonian>::new(dx, [-0.05, -0.05], [width + 0.05, 0.6]).unwrap();
-    let water = b
-        .add_material(Material::new(
-            "water",
-            Tait::new(1000.0, c0).unwrap(),
-            Newtonian::new(1e-3).unwrap(),
-        ))
-        .unwrap();
-    b.fill_box("water", water, [0.0, 0.0], [width, depth])
-        .unwrap();
-    b.add_tank("tank", water, [0.0, 0.0], [width, 0.55], 3)
+    let scene = HydrostaticTank { dx, depth, width }
+        .build::<Newtonian>()
         .unwrap();
     let config = SolverConfig {
         artificial_viscosity: 0.02,
         density_diffusion: Some(0.1),
         ..SolverConfig::default()
     };
-    let mut s = Solver::new(
-        b.build().unwrap(),
-        WendlandC2::<2>::new(1.5 * dx).unwrap(),
-        config,
-    )
-    .unwrap();
+    let mut s = Solver::new(scene, WendlandC2::<2>::new(1.5 * dx).unwrap(), config).unwrap();
     let mass0 = s.phase_gauges()[0].mass;
     let probe = Vector2::new(0.5 * width, 0.5 * dx);
     let exact = 1000.0 * g * (depth - 0.5 * dx);

@@ -1,10 +1,11 @@
 //! Newtonian start-up Poiseuille flow between fixed plates (Morris, Fox &
 //! Zhu 1997 parameters) against the analytic series solution.
 
-use sph::core::{Material, SceneBuilder, Solver, SolverConfig};
+use sph::core::{Solver, SolverConfig};
 use sph::eos::Tait;
 use sph::kernels::WendlandC2;
 use sph::rheology::Newtonian;
+use sph::scenes::Channel;
 use std::f64::consts::PI;
 
 /// u(y, t) for plates at y = 0 and y = L, body force F, from rest.
@@ -51,40 +52,17 @@ fn profile_error(
 
 #[test]
 fn poiseuille_start_up_and_steady_profiles_match_morris_1997() {
-    let (l, nu, f, rho0) = (1e-3, 1e-6, 2e-4, 1000.0);
+    let (l, nu, f) = (1e-3, 1e-6, 2e-4);
     let rows = 30;
     let dx = l / rows as f64;
-    let u_max = f * l * l / (8.0 * nu);
-    let length = 16.0 * dx;
-    let layers = 3.0 * dx;
-    let mut b =
-        SceneBuilder::<2, Tait, Newtonian>::new(dx, [0.0, -layers - dx], [length, l + layers + dx])
-            .unwrap();
-    b.periodic_x(true);
-    b.gravity([f, 0.0]).unwrap();
-    let c0 = 100.0 * u_max; // Mach 0.01
-    let fluid = b
-        .add_material(Material::new(
-            "fluid",
-            Tait::new(rho0, c0).unwrap(),
-            Newtonian::new(nu * rho0).unwrap(),
-        ))
-        .unwrap();
-    b.fill_box("fluid", fluid, [0.0, 0.0], [length, l]).unwrap();
-    b.add_wall_box("lower plate", fluid, [0.0, -layers], [length, 0.0])
-        .unwrap();
-    b.add_wall_box("upper plate", fluid, [0.0, l], [length, l + layers])
+    let scene = Channel::morris_poiseuille(rows)
+        .build::<Newtonian>()
         .unwrap();
     let config = SolverConfig {
         artificial_viscosity: 0.0,
         ..SolverConfig::default()
     };
-    let mut s = Solver::new(
-        b.build().unwrap(),
-        WendlandC2::<2>::new(1.5 * dx).unwrap(),
-        config,
-    )
-    .unwrap();
+    let mut s = Solver::new(scene, WendlandC2::<2>::new(1.5 * dx).unwrap(), config).unwrap();
     let mut errors = Vec::new();
     for &(t, tol) in &[(0.0225, 0.05), (0.1125, 0.05), (1.0, 0.02)] {
         s.run_until(t, |_| {}).unwrap();

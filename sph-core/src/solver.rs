@@ -127,7 +127,6 @@ pub struct FilterStats {
 /// What the fluid pair loop reads about a neighbour, in cell order.
 #[derive(Debug, Clone, Copy)]
 struct Packed<const D: usize> {
-    position: SVector<f64, D>,
     velocity: SVector<f64, D>,
     viscous_velocity: SVector<f64, D>,
     volume: f64,
@@ -143,7 +142,6 @@ struct Packed<const D: usize> {
 impl<const D: usize> Default for Packed<D> {
     fn default() -> Self {
         Self {
-            position: SVector::zeros(),
             velocity: SVector::zeros(),
             viscous_velocity: SVector::zeros(),
             volume: 0.0,
@@ -234,6 +232,7 @@ pub struct Solver<K, E, R, const D: usize> {
     volume: Vec<f64>,
     wall_velocity: Vec<SVector<f64, D>>,
     packed: Vec<Packed<D>>,
+    packed_pos: Vec<SVector<f64, D>>,
     rates: Vec<Rates<D>>,
     rates_half: Vec<Rates<D>>,
     half: StateBuf<D>,
@@ -339,6 +338,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             volume: vec![0.0; n],
             wall_velocity: vec![SVector::zeros(); n],
             packed: vec![Packed::default(); n],
+            packed_pos: vec![SVector::zeros(); n],
             rates: vec![Rates::default(); n],
             rates_half: vec![Rates::default(); n],
             half: StateBuf::default(),
@@ -381,6 +381,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             &mut s.volume,
             &mut s.wall_velocity,
             &mut s.packed,
+            &mut s.packed_pos,
             &mut s.rates,
             &mut prof,
         )
@@ -596,6 +597,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
                 &mut self.volume,
                 &mut self.wall_velocity,
                 &mut self.packed,
+                &mut self.packed_pos,
                 &mut self.rates,
                 &mut self.profile,
             )
@@ -811,6 +813,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
                 &mut self.volume,
                 &mut self.wall_velocity,
                 &mut self.packed,
+                &mut self.packed_pos,
                 &mut self.rates_half,
                 &mut self.profile,
             )
@@ -1088,6 +1091,7 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
     volume: &mut [f64],
     wall_velocity: &mut [SVector<f64, D>],
     packed: &mut [Packed<D>],
+    packed_pos: &mut [SVector<f64, D>],
     rates: &mut [Rates<D>],
     prof: &mut StepProfile,
 ) -> Result<(), usize> {
@@ -1212,25 +1216,30 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
     // Gather what the pair loop reads about a neighbour into one record per
     // particle, stored in cell order: the loop then streams through memory.
     let sorted = grid.sorted();
-    packed.par_iter_mut().enumerate().for_each(|(k, out)| {
-        let b = sorted[k] as usize;
-        let fluid = kind[b].is_fluid();
-        *out = Packed {
-            position: pos[b],
-            velocity: vel[b],
-            viscous_velocity: if fluid { vel[b] } else { wall_velocity[b] },
-            volume: volume[b],
-            pressure: pressure[b],
-            density: rho[b],
-            mass: mass[b],
-            viscosity: viscosity[b],
-            sound_speed: c0[phase[b] as usize],
-            phase: phase[b],
-            fluid,
-        };
-    });
+    packed
+        .par_iter_mut()
+        .zip(packed_pos.par_iter_mut())
+        .enumerate()
+        .for_each(|(k, (out, out_pos))| {
+            let b = sorted[k] as usize;
+            let fluid = kind[b].is_fluid();
+            *out_pos = pos[b];
+            *out = Packed {
+                velocity: vel[b],
+                viscous_velocity: if fluid { vel[b] } else { wall_velocity[b] },
+                volume: volume[b],
+                pressure: pressure[b],
+                density: rho[b],
+                mass: mass[b],
+                viscosity: viscosity[b],
+                sound_speed: c0[phase[b] as usize],
+                phase: phase[b],
+                fluid,
+            };
+        });
     lap(&mut prof.grid);
     let packed = &*packed;
+    let packed_pos = &*packed_pos;
     rates.par_iter_mut().enumerate().for_each(|(a, out)| {
         if !kind[a].is_fluid() {
             return;
@@ -1258,8 +1267,9 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
         let period = grid.periodic_length().unwrap_or(0.0);
         for seg in grid.ranges(&pos_a).as_slice() {
             let shift = seg.shift as f64 * period;
-            for nbr in &packed[seg.start as usize..seg.end as usize] {
-                let mut r = pos_a - nbr.position;
+            let (k0, k1) = (seg.start as usize, seg.end as usize);
+            for (xb, nbr) in packed_pos[k0..k1].iter().zip(&packed[k0..k1]) {
+                let mut r = pos_a - xb;
                 r[0] += shift;
                 let r2 = r.norm_squared();
                 // The particle itself (r = 0) adds nothing to any sum below
@@ -1275,23 +1285,25 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
                 let volb = nbr.volume;
                 drho += volb * vab.dot(&gw);
                 acc_p += gw * ((pra + nbr.pressure) * volb);
-                let vr = vab.dot(&r);
-                if vr < 0.0 {
-                    let mu_ab = h * vr / (r2 + eta2);
-                    mu_max = mu_max.max(-mu_ab);
-                    if alpha > 0.0 {
-                        let cbar = 0.5 * (c0a + nbr.sound_speed);
-                        acc_v +=
-                            gw * (nbr.mass * alpha * cbar * mu_ab / (0.5 * (rhoa + nbr.density)));
-                    }
-                }
+                // Branch-free Monaghan term: only approaching pairs (v·r < 0)
+                // contribute; the common 1/(r² + η²) serves both viscosities.
+                let inv_r2e = 1.0 / (r2 + eta2);
+                let mu_ab = h * vab.dot(&r).min(0.0) * inv_r2e;
+                mu_max = mu_max.max(-mu_ab);
+                let cbar = 0.5 * (c0a + nbr.sound_speed);
+                acc_v += gw * (nbr.mass * alpha * cbar * mu_ab * 2.0 / (rhoa + nbr.density));
                 if any_visc {
                     let mub = if nbr.fluid { nbr.viscosity } else { mua };
                     let sum = mua + mub;
                     if sum > 0.0 {
-                        let mu_pair = 2.0 * mua * mub / sum;
-                        acc_l += (va - nbr.viscous_velocity)
-                            * (2.0 * mu_pair * volb * f * r2 / (r2 + eta2));
+                        // Harmonic mean; equal viscosities (the common case) skip the division.
+                        let mu_pair = if mub == mua {
+                            mua
+                        } else {
+                            2.0 * mua * mub / sum
+                        };
+                        acc_l +=
+                            (va - nbr.viscous_velocity) * (2.0 * mu_pair * volb * f * r2 * inv_r2e);
                     }
                 }
                 if nbr.fluid && nbr.phase == pha {

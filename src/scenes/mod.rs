@@ -1,8 +1,10 @@
 //! The study's scenes (shared/paper.md §3) as reusable builders, shared by
 //! the examples and the tests. One file per scene.
 
+mod benchmarks;
 mod dam_break_bed;
 
+pub use benchmarks::{Channel, ChannelDrive, HydrostaticTank, MartinMoyce, G};
 pub use dam_break_bed::{BedKind, DamBreakBed};
 
 use crate::rheology::{Bingham, Newtonian, Rheology, RheologyError};

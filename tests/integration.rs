@@ -1,6 +1,7 @@
 //! Cross-crate validation and stability tests (run in release mode:
 //! `cargo test --workspace --release`).
 
+mod bingham;
 mod dam_break;
 mod dam_break_bed;
 mod failure;

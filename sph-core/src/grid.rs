@@ -1,7 +1,9 @@
 //! Uniform cell grid for neighbour search, rebuilt by counting sort.
 //!
-//! Cells are at least one support radius wide, so every neighbour of a
-//! particle lies in its own cell or one of the `3^D` adjacent ones. The grid
+//! Cells are at least half a support radius wide, so every neighbour of a
+//! particle lies within two cells of its own along each axis (`5^D` cells;
+//! with half-support cells about 30 % fewer candidates are tested than with
+//! support-wide cells and their `3^D` block). The grid
 //! stores, per cell, a contiguous range of particle indices (`cell_start`
 //! and `sorted`, CSR-like); neighbours are visited cell by cell in a fixed
 //! order, so any pass built on it is deterministic whatever the number of
@@ -21,6 +23,7 @@ pub struct NeighbourGrid<const D: usize> {
     support2: f64,
     cell_of: Vec<u32>,
     cell_start: Vec<u32>,
+    cursor: Vec<u32>,
     sorted: Vec<u32>,
 }
 
@@ -44,7 +47,7 @@ impl<const D: usize> NeighbourGrid<D> {
         let mut inv_cell = SVector::<f64, D>::zeros();
         for d in 0..D {
             let len = hi[d] - lo[d];
-            let n = ((len / support_radius).floor() as usize).max(1);
+            let n = ((len / (0.5 * support_radius)).floor() as usize).max(1);
             dims[d] = n;
             inv_cell[d] = n as f64 / len;
         }
@@ -56,6 +59,7 @@ impl<const D: usize> NeighbourGrid<D> {
             support2: support_radius * support_radius,
             cell_of: Vec::new(),
             cell_start: Vec::new(),
+            cursor: Vec::new(),
             sorted: Vec::new(),
         }
     }
@@ -134,9 +138,10 @@ impl<const D: usize> NeighbourGrid<D> {
         }
         self.sorted.resize(n, 0);
         // Scatter with a running cursor per cell (reuse a copy of the starts).
-        let mut cursor: Vec<u32> = self.cell_start[..ncell].to_vec();
+        self.cursor.clear();
+        self.cursor.extend_from_slice(&self.cell_start[..ncell]);
         for (i, &c) in self.cell_of.iter().enumerate() {
-            let slot = &mut cursor[c as usize];
+            let slot = &mut self.cursor[c as usize];
             self.sorted[*slot as usize] = i as u32;
             *slot += 1;
         }
@@ -172,42 +177,39 @@ impl<const D: usize> NeighbourGrid<D> {
         pa: &SVector<f64, D>,
         f: &mut F,
     ) {
-        let ranges = self.ranges(pa);
-        for seg in ranges.as_slice() {
-            for &b in &self.sorted[seg.start as usize..seg.end as usize] {
+        self.for_each_segment(pa, |k0, k1, shift| {
+            for &b in &self.sorted[k0..k1] {
                 let b = b as usize;
                 let mut r = pa - positions[b];
-                if seg.shift != 0 {
-                    r[0] += seg.shift as f64 * self.periodic_length.unwrap_or(0.0);
-                }
+                r[0] += shift;
                 let r2 = r.norm_squared();
                 if r2 < self.support2 {
                     f(b, r, r2);
                 }
             }
-        }
+        });
     }
 
-    /// Indices (into [`sorted`](Self::sorted)) of the candidate neighbours of
-    /// a point: at most `3^D` contiguous segments, each with the x shift to
-    /// add to `r_ab` for periodic images. Hot loops iterate these directly.
+    /// Calls `f(k0, k1, shift_x)` for each contiguous run `k0..k1` of
+    /// candidate neighbours of a point in [`sorted`](Self::sorted) order
+    /// (at most `3·5^(D−1)` runs), with the x shift (m) to add to `r_ab` for
+    /// periodic images. Hot loops iterate these runs directly.
     #[inline(always)]
-    pub fn ranges(&self, pa: &SVector<f64, D>) -> Segments {
-        let mut out = Segments::default();
+    pub fn for_each_segment<F: FnMut(usize, usize, f64)>(&self, pa: &SVector<f64, D>, mut f: F) {
         let Some(ca) = self.coords_of(pa) else {
-            return out;
+            return;
         };
-        let nx = self.dims[0];
-        // Iterate over the 3^(D-1) rows of cells in the higher dimensions;
-        // within a row, cells x-1..x+1 are contiguous in the sorted array.
-        let rows = 3usize.pow(D as u32 - 1);
+        let nx = self.dims[0] as isize;
+        // Rows of cells over the higher dimensions (offsets −2..=2); within
+        // a row, cells x−2..x+2 are contiguous in the sorted array.
+        let rows = 5usize.pow(D as u32 - 1);
         for row in 0..rows {
             let mut c = ca;
             let mut code = row;
             let mut valid = true;
             for d in 1..D {
-                let off = (code % 3) as isize - 1;
-                code /= 3;
+                let off = (code % 5) as isize - 2;
+                code /= 5;
                 let v = ca[d] as isize + off;
                 if v < 0 || v >= self.dims[d] as isize {
                     valid = false;
@@ -218,50 +220,48 @@ impl<const D: usize> NeighbourGrid<D> {
             if !valid {
                 continue;
             }
-            let x0 = ca[0] as isize - 1;
-            let x1 = ca[0] as isize + 1;
+            let x0 = ca[0] as isize - 2;
+            let x1 = ca[0] as isize + 2;
             let lo = x0.max(0) as usize;
-            let hi = (x1 as usize).min(nx - 1);
+            let hi = x1.min(nx - 1) as usize;
             match self.periodic_length {
-                None => self.push_segment(&mut out, &c, lo, hi, 0),
-                Some(_) => {
-                    // nx >= 3 is guaranteed by the solver.
+                None => self.segment(&c, lo, hi, 0.0, &mut f),
+                Some(len) => {
+                    // nx >= 6 (period >= 3 support radii): no cell twice.
                     if x0 < 0 {
-                        // Image of the last column, shifted by −L: r_ab gets +L.
-                        self.push_segment(&mut out, &c, nx - 1, nx - 1, 1);
+                        // Images of the last columns, shifted by −L: r_ab gets +L.
+                        self.segment(&c, (nx + x0) as usize, (nx - 1) as usize, len, &mut f);
                     }
-                    self.push_segment(&mut out, &c, lo, hi, 0);
-                    if x1 as usize >= nx {
-                        self.push_segment(&mut out, &c, 0, 0, -1);
+                    self.segment(&c, lo, hi, 0.0, &mut f);
+                    if x1 >= nx {
+                        self.segment(&c, 0, (x1 - nx) as usize, -len, &mut f);
                     }
                 }
             }
         }
-        out
     }
 
     #[inline(always)]
-    fn push_segment(
+    fn segment<F: FnMut(usize, usize, f64)>(
         &self,
-        out: &mut Segments,
         row: &[usize; D],
         x_lo: usize,
         x_hi: usize,
-        shift: i8,
+        shift: f64,
+        f: &mut F,
     ) {
         let mut c0 = *row;
         c0[0] = x_lo;
         let mut c1 = *row;
         c1[0] = x_hi;
-        let start = self.cell_start[self.linear(&c0)];
-        let end = self.cell_start[self.linear(&c1) + 1];
+        let start = self.cell_start[self.linear(&c0)] as usize;
+        let end = self.cell_start[self.linear(&c1) + 1] as usize;
         if end > start {
-            out.seg[out.len] = Segment { start, end, shift };
-            out.len += 1;
+            f(start, end, shift);
         }
     }
 
-    /// Particle indices sorted by cell (what [`Segment`]s index into).
+    /// Particle indices sorted by cell (what the segments index into).
     #[inline(always)]
     pub fn sorted(&self) -> &[u32] {
         &self.sorted
@@ -277,32 +277,6 @@ impl<const D: usize> NeighbourGrid<D> {
     #[inline(always)]
     pub fn support_squared(&self) -> f64 {
         self.support2
-    }
-}
-
-/// A contiguous run of candidate neighbours in [`NeighbourGrid::sorted`].
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct Segment {
-    /// First index into `sorted`.
-    pub start: u32,
-    /// One past the last index.
-    pub end: u32,
-    /// Periodic image: `r_ab.x` gets `shift · L` added (−1, 0 or +1).
-    pub shift: i8,
-}
-
-/// Up to 27 segments (3-D with periodic images).
-#[derive(Debug, Clone, Copy, Default)]
-pub struct Segments {
-    seg: [Segment; 27],
-    len: usize,
-}
-
-impl Segments {
-    /// The filled segments.
-    #[inline(always)]
-    pub fn as_slice(&self) -> &[Segment] {
-        &self.seg[..self.len]
     }
 }
 

@@ -1264,10 +1264,7 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
         let mut mu_max = 0.0f64;
         let mut diff = 0.0;
         let s2 = grid.support_squared();
-        let period = grid.periodic_length().unwrap_or(0.0);
-        for seg in grid.ranges(&pos_a).as_slice() {
-            let shift = seg.shift as f64 * period;
-            let (k0, k1) = (seg.start as usize, seg.end as usize);
+        grid.for_each_segment(&pos_a, |k0, k1, shift| {
             for (xb, nbr) in packed_pos[k0..k1].iter().zip(&packed[k0..k1]) {
                 let mut r = pos_a - xb;
                 r[0] += shift;
@@ -1318,7 +1315,7 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
                     }
                 }
             }
-        }
+        });
         let inv_rhoa = 1.0 / rhoa;
         let acc = (acc_l - acc_p) * inv_rhoa + acc_v;
         *out = Rates {

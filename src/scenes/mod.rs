@@ -2,9 +2,11 @@
 //! the examples and the tests. One file per scene.
 
 mod benchmarks;
+mod bingham_column;
 mod dam_break_bed;
 
 pub use benchmarks::{Channel, ChannelDrive, HydrostaticTank, MartinMoyce, G};
+pub use bingham_column::BinghamColumn;
 pub use dam_break_bed::{BedKind, DamBreakBed};
 
 use crate::rheology::{Bingham, Newtonian, Rheology, RheologyError};

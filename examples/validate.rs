@@ -1,0 +1,634 @@
+//! The validation report: every scene with a reference at three
+//! resolutions, plus the option variants that cost or buy accuracy.
+//! Writes `<out>/validation.md`, `<out>/validation.csv` and one log–log PNG
+//! (error against wall time) per case.
+//!
+//! ```text
+//! cargo run --release --example validate              # full report into docs/
+//! cargo run --release --example validate -- --quick   # coarse smoke run into out/validate
+//! ```
+
+use nalgebra::Vector2;
+use sph::cli::{ExampleArgs, OptSpec};
+use sph::core::{Integrator, Mls, Scene, Solver, SolverConfig};
+use sph::eos::Tait;
+use sph::io::image::{line_plot, PlotOptions, Series, SeriesStyle};
+use sph::kernels::{CubicSpline, Kernel, WendlandC2};
+use sph::reference::{martin_moyce_error, Stoker};
+use sph::rheology::{Bingham, Newtonian, Rheology};
+use sph::scenes::{
+    BinghamColumn, Channel, ChannelDrive, DamBreakBed, HydrostaticTank, MartinMoyce, G,
+};
+use std::f64::consts::PI;
+use std::fmt::Write as _;
+
+type BoxErr = Box<dyn std::error::Error>;
+
+/// One run of the report.
+#[derive(Debug, Clone)]
+struct Row {
+    case: &'static str,
+    variant: String,
+    /// Resolution label and the spacing it means (m).
+    resolution: String,
+    dx: f64,
+    particles: usize,
+    steps: u64,
+    wall: f64,
+    ns: f64,
+    error: f64,
+}
+
+struct Case {
+    name: &'static str,
+    definition: &'static str,
+    rows: Vec<Row>,
+}
+
+fn row<K: Kernel<2>, R: Rheology>(
+    case: &'static str,
+    variant: &str,
+    resolution: String,
+    s: &Solver<K, Tait, R, 2>,
+    error: f64,
+) -> Row {
+    let m = s.summary();
+    println!("  {case} [{variant}] {resolution}: error {error:.4e}; {m}");
+    Row {
+        case,
+        variant: variant.to_string(),
+        resolution,
+        dx: s.particle_spacing(),
+        particles: m.particles,
+        steps: m.steps,
+        wall: m.wall_time,
+        ns: m.ns_per_particle_step(),
+        error,
+    }
+}
+
+fn config() -> SolverConfig {
+    SolverConfig {
+        artificial_viscosity: 0.02,
+        density_diffusion: Some(0.1),
+        ..SolverConfig::default()
+    }
+}
+
+fn hydrostatic(quick: bool) -> Result<Case, BoxErr> {
+    let mut rows = Vec::new();
+    let t_end = if quick { 0.2 } else { 0.5 };
+    for n in if quick {
+        vec![10, 20]
+    } else {
+        vec![20, 40, 80]
+    } {
+        let tank = HydrostaticTank {
+            dx: 0.2 / n as f64,
+            depth: 0.2,
+            width: 0.1,
+        };
+        let mut s = Solver::new(
+            tank.build::<Newtonian>()?,
+            WendlandC2::new(1.5 * tank.dx)?,
+            config(),
+        )?;
+        let probe = Vector2::new(0.05, 0.5 * tank.dx);
+        let (mut sum, mut k) = (0.0, 0);
+        s.run_until(t_end, |s| {
+            if s.time() >= 0.8 * t_end {
+                sum += s.pressure_at(&probe).unwrap_or(f64::NAN);
+                k += 1;
+            }
+        })?;
+        let exact = 1000.0 * G * (tank.depth - 0.5 * tank.dx);
+        rows.push(row(
+            "hydrostatic",
+            "wendland, δ-SPH, symplectic",
+            format!("{n} over depth"),
+            &s,
+            (sum / k as f64 / exact - 1.0).abs(),
+        ));
+    }
+    Ok(Case {
+        name: "hydrostatic",
+        definition: "|p − ρ0 g (H − Δx/2)| / ρ0 g (H − Δx/2) at the centre of the bottom row, mean over the last 20 % of the run (tank 0.1 m × 0.2 m of water)",
+        rows,
+    })
+}
+
+/// Row-averaged u(y) against `exact(y)`, L2 relative to `scale`.
+fn channel_error<K: Kernel<2>, R: Rheology>(
+    s: &Solver<K, Tait, R, 2>,
+    ch: &Channel,
+    exact: impl Fn(f64) -> f64,
+    scale: f64,
+) -> f64 {
+    let p = s.particles();
+    let dx = ch.dx();
+    let mut sum = vec![0.0; ch.rows];
+    let mut cnt = vec![0usize; ch.rows];
+    for i in 0..p.len() {
+        if p.kind[i].is_fluid() {
+            let r =
+                ((p.position[i][1] / dx).floor() as isize).clamp(0, ch.rows as isize - 1) as usize;
+            sum[r] += p.velocity[i][0];
+            cnt[r] += 1;
+        }
+    }
+    let e2: f64 = (0..ch.rows)
+        .map(|r| (sum[r] / cnt[r] as f64 - exact((r as f64 + 0.5) * dx)).powi(2))
+        .sum();
+    (e2 / ch.rows as f64).sqrt() / scale
+}
+
+fn channel_config() -> SolverConfig {
+    SolverConfig {
+        artificial_viscosity: 0.0,
+        ..SolverConfig::default()
+    }
+}
+
+fn poiseuille(quick: bool) -> Result<Case, BoxErr> {
+    let (l, nu, f) = (1e-3, 1e-6, 2e-4);
+    let exact = |y: f64, t: f64| {
+        let mut u = f / (2.0 * nu) * y * (l - y);
+        for n in 0..200 {
+            let k = (2 * n + 1) as f64;
+            u -= 4.0 * f * l * l / (nu * PI.powi(3) * k.powi(3))
+                * (k * PI * y / l).sin()
+                * (-k * k * PI * PI * nu * t / (l * l)).exp();
+        }
+        u
+    };
+    let mut rows = Vec::new();
+    for n in if quick {
+        vec![10, 20]
+    } else {
+        vec![10, 20, 30]
+    } {
+        let ch = Channel::morris_poiseuille(n);
+        let mut s = Solver::new(
+            ch.build::<Newtonian>()?,
+            WendlandC2::new(1.5 * ch.dx())?,
+            channel_config(),
+        )?;
+        s.run_until(1.0, |_| {})?;
+        let e = channel_error(&s, &ch, |y| exact(y, 1.0), exact(0.5 * l, 1.0));
+        rows.push(row("poiseuille", "newtonian", format!("{n} across"), &s, e));
+    }
+    Ok(Case { name: "poiseuille", definition: "L2 of the row-averaged u(y) against the Morris et al. (1997) series at t = 1 s (steady), relative to the centreline velocity", rows })
+}
+
+fn couette(quick: bool) -> Result<Case, BoxErr> {
+    let (l, nu, v0, t) = (1e-3, 1e-6, 2.5e-5, 0.225);
+    let exact = |y: f64| {
+        let mut u = v0 * y / l;
+        for n in 1..400 {
+            let nf = n as f64;
+            u += 2.0 * v0 / (nf * PI)
+                * (-1f64).powi(n)
+                * (nf * PI * y / l).sin()
+                * (-nf * nf * PI * PI * nu * t / (l * l)).exp();
+        }
+        u
+    };
+    let mut rows = Vec::new();
+    for n in if quick {
+        vec![10, 20]
+    } else {
+        vec![10, 20, 30]
+    } {
+        let ch = Channel::morris_couette(n);
+        let mut s = Solver::new(
+            ch.build::<Newtonian>()?,
+            WendlandC2::new(1.5 * ch.dx())?,
+            channel_config(),
+        )?;
+        s.run_until(t, |_| {})?;
+        let e = channel_error(&s, &ch, exact, v0);
+        rows.push(row("couette", "newtonian", format!("{n} across"), &s, e));
+    }
+    Ok(Case { name: "couette", definition: "L2 of the row-averaged u(y) against the start-up series at t = 0.225 s, relative to the lid speed V0", rows })
+}
+
+fn bingham_poiseuille(quick: bool) -> Result<Case, BoxErr> {
+    // The formulas of shared/validation/analytic_bingham_poiseuille.csv with
+    // τ_y = 25 Pa, μ = 0.07 Pa·s and half the table's half-width (h = 5 mm,
+    // G = 10 000 Pa/m, plug half-width 2.5 mm), so that the flow is steady
+    // (diffusion time 4h²/(π²ν) = 0.2 s) well before t = 1 s.
+    let (h, ty, mu, gdrive, rho) = (0.005, 25.0, 0.07, 10_000.0, 1452.0);
+    let y0 = ty / gdrive;
+    let exact = |y: f64| {
+        let yc = (y - h).abs();
+        if yc <= y0 {
+            gdrive / (2.0 * mu) * (h - y0).powi(2)
+        } else {
+            gdrive / (2.0 * mu) * (h * h - yc * yc) - ty / mu * (h - yc)
+        }
+    };
+    let alpha = 100.0;
+    let mut rows = Vec::new();
+    for n in if quick { vec![10] } else { vec![10, 14, 20] } {
+        let ch = Channel {
+            gap: 2.0 * h,
+            rows: n,
+            length_cells: 12,
+            density: rho,
+            viscosity: mu,
+            bingham: Some((ty, alpha)),
+            drive: ChannelDrive::BodyForce(gdrive / rho),
+            sound_speed: 10.0,
+        };
+        let mut s = Solver::new(
+            ch.build::<Bingham>()?,
+            WendlandC2::new(1.5 * ch.dx())?,
+            channel_config(),
+        )?;
+        s.run_until(1.0, |_| {})?;
+        let e = channel_error(&s, &ch, exact, exact(h));
+        rows.push(row(
+            "bingham_poiseuille",
+            "bingham α = 100",
+            format!("{n} across"),
+            &s,
+            e,
+        ));
+    }
+    Ok(Case {
+        name: "bingham_poiseuille",
+        definition: "L2 of the row-averaged u(y) against the ideal Bingham profile (h = 5 mm, G = 10 000 Pa/m, plug half-width 2.5 mm) at t = 1 s, relative to the plug velocity; α = 100 (the viscous step of α = 1000 makes the fine runs 10× longer), so a plug-edge error of order 1/α is expected",
+        rows,
+    })
+}
+
+fn martin_moyce_run<K: Kernel<2>>(
+    variant: &str,
+    res: String,
+    scene: Scene<2, Tait, Newtonian>,
+    kernel: K,
+    cfg: SolverConfig,
+    mls: bool,
+) -> Result<(Row, f64), BoxErr> {
+    let mut s = Solver::new(scene, kernel, cfg)?;
+    if mls {
+        s = s.with_density_filter(Box::new(Mls::new(30)?));
+    }
+    let mut front = Vec::new();
+    s.run_until(0.19, |s| {
+        front.push((s.time(), s.phase_gauges()[0].front_x))
+    })?;
+    let (shifted, _) = martin_moyce_error(&front, MartinMoyce::A, G, 0.175)?;
+    let (unshifted, _) = martin_moyce_error(&front, MartinMoyce::A, G, 0.0)?;
+    Ok((row("martin_moyce", variant, res, &s, shifted), unshifted))
+}
+
+fn martin_moyce(quick: bool, notes: &mut String) -> Result<Case, BoxErr> {
+    let a = MartinMoyce::A;
+    let mut rows = Vec::new();
+    let base = config();
+    for n in if quick {
+        vec![10, 20]
+    } else {
+        vec![10, 20, 40]
+    } {
+        let mm = MartinMoyce {
+            dx: a / n as f64,
+            a,
+        };
+        let (r, un) = martin_moyce_run(
+            "wendland, δ-SPH, symplectic",
+            format!("a/{n}"),
+            mm.build()?,
+            WendlandC2::new(1.5 * mm.dx)?,
+            base.clone(),
+            false,
+        )?;
+        let _ = writeln!(
+            notes,
+            "- Martin & Moyce a/{n}: {:.3} a shifted, {un:.3} a unshifted.",
+            r.error
+        );
+        rows.push(r);
+    }
+    let n = 20;
+    let mm = MartinMoyce {
+        dx: a / n as f64,
+        a,
+    };
+    let res = format!("a/{n}");
+    let variants: Vec<(&str, SolverConfig, bool, bool)> = vec![
+        ("cubic, δ-SPH, symplectic", base.clone(), false, true),
+        (
+            "wendland, MLS/30, symplectic",
+            SolverConfig {
+                density_diffusion: None,
+                ..base.clone()
+            },
+            true,
+            false,
+        ),
+        (
+            "wendland, no density treatment, symplectic",
+            SolverConfig {
+                density_diffusion: None,
+                ..base.clone()
+            },
+            false,
+            false,
+        ),
+        (
+            "wendland, δ-SPH, verlet",
+            SolverConfig {
+                integrator: Integrator::Verlet { euler_interval: 40 },
+                ..base.clone()
+            },
+            false,
+            false,
+        ),
+    ];
+    if !quick {
+        for (v, cfg, mls, cubic) in variants {
+            let (r, un) = if cubic {
+                martin_moyce_run(
+                    v,
+                    res.clone(),
+                    mm.build()?,
+                    CubicSpline::new(1.5 * mm.dx)?,
+                    cfg,
+                    mls,
+                )?
+            } else {
+                martin_moyce_run(
+                    v,
+                    res.clone(),
+                    mm.build()?,
+                    WendlandC2::new(1.5 * mm.dx)?,
+                    cfg,
+                    mls,
+                )?
+            };
+            let _ = writeln!(
+                notes,
+                "- Martin & Moyce a/{n}, {v}: {:.3} a shifted, {un:.3} a unshifted.",
+                r.error
+            );
+            rows.push(r);
+        }
+    }
+    Ok(Case {
+        name: "martin_moyce",
+        definition: "mean |Z_sim − Z| (Z = x_front/a) over the 15 points of Martin & Moyce (1952) Table 2, simulated T = t sqrt(2g/a) shifted by +0.175 for the gate release (unshifted figures in the notes)",
+        rows,
+    })
+}
+
+fn stoker(quick: bool) -> Result<Case, BoxErr> {
+    let mut rows = Vec::new();
+    let instants = [0.3, 0.4, 0.5, 0.6];
+    for layers in if quick { vec![2] } else { vec![2, 3, 5] } {
+        let mut case = DamBreakBed::study(0.018);
+        case.dx = 0.018 / layers as f64;
+        let st = Stoker::new(case.water_depth, case.bed_depth, G)?;
+        let thr = 0.5 * (case.bed_depth + st.hm);
+        let cfg = SolverConfig {
+            integrator: Integrator::Verlet { euler_interval: 40 },
+            ..config()
+        };
+        let mut s = Solver::new(
+            case.build::<Newtonian>()?,
+            WendlandC2::new(1.5 * case.dx)?,
+            cfg,
+        )?;
+        let (mut k, mut err) = (0, 0.0);
+        let gate = case.gate_face();
+        let l = case.tank_length();
+        s.run_until(*instants.last().unwrap_or(&0.6), |s| {
+            while k < instants.len() && s.time() + 1e-12 >= instants[k] {
+                let mut x = l;
+                while x > gate
+                    && s.level_at(x).partial_cmp(&thr) != Some(std::cmp::Ordering::Greater)
+                {
+                    x -= 0.5 * case.dx;
+                }
+                err += ((x - gate) - st.front(instants[k])).abs() / st.front(instants[k]);
+                k += 1;
+            }
+        })?;
+        rows.push(row(
+            "stoker_wet_bed",
+            "PEO layer 0.018 m, verlet",
+            format!("{layers} layers in the bed"),
+            &s,
+            err / instants.len() as f64,
+        ));
+    }
+    Ok(Case {
+        name: "stoker_wet_bed",
+        definition: "mean |x_bore − S t| / (S t) at t = 0.3, 0.4, 0.5, 0.6 s (after the gate has cleared), x_bore where the surface first exceeds (h1 + h_m)/2, against Stoker for h0 = 0.15 m, h1 = 0.018 m",
+        rows,
+    })
+}
+
+fn bingham_runout(quick: bool) -> Result<Case, BoxErr> {
+    let mut rows = Vec::new();
+    for n in if quick { vec![10] } else { vec![10, 20, 30] } {
+        let mut col = BinghamColumn::study(0.1, 0.1);
+        col.dx = 0.1 / n as f64;
+        col.tank_length = col.default_tank_length();
+        let reference = col.arrested_runout();
+        let mut s = Solver::new(
+            col.build::<Bingham>()?,
+            WendlandC2::new(1.5 * col.dx)?,
+            config(),
+        )?;
+        s.run_until(if quick { 0.5 } else { 1.0 }, |_| {})?;
+        let xf = s.phase_gauges()[0].front_x;
+        rows.push(row(
+            "bingham_runout",
+            "kaolinite τ_y = 25 Pa, α = 1000",
+            format!("H/{n}"),
+            &s,
+            ((xf - reference) / reference).abs(),
+        ));
+    }
+    Ok(Case {
+        name: "bingham_runout",
+        definition: "|x_f − x_f,arrested| / x_f,arrested after 1 s for the 0.1 m × 0.1 m kaolinite column (ρ 1452, τ_y 25 Pa, μ 0.07 Pa·s), against the shallow-limit arrested slump of the same area — an order-of-magnitude reference for a column this tall",
+        rows,
+    })
+}
+
+/// Least-squares slope of log(error) against log(Δx) over the resolution series.
+fn order(rows: &[&Row]) -> Option<f64> {
+    let pts: Vec<(f64, f64)> = rows
+        .iter()
+        .filter(|r| r.error > 0.0)
+        .map(|r| (r.dx.ln(), r.error.ln()))
+        .collect();
+    if pts.len() < 2 {
+        return None;
+    }
+    let n = pts.len() as f64;
+    let (mx, my) = (
+        pts.iter().map(|p| p.0).sum::<f64>() / n,
+        pts.iter().map(|p| p.1).sum::<f64>() / n,
+    );
+    let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    (sxx > 0.0).then(|| sxy / sxx)
+}
+
+fn main() {
+    if let Err(e) = run() {
+        eprintln!("validate: {e}");
+        std::process::exit(1);
+    }
+}
+
+fn run() -> Result<(), BoxErr> {
+    let opts = [OptSpec {
+        name: "only",
+        takes_value: true,
+        help: "comma-separated case names to run",
+    }];
+    let args = ExampleArgs::from_env("validate", &opts)?;
+    let out = if args.quick || args.out.as_path() != std::path::Path::new("out/validate") {
+        args.out.clone()
+    } else {
+        "docs".into()
+    };
+    std::fs::create_dir_all(&out)?;
+    let only: Vec<String> = args
+        .str_or("only", "")
+        .split(',')
+        .filter(|s| !s.is_empty())
+        .map(String::from)
+        .collect();
+    let want = |n: &str| only.is_empty() || only.iter().any(|o| o == n);
+    let q = args.quick;
+    let mut notes = String::new();
+    let mut cases = Vec::new();
+    let started = std::time::Instant::now();
+    if want("hydrostatic") {
+        cases.push(hydrostatic(q)?);
+    }
+    if want("poiseuille") {
+        cases.push(poiseuille(q)?);
+    }
+    if want("couette") {
+        cases.push(couette(q)?);
+    }
+    if want("bingham_poiseuille") {
+        cases.push(bingham_poiseuille(q)?);
+    }
+    if want("martin_moyce") {
+        cases.push(martin_moyce(q, &mut notes)?);
+    }
+    if want("stoker_wet_bed") {
+        cases.push(stoker(q)?);
+    }
+    if want("bingham_runout") {
+        cases.push(bingham_runout(q)?);
+    }
+
+    let mut csv = String::from(
+        "case,variant,resolution,dx_m,particles,steps,wall_s,ns_per_particle_step,error\n",
+    );
+    let mut md = String::new();
+    let _ = writeln!(md, "# Validation report\n");
+    let _ = writeln!(
+        md,
+        "Generated by `cargo run --release --example validate{}` on this machine ({} threads; total {:.0} s). \
+         Timings are wall-clock and noisy (compare ratios within one report). Every error is defined under its table; \
+         the observed order is the least-squares slope of log(error) against log(Δx) over the resolution series \
+         (positive = converging).\n",
+        if q { " -- --quick" } else { "" },
+        rayon::current_num_threads(),
+        started.elapsed().as_secs_f64()
+    );
+    for c in &cases {
+        for r in &c.rows {
+            let _ = writeln!(
+                csv,
+                "{},{},{},{:.6e},{},{},{:.3},{:.1},{:.6e}",
+                r.case, r.variant, r.resolution, r.dx, r.particles, r.steps, r.wall, r.ns, r.error
+            );
+        }
+        let series_rows: Vec<&Row> = c
+            .rows
+            .iter()
+            .filter(|r| r.variant == c.rows[0].variant)
+            .collect();
+        let ord = order(&series_rows);
+        let _ = writeln!(md, "## {}\n", c.name);
+        let _ = writeln!(md, "| variant | resolution | particles | steps | wall (s) | ns/particle/step | error |\n|---|---|---|---|---|---|---|");
+        for r in &c.rows {
+            let _ = writeln!(
+                md,
+                "| {} | {} | {} | {} | {:.2} | {:.0} | {:.4} |",
+                r.variant, r.resolution, r.particles, r.steps, r.wall, r.ns, r.error
+            );
+        }
+        let _ = writeln!(md, "\nError: {}.\n", c.definition);
+        let _ = writeln!(
+            md,
+            "Observed order over the resolution series: {}.\n",
+            ord.map_or("n/a".into(), |o| format!("{o:.2}"))
+        );
+        let pts: Vec<(f64, f64)> = series_rows.iter().map(|r| (r.wall, r.error)).collect();
+        let others: Vec<(String, Vec<(f64, f64)>)> = c
+            .rows
+            .iter()
+            .filter(|r| r.variant != c.rows[0].variant)
+            .map(|r| (r.variant.clone(), vec![(r.wall, r.error)]))
+            .collect();
+        let main_name = format!(
+            "{} (order {})",
+            c.rows[0].variant,
+            ord.map_or("n/a".into(), |o| format!("{o:.2}"))
+        );
+        let mut series = vec![Series {
+            name: &main_name,
+            points: &pts,
+            style: SeriesStyle::LineMarkers,
+            colour: None,
+        }];
+        for (n, p) in &others {
+            series.push(Series {
+                name: n,
+                points: p,
+                style: SeriesStyle::Markers,
+                colour: None,
+            });
+        }
+        let png = format!("validation_{}.png", c.name);
+        let popts = PlotOptions {
+            width_px: 900,
+            height_px: 600,
+            title: format!("{}: error against wall time", c.name),
+            x_label: "wall time (s)".into(),
+            y_label: "error".into(),
+            log_x: true,
+            log_y: true,
+            x_range: None,
+            y_range: None,
+        };
+        if let Err(e) = line_plot(&out.join(&png), &popts, &series) {
+            eprintln!("plot {png}: {e}");
+        } else {
+            let _ = writeln!(md, "![{}]({png})\n", c.name);
+        }
+    }
+    if !notes.is_empty() {
+        let _ = writeln!(md, "## Notes\n\n{notes}");
+    }
+    std::fs::write(out.join("validation.csv"), csv)?;
+    std::fs::write(out.join("validation.md"), md)?;
+    println!(
+        "validation report: {} (total {:.0} s)",
+        out.join("validation.md").display(),
+        started.elapsed().as_secs_f64()
+    );
+    Ok(())
+}

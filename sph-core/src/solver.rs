@@ -1163,31 +1163,71 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
         });
     let wall_velocity = &*wall_velocity;
     lap(&mut prof.boundary);
+    // Gather what the pair loops read about a neighbour into one record per
+    // particle, stored in cell order: the loops then stream through memory.
+    let sorted = grid.sorted();
+    packed
+        .par_iter_mut()
+        .zip(packed_pos.par_iter_mut())
+        .enumerate()
+        .for_each(|(k, (out, out_pos))| {
+            let b = sorted[k] as usize;
+            let fluid = kind[b].is_fluid();
+            *out_pos = pos[b];
+            *out = Packed {
+                velocity: vel[b],
+                viscous_velocity: if fluid { vel[b] } else { wall_velocity[b] },
+                volume: volume[b],
+                pressure: pressure[b],
+                density: rho[b],
+                mass: mass[b],
+                // Strain-rate-dependent viscosities are filled in below.
+                viscosity: if fluid {
+                    mats[phase[b] as usize].rheology.effective_viscosity(0.0)
+                } else {
+                    0.0
+                },
+                sound_speed: ctx.phases.sound_speed[phase[b] as usize],
+                phase: phase[b],
+                fluid,
+            };
+        });
+    lap(&mut prof.grid);
     if R::NEEDS_STRAIN_RATE {
+        let packed_ro = &*packed;
+        let packed_pos_ro = &*packed_pos;
+        let s2 = grid.support_squared();
         viscosity.par_iter_mut().enumerate().for_each(|(a, out)| {
             if !kind[a].is_fluid() {
                 *out = 0.0;
                 return;
             }
             let va = vel[a];
+            let pos_a = pos[a];
+            // (∇v)_a = Σ_b V_b (v_b − v_a) ⊗ ∇_a W_ab (walls with their no-slip velocity).
             let mut gv = SMatrix::<f64, D, D>::zeros();
-            grid.for_each_neighbour(pos, a, |b, r, r2| {
-                if b == a {
-                    return;
+            grid.for_each_segment(&pos_a, |k0, k1, shift| {
+                for (xb, nbr) in packed_pos_ro[k0..k1].iter().zip(&packed_ro[k0..k1]) {
+                    let mut r = pos_a - xb;
+                    r[0] += shift;
+                    let r2 = r.norm_squared();
+                    if r2 >= s2 {
+                        continue;
+                    }
+                    let gw = r * kernel.f(r2.sqrt());
+                    gv += (nbr.viscous_velocity - va) * (gw.transpose() * nbr.volume);
                 }
-                let gw = r * kernel.f(r2.sqrt());
-                let vb = if kind[b].is_fluid() {
-                    vel[b]
-                } else {
-                    wall_velocity[b]
-                };
-                gv += (vb - va) * (gw.transpose() * volume[b]);
             });
             let d = (gv + gv.transpose()) * 0.5;
             *out = mats[phase[a] as usize]
                 .rheology
                 .effective_viscosity(strain_rate_magnitude(&d));
         });
+        let viscosity_ro = &*viscosity;
+        packed
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(k, p)| p.viscosity = viscosity_ro[sorted[k] as usize]);
     } else {
         viscosity.par_iter_mut().enumerate().for_each(|(a, out)| {
             *out = if kind[a].is_fluid() {
@@ -1213,31 +1253,6 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
     let z = D - 1;
     let gz = ctx.gravity[z].abs();
     let gravity = ctx.gravity;
-    // Gather what the pair loop reads about a neighbour into one record per
-    // particle, stored in cell order: the loop then streams through memory.
-    let sorted = grid.sorted();
-    packed
-        .par_iter_mut()
-        .zip(packed_pos.par_iter_mut())
-        .enumerate()
-        .for_each(|(k, (out, out_pos))| {
-            let b = sorted[k] as usize;
-            let fluid = kind[b].is_fluid();
-            *out_pos = pos[b];
-            *out = Packed {
-                velocity: vel[b],
-                viscous_velocity: if fluid { vel[b] } else { wall_velocity[b] },
-                volume: volume[b],
-                pressure: pressure[b],
-                density: rho[b],
-                mass: mass[b],
-                viscosity: viscosity[b],
-                sound_speed: c0[phase[b] as usize],
-                phase: phase[b],
-                fluid,
-            };
-        });
-    lap(&mut prof.grid);
     let packed = &*packed;
     let packed_pos = &*packed_pos;
     rates.par_iter_mut().enumerate().for_each(|(a, out)| {

@@ -3,16 +3,20 @@
 //! penetrates a wall (past the centre line of the first wall layer).
 
 use nalgebra::Vector2;
-use sph::core::{Material, Mls, Scene, SceneBuilder, Solver, SolverConfig, SolverError};
+use sph::core::{Material, Mls, SceneBuilder, Solver, SolverConfig, SolverError};
 use sph::eos::Tait;
 use sph::kernels::WendlandC2;
 use sph::rheology::{Bingham, Newtonian, Rheology};
+use sph::scenes::TwoLayerTank;
 
 const G: f64 = 9.81;
 
 fn max_fluid_speed<R: Rheology>(s: &Solver<WendlandC2<2>, Tait, R, 2>) -> f64 {
     let p = s.particles();
-    (0..p.len()).filter(|&i| p.kind[i].is_fluid()).map(|i| p.velocity[i].norm()).fold(0.0, f64::max)
+    (0..p.len())
+        .filter(|&i| p.kind[i].is_fluid())
+        .map(|i| p.velocity[i].norm())
+        .fold(0.0, f64::max)
 }
 
 /// Fluid particles outside the tank interior `[0, w] × [0, ∞)` by more than Δx/2.
@@ -20,24 +24,13 @@ fn penetrations<R: Rheology>(s: &Solver<WendlandC2<2>, Tait, R, 2>, w: f64) -> u
     let p = s.particles();
     let half = 0.5 * s.particle_spacing();
     (0..p.len())
-        .filter(|&i| p.kind[i].is_fluid() && (p.position[i][0] < -half || p.position[i][0] > w + half || p.position[i][1] < -half))
+        .filter(|&i| {
+            p.kind[i].is_fluid()
+                && (p.position[i][0] < -half
+                    || p.position[i][0] > w + half
+                    || p.position[i][1] < -half)
+        })
         .count()
-}
-
-/// A tank 0.1 m wide: a heavy lower layer (density `ratio`·1000) under
-/// 0.05 m of water.
-fn two_layer_tank(ratio: f64, dx: f64) -> Scene<2, Tait, Newtonian> {
-    let (w, h) = (0.1, 0.05);
-    let c0 = 10.0 * (G * 2.0 * h).sqrt();
-    let mut b = SceneBuilder::<2, Tait, Newtonian>::new(dx, [-0.03, -0.03], [w + 0.03, 0.2]).unwrap();
-    let water = b.add_material(Material::new("water", Tait::new(1000.0, c0).unwrap(), Newtonian::new(1e-3).unwrap())).unwrap();
-    let heavy = b
-        .add_material(Material::new("heavy", Tait::new(1000.0 * ratio, c0).unwrap(), Newtonian::new(1e-3 * ratio).unwrap()))
-        .unwrap();
-    b.fill_box("lower", heavy, [0.0, 0.0], [w, h]).unwrap();
-    b.fill_box("upper", water, [0.0, h], [w, 2.0 * h]).unwrap();
-    b.add_tank("tank", heavy, [0.0, 0.0], [w, 0.15], 3).unwrap();
-    b.build().unwrap()
 }
 
 struct LayerResult {
@@ -49,14 +42,26 @@ struct LayerResult {
 
 fn run_two_layer(ratio: f64, mls: bool, steps: usize) -> LayerResult {
     let dx = 0.005;
-    let config = SolverConfig { artificial_viscosity: 0.02, density_diffusion: Some(0.1), ..SolverConfig::default() };
-    let mut s = Solver::new(two_layer_tank(ratio, dx), WendlandC2::new(1.5 * dx).unwrap(), config).unwrap();
+    let config = SolverConfig {
+        artificial_viscosity: 0.02,
+        density_diffusion: Some(0.1),
+        ..SolverConfig::default()
+    };
+    let mut s = Solver::new(
+        TwoLayerTank { dx, ratio }.build::<Newtonian>().unwrap(),
+        WendlandC2::new(1.5 * dx).unwrap(),
+        config,
+    )
+    .unwrap();
     if mls {
         s = s.with_density_filter(Box::new(Mls::new(30).unwrap()));
     }
     let top_heavy = |s: &Solver<WendlandC2<2>, Tait, Newtonian, 2>| {
         let p = s.particles();
-        (0..p.len()).filter(|&i| p.kind[i].is_fluid() && p.phase[i] == 1).map(|i| p.position[i][1]).fold(f64::MIN, f64::max)
+        (0..p.len())
+            .filter(|&i| p.kind[i].is_fluid() && p.phase[i] == 1)
+            .map(|i| p.position[i][1])
+            .fold(f64::MIN, f64::max)
     };
     let top0 = top_heavy(&s);
     let mut vmax = 0.0f64;
@@ -72,7 +77,12 @@ fn run_two_layer(ratio: f64, mls: bool, steps: usize) -> LayerResult {
         rise = rise.max((top_heavy(&s) - top0).abs());
         pen = pen.max(penetrations(&s, 0.1));
     }
-    LayerResult { max_speed_ratio: vmax / (G * 0.1f64).sqrt(), interface_rise: rise / dx, outcome, penetrations: pen }
+    LayerResult {
+        max_speed_ratio: vmax / (G * 0.1f64).sqrt(),
+        interface_rise: rise / dx,
+        outcome,
+        penetrations: pen,
+    }
 }
 
 #[test]
@@ -90,8 +100,16 @@ fn two_layer_tanks_at_rest_stay_at_rest_with_mls_for_density_ratios_1_to_2_5_and
         // Known weakness: at ratio 10 spurious speeds reach ~4 % of sqrt(gH)
         // (interface still flat); the 1 % criterion holds up to 2.5.
         let limit = if ratio > 2.5 { 0.05 } else { 0.01 };
-        assert!(r.max_speed_ratio < limit, "ratio {ratio}: max speed {} sqrt(gH)", r.max_speed_ratio);
-        assert!(r.interface_rise < 0.5, "ratio {ratio}: interface moved {} dx", r.interface_rise);
+        assert!(
+            r.max_speed_ratio < limit,
+            "ratio {ratio}: max speed {} sqrt(gH)",
+            r.max_speed_ratio
+        );
+        assert!(
+            r.interface_rise < 0.5,
+            "ratio {ratio}: interface moved {} dx",
+            r.interface_rise
+        );
         assert_eq!(r.penetrations, 0);
     }
 }
@@ -113,15 +131,34 @@ fn two_layer_tanks_without_mls_are_recorded() {
     }
 }
 
-fn bingham_column(alpha: f64, yield_stress: f64, dx: f64) -> Solver<WendlandC2<2>, Tait, Bingham, 2> {
+fn bingham_column(
+    alpha: f64,
+    yield_stress: f64,
+    dx: f64,
+) -> Solver<WendlandC2<2>, Tait, Bingham, 2> {
     let (h, l) = (0.05, 0.05);
     let c0 = 10.0 * (G * h).sqrt();
     let mut b = SceneBuilder::<2, Tait, Bingham>::new(dx, [-0.03, -0.03], [0.33, 0.15]).unwrap();
-    let mud = b.add_material(Material::new("mud", Tait::new(1452.0, c0).unwrap(), Bingham::new(0.07, yield_stress, alpha).unwrap())).unwrap();
+    let mud = b
+        .add_material(Material::new(
+            "mud",
+            Tait::new(1452.0, c0).unwrap(),
+            Bingham::new(0.07, yield_stress, alpha).unwrap(),
+        ))
+        .unwrap();
     b.fill_box("column", mud, [0.0, 0.0], [l, h]).unwrap();
     b.add_tank("tank", mud, [0.0, 0.0], [0.3, 0.12], 3).unwrap();
-    let config = SolverConfig { artificial_viscosity: 0.02, density_diffusion: Some(0.1), ..SolverConfig::default() };
-    Solver::new(b.build().unwrap(), WendlandC2::new(1.5 * dx).unwrap(), config).unwrap()
+    let config = SolverConfig {
+        artificial_viscosity: 0.02,
+        density_diffusion: Some(0.1),
+        ..SolverConfig::default()
+    };
+    Solver::new(
+        b.build().unwrap(),
+        WendlandC2::new(1.5 * dx).unwrap(),
+        config,
+    )
+    .unwrap()
 }
 
 #[test]
@@ -154,14 +191,23 @@ fn bingham_regularisation_from_1_to_1e4_runs_adapts_dt_and_approaches_the_ideal_
         assert!(g.front_x.is_finite() && g.kinetic_energy.is_finite());
         assert_eq!(penetrations(&s, 0.3), 0);
         if alpha >= 1000.0 {
-            assert!(viscous_limited, "alpha {alpha}: the viscous limit 0.125 h²/ν must set dt");
+            assert!(
+                viscous_limited,
+                "alpha {alpha}: the viscous limit 0.125 h²/ν must set dt"
+            );
         }
         fronts.push(g.front_x - x0);
     }
     for w in fronts.windows(2) {
-        assert!(w[1] <= w[0] + 1e-3, "displacement must not grow with alpha: {fronts:?}");
+        assert!(
+            w[1] <= w[0] + 1e-3,
+            "displacement must not grow with alpha: {fronts:?}"
+        );
     }
-    assert!(fronts[4] < 0.2 * fronts[0], "alpha 1e4 must be much closer to rigid than alpha 1: {fronts:?}");
+    assert!(
+        fronts[4] < 0.2 * fronts[0],
+        "alpha 1e4 must be much closer to rigid than alpha 1: {fronts:?}"
+    );
 }
 
 #[test]
@@ -169,12 +215,28 @@ fn tank_at_rest_for_20000_steps_has_no_growing_spurious_motion() {
     let dx = 0.005;
     let (w, h) = (0.1, 0.1);
     let c0 = 10.0 * (G * h).sqrt();
-    let mut b = SceneBuilder::<2, Tait, Newtonian>::new(dx, [-0.03, -0.03], [w + 0.03, 0.2]).unwrap();
-    let water = b.add_material(Material::new("water", Tait::new(1000.0, c0).unwrap(), Newtonian::new(1e-3).unwrap())).unwrap();
+    let mut b =
+        SceneBuilder::<2, Tait, Newtonian>::new(dx, [-0.03, -0.03], [w + 0.03, 0.2]).unwrap();
+    let water = b
+        .add_material(Material::new(
+            "water",
+            Tait::new(1000.0, c0).unwrap(),
+            Newtonian::new(1e-3).unwrap(),
+        ))
+        .unwrap();
     b.fill_box("water", water, [0.0, 0.0], [w, h]).unwrap();
     b.add_tank("tank", water, [0.0, 0.0], [w, 0.15], 3).unwrap();
-    let config = SolverConfig { artificial_viscosity: 0.02, density_diffusion: Some(0.1), ..SolverConfig::default() };
-    let mut s = Solver::new(b.build().unwrap(), WendlandC2::new(1.5 * dx).unwrap(), config).unwrap();
+    let config = SolverConfig {
+        artificial_viscosity: 0.02,
+        density_diffusion: Some(0.1),
+        ..SolverConfig::default()
+    };
+    let mut s = Solver::new(
+        b.build().unwrap(),
+        WendlandC2::new(1.5 * dx).unwrap(),
+        config,
+    )
+    .unwrap();
     let mut ke = Vec::with_capacity(20_000);
     for _ in 0..20_000 {
         s.step().unwrap();
@@ -194,8 +256,15 @@ fn water_jet_hitting_a_wall_and_very_coarse_and_fine_spacing_stay_stable() {
     // A 4 cm × 2 cm water slab shot at 3 m/s against the right wall of a tank.
     for dx in [0.01, 0.004, 0.001] {
         let (w, c0) = (0.2, 40.0);
-        let mut b = SceneBuilder::<2, Tait, Newtonian>::new(dx, [-0.05, -0.05], [w + 0.05, 0.2]).unwrap();
-        let water = b.add_material(Material::new("water", Tait::new(1000.0, c0).unwrap(), Newtonian::new(1e-3).unwrap())).unwrap();
+        let mut b =
+            SceneBuilder::<2, Tait, Newtonian>::new(dx, [-0.05, -0.05], [w + 0.05, 0.2]).unwrap();
+        let water = b
+            .add_material(Material::new(
+                "water",
+                Tait::new(1000.0, c0).unwrap(),
+                Newtonian::new(1e-3).unwrap(),
+            ))
+            .unwrap();
         b.fill_box("jet", water, [0.1, 0.0], [0.14, 0.02]).unwrap();
         b.add_tank("tank", water, [0.0, 0.0], [w, 0.18], 3).unwrap();
         let mut scene = b.build().unwrap();
@@ -205,11 +274,16 @@ fn water_jet_hitting_a_wall_and_very_coarse_and_fine_spacing_stay_stable() {
                 scene.particles.velocity_prev[i] = Vector2::new(3.0, 0.0);
             }
         }
-        let config = SolverConfig { artificial_viscosity: 0.02, density_diffusion: Some(0.1), ..SolverConfig::default() };
+        let config = SolverConfig {
+            artificial_viscosity: 0.02,
+            density_diffusion: Some(0.1),
+            ..SolverConfig::default()
+        };
         let mut s = Solver::new(scene, WendlandC2::new(1.5 * dx).unwrap(), config).unwrap();
         let mut pen = 0;
         let t_end = if dx < 0.002 { 0.025 } else { 0.05 };
-        s.run_until(t_end, |s| pen = pen.max(penetrations(s, w))).unwrap();
+        s.run_until(t_end, |s| pen = pen.max(penetrations(s, w)))
+            .unwrap();
         let g = s.phase_gauges()[0];
         println!("jet dx = {dx} m: {} particles, {} steps to {t_end} s, KE {:.3e} J/m, front {:.4} m, penetrations {pen}", s.particles().len(), s.steps(), g.kinetic_energy, g.front_x);
         assert!(g.kinetic_energy.is_finite());
@@ -224,18 +298,33 @@ fn expanding_block_in_tension_stops_with_the_documented_error() {
     let dx = 0.005;
     let mut b = SceneBuilder::<2, Tait, Newtonian>::new(dx, [-1.0, -1.0], [1.0, 1.0]).unwrap();
     b.gravity([0.0, 0.0]).unwrap();
-    let water = b.add_material(Material::new("water", Tait::new(1000.0, 5.0).unwrap(), Newtonian::inviscid())).unwrap();
-    b.fill_box("block", water, [-0.05, -0.05], [0.05, 0.05]).unwrap();
+    let water = b
+        .add_material(Material::new(
+            "water",
+            Tait::new(1000.0, 5.0).unwrap(),
+            Newtonian::inviscid(),
+        ))
+        .unwrap();
+    b.fill_box("block", water, [-0.05, -0.05], [0.05, 0.05])
+        .unwrap();
     let mut scene = b.build().unwrap();
     for i in 0..scene.particles.len() {
         let x = scene.particles.position[i];
         scene.particles.velocity[i] = x * 200.0;
     }
-    let config = SolverConfig { artificial_viscosity: 0.0, ..SolverConfig::default() };
+    let config = SolverConfig {
+        artificial_viscosity: 0.0,
+        ..SolverConfig::default()
+    };
     let mut s = Solver::new(scene, WendlandC2::new(1.5 * dx).unwrap(), config).unwrap();
     let e = s.run_until(0.1, |_| {}).unwrap_err();
     println!("tensile case: {e}");
-    assert!(matches!(e, SolverError::DensityOutOfRange { value, min, .. } if value < min), "{e}");
+    assert!(
+        matches!(e, SolverError::DensityOutOfRange { value, min, .. } if value < min),
+        "{e}"
+    );
     let p = s.particles();
-    assert!((0..p.len()).all(|i| p.density[i] >= 500.0 && p.position[i].iter().all(|c| c.is_finite())));
+    assert!(
+        (0..p.len()).all(|i| p.density[i] >= 500.0 && p.position[i].iter().all(|c| c.is_finite()))
+    );
 }

@@ -172,3 +172,42 @@ impl MartinMoyce {
         b.build()
     }
 }
+
+/// Two fluids at rest in a tank 0.1 m wide: a heavy lower layer of density
+/// `ratio`·1000 kg/m³ (viscosity scaled alike) under 0.05 m of water. The
+/// tank walls use the heavy phase's EOS. Phase 0 water, phase 1 heavy.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TwoLayerTank {
+    /// Particle spacing (m).
+    pub dx: f64,
+    /// Density ratio heavy/water.
+    pub ratio: f64,
+}
+
+impl TwoLayerTank {
+    /// Tank width (m).
+    pub const WIDTH: f64 = 0.1;
+    /// Depth of each layer (m).
+    pub const LAYER: f64 = 0.05;
+    /// Builds the scene.
+    pub fn build<R: SceneRheology>(&self) -> Result<Scene<2, Tait, R>, Box<dyn std::error::Error>> {
+        let (w, h, dx) = (Self::WIDTH, Self::LAYER, self.dx);
+        let c0 = 10.0 * (G * 2.0 * h).sqrt();
+        let m = 4.0 * dx;
+        let mut b = SceneBuilder::<2, Tait, R>::new(dx, [-m, -m], [w + m, 0.2])?;
+        let water = b.add_material(Material::new(
+            "water",
+            Tait::new(1000.0, c0)?,
+            R::newtonian(1e-3)?,
+        ))?;
+        let heavy = b.add_material(Material::new(
+            "heavy",
+            Tait::new(1000.0 * self.ratio, c0)?,
+            R::newtonian(1e-3 * self.ratio)?,
+        ))?;
+        b.fill_box("lower", heavy, [0.0, 0.0], [w, h])?;
+        b.fill_box("upper", water, [0.0, h], [w, 2.0 * h])?;
+        b.add_tank("tank", heavy, [0.0, 0.0], [w, 0.15], 3)?;
+        Ok(b.build()?)
+    }
+}

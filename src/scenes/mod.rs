@@ -5,7 +5,7 @@ mod benchmarks;
 mod bingham_column;
 mod dam_break_bed;
 
-pub use benchmarks::{Channel, ChannelDrive, HydrostaticTank, MartinMoyce, G};
+pub use benchmarks::{Channel, ChannelDrive, HydrostaticTank, MartinMoyce, TwoLayerTank, G};
 pub use bingham_column::BinghamColumn;
 pub use dam_break_bed::{BedKind, DamBreakBed};
 

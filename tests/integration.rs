@@ -9,3 +9,4 @@ mod hydrostatic;
 mod poiseuille;
 mod stability;
 mod three_d;
+mod two_fluids;

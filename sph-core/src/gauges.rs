@@ -254,7 +254,11 @@ impl GaugeWriter {
             for (d, c) in p.iter().take(D).enumerate() {
                 point[d] = *c;
             }
-            row.push(solver.pressure_at(&point).map_or(String::new(), |v| format!("{v:.6e}")));
+            row.push(
+                solver
+                    .pressure_at(&point)
+                    .map_or(String::new(), |v| format!("{v:.6e}")),
+            );
         }
         writeln!(self.out, "{}", row.join(","))
     }

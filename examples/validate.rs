@@ -384,17 +384,31 @@ fn martin_moyce(quick: bool, notes: &mut String) -> Result<Case, BoxErr> {
     })
 }
 
-fn stoker(quick: bool) -> Result<Case, BoxErr> {
+fn stoker(quick: bool, notes: &mut String) -> Result<Case, BoxErr> {
     let mut rows = Vec::new();
     let instants = [0.3, 0.4, 0.5, 0.6];
-    for layers in if quick { vec![2] } else { vec![2, 3, 5] } {
+    let runs: Vec<(usize, bool)> = if quick {
+        vec![(2, false)]
+    } else {
+        vec![(2, false), (3, false), (5, false), (5, true)]
+    };
+    for (layers, verlet) in runs {
         let mut case = DamBreakBed::study(0.018);
         case.dx = 0.018 / layers as f64;
         let st = Stoker::new(case.water_depth, case.bed_depth, G)?;
         let thr = 0.5 * (case.bed_depth + st.hm);
-        let cfg = SolverConfig {
-            integrator: Integrator::Verlet { euler_interval: 40 },
-            ..config()
+        let cfg = if verlet {
+            SolverConfig {
+                integrator: Integrator::Verlet { euler_interval: 40 },
+                ..config()
+            }
+        } else {
+            config()
+        };
+        let variant = if verlet {
+            "PEO layer 0.018 m, verlet"
+        } else {
+            "PEO layer 0.018 m, symplectic"
         };
         let mut s = Solver::new(
             case.build::<Newtonian>()?,
@@ -404,7 +418,7 @@ fn stoker(quick: bool) -> Result<Case, BoxErr> {
         let (mut k, mut err) = (0, 0.0);
         let gate = case.gate_face();
         let l = case.tank_length();
-        s.run_until(*instants.last().unwrap_or(&0.6), |s| {
+        let result = s.run_until(*instants.last().unwrap_or(&0.6), |s| {
             while k < instants.len() && s.time() + 1e-12 >= instants[k] {
                 let mut x = l;
                 while x > gate
@@ -415,10 +429,17 @@ fn stoker(quick: bool) -> Result<Case, BoxErr> {
                 err += ((x - gate) - st.front(instants[k])).abs() / st.front(instants[k]);
                 k += 1;
             }
-        })?;
+        });
+        if let Err(e) = result {
+            let _ = writeln!(
+                notes,
+                "- Stoker wet bed, {layers} layers, {variant}: the run stopped: {e}"
+            );
+            continue;
+        }
         rows.push(row(
             "stoker_wet_bed",
-            "PEO layer 0.018 m, verlet",
+            variant,
             format!("{layers} layers in the bed"),
             &s,
             err / instants.len() as f64,
@@ -588,7 +609,7 @@ fn run() -> Result<(), BoxErr> {
         cases.push(martin_moyce(q, &mut notes)?);
     }
     if want("stoker_wet_bed") {
-        cases.push(stoker(q)?);
+        cases.push(stoker(q, &mut notes)?);
     }
     if want("bingham_runout") {
         cases.push(bingham_runout(q)?);

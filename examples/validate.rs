@@ -628,13 +628,13 @@ fn run() -> Result<(), BoxErr> {
          (positive = converging).\n",
         if q { " -- --quick" } else { "" },
         rayon::current_num_threads(),
-        started.elapsed().as_secs_f64()
+        f64::NAN
     );
     for c in &cases {
         for r in &c.rows {
             let _ = writeln!(
                 csv,
-                "{},{},{},{:.6e},{},{},{:.3},{:.1},{:.6e}",
+                "{},\"{}\",\"{}\",{:.6e},{},{},{:.3},{:.1},{:.6e}",
                 r.case, r.variant, r.resolution, r.dx, r.particles, r.steps, r.wall, r.ns, r.error
             );
         }
@@ -715,6 +715,12 @@ fn run() -> Result<(), BoxErr> {
         let _ = writeln!(md, "## Notes\n\n{notes}");
     }
     std::fs::write(out.join("validation.csv"), csv)?;
+    // The total is known only now: fill it into the header.
+    let md = md.replacen(
+        "total NaN s",
+        &format!("total {:.0} s", started.elapsed().as_secs_f64()),
+        1,
+    );
     std::fs::write(out.join("validation.md"), md)?;
     println!(
         "validation report: {} (total {:.0} s)",

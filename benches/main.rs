@@ -1,5 +1,7 @@
 //! Criterion benchmarks: one full time step of the Martin & Moyce dam break
-//! (Symplectic and Verlet). Throughput is reported in particles, so
+//! (Symplectic and Verlet) and the neighbour-grid rebuild at 10k–160k
+//! particles. `cargo run --release --example bench_table` gives the table
+//! of step cost against size and feature (docs/benchmarks.md). Throughput is reported in particles, so
 //! criterion's "elem/s" inverts to ns per particle per step.
 //!
 //! `cargo bench --bench benches`
@@ -46,5 +48,33 @@ fn step(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, step);
+/// Counting-sort rebuild of the neighbour grid for lattices of 10k, 40k
+/// and 160k particles (the cost per particle must stay flat).
+fn grid_build(c: &mut Criterion) {
+    let mut g = c.benchmark_group("grid_build");
+    g.sample_size(20);
+    for n in [10_000usize, 40_000, 160_000] {
+        let side = (n as f64).sqrt().ceil() as usize;
+        let dx = 1.0 / side as f64;
+        let pos: Vec<nalgebra::Vector2<f64>> = (0..side * side)
+            .map(|k| {
+                nalgebra::Vector2::new(
+                    ((k % side) as f64 + 0.5) * dx,
+                    ((k / side) as f64 + 0.5) * dx,
+                )
+            })
+            .collect();
+        let mut grid = sph::core::NeighbourGrid::new(
+            nalgebra::Vector2::zeros(),
+            nalgebra::Vector2::new(1.0, 1.0),
+            2.0 * 1.414 * dx,
+            false,
+        );
+        g.throughput(Throughput::Elements(pos.len() as u64));
+        g.bench_function(format!("{n}"), |b| b.iter(|| grid.build(&pos).unwrap()));
+    }
+    g.finish();
+}
+
+criterion_group!(benches, step, grid_build);
 criterion_main!(benches);

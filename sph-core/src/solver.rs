@@ -487,6 +487,21 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         p.integration = (self.wall_time - p.total()).max(0.0);
         p
     }
+    /// Bytes of per-particle storage held by the solver (particle arrays,
+    /// derived fields, packed neighbour records, rates and the scratch
+    /// states), from the element sizes; the neighbour grid's cell array is
+    /// per cell and not included.
+    pub fn bytes_per_particle(&self) -> usize {
+        let v = std::mem::size_of::<SVector<f64, D>>();
+        Particles::<D>::bytes_per_particle()
+            + 4 * 8 // pressure, overburden, viscosity, volume
+            + v // wall velocity
+            + std::mem::size_of::<Packed<D>>() + v // packed records and positions
+            + 2 * std::mem::size_of::<Rates<D>>()
+            + 2 * (2 * v + 8) // half and next states
+            + 3 * 4 // grid: cell of, sorted, cursor share
+    }
+
     /// Force evaluations per step of the configured integrator.
     pub fn evaluations_per_step(&self) -> usize {
         match self.config.integrator {

@@ -357,41 +357,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         s.update_pressure_current();
         // One evaluation of the initial state, so that gauges (neighbour
         // counts) and rates are defined before the first step.
-        let ctx = Ctx {
-            kernel: &s.kernel,
-            materials: &s.materials,
-            phases: &s.phases,
-            config: &s.config,
-            mass: &s.particles.mass,
-            phase: &s.particles.phase,
-            kind: &s.particles.kind,
-            gravity: s.gravity,
-            any_viscosity: s.any_viscosity,
-        };
-        let mut prof = StepProfile::default();
-        evaluate(
-            &ctx,
-            &mut s.grid,
-            &s.particles.position,
-            &s.particles.velocity,
-            &s.particles.density,
-            &s.overburden,
-            &mut s.pressure,
-            &mut s.viscosity,
-            &mut s.volume,
-            &mut s.wall_velocity,
-            &mut s.packed,
-            &mut s.packed_pos,
-            &mut s.rates,
-            &mut prof,
-        )
-        .map_err(|particle| SolverError::LeftDomain {
-            step: 0,
-            time: 0.0,
-            particle,
-            id: s.particles.id[particle],
-            position: s.particles.position[particle].iter().copied().collect(),
-        })?;
+        s.evaluate_state(false)?;
         Ok(s)
     }
 
@@ -588,36 +554,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         let t = self.time;
         self.set_wall_velocities_current(t);
         // Evaluation at the current state.
-        {
-            let ctx = Ctx {
-                kernel: &self.kernel,
-                materials: &self.materials,
-                phases: &self.phases,
-                config: &self.config,
-                mass: &self.particles.mass,
-                phase: &self.particles.phase,
-                kind: &self.particles.kind,
-                gravity: self.gravity,
-                any_viscosity: self.any_viscosity,
-            };
-            evaluate(
-                &ctx,
-                &mut self.grid,
-                &self.particles.position,
-                &self.particles.velocity,
-                &self.particles.density,
-                &self.overburden,
-                &mut self.pressure,
-                &mut self.viscosity,
-                &mut self.volume,
-                &mut self.wall_velocity,
-                &mut self.packed,
-                &mut self.packed_pos,
-                &mut self.rates,
-                &mut self.profile,
-            )
-            .map_err(|particle| self.left_domain(particle, &self.particles.position))?;
-        }
+        self.evaluate_state(false)?;
         self.check_rates(false)?;
         let dt = self.time_step()?;
         self.half.resize(n);
@@ -639,6 +576,84 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         self.time += dt;
         self.step += 1;
         Ok(dt)
+    }
+
+    /// One force evaluation of the current state (`half = false`, into
+    /// `rates`) or of the Symplectic half step (`half = true`, into
+    /// `rates_half`).
+    fn evaluate_state(&mut self, half: bool) -> Result<(), SolverError> {
+        let Self {
+            kernel,
+            materials,
+            phases,
+            config,
+            particles,
+            grid,
+            half: half_state,
+            overburden,
+            pressure,
+            viscosity,
+            volume,
+            wall_velocity,
+            packed,
+            packed_pos,
+            rates,
+            rates_half,
+            profile,
+            gravity,
+            any_viscosity,
+            ..
+        } = self;
+        let ctx = Ctx {
+            kernel,
+            materials,
+            phases,
+            config,
+            mass: &particles.mass,
+            phase: &particles.phase,
+            kind: &particles.kind,
+            gravity: *gravity,
+            any_viscosity: *any_viscosity,
+        };
+        let (pos, vel, rho, out) = if half {
+            (
+                &half_state.position,
+                &half_state.velocity,
+                &half_state.density,
+                rates_half,
+            )
+        } else {
+            (
+                &particles.position,
+                &particles.velocity,
+                &particles.density,
+                rates,
+            )
+        };
+        let result = evaluate(
+            &ctx,
+            grid,
+            pos,
+            vel,
+            rho,
+            overburden,
+            pressure,
+            viscosity,
+            volume,
+            wall_velocity,
+            packed,
+            packed_pos,
+            out,
+            profile,
+        );
+        result.map_err(|particle| {
+            let pos = if half {
+                &self.half.position
+            } else {
+                &self.particles.position
+            };
+            self.left_domain(particle, pos)
+        })
     }
 
     fn set_wall_velocities_current(&mut self, t: f64) {
@@ -804,36 +819,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
                 *rho = p.density[i] + r.density_rate * hdt;
             });
         self.wrap_periodic_half();
-        {
-            let ctx = Ctx {
-                kernel: &self.kernel,
-                materials: &self.materials,
-                phases: &self.phases,
-                config: &self.config,
-                mass: &self.particles.mass,
-                phase: &self.particles.phase,
-                kind: &self.particles.kind,
-                gravity: self.gravity,
-                any_viscosity: self.any_viscosity,
-            };
-            evaluate(
-                &ctx,
-                &mut self.grid,
-                &self.half.position,
-                &self.half.velocity,
-                &self.half.density,
-                &self.overburden,
-                &mut self.pressure,
-                &mut self.viscosity,
-                &mut self.volume,
-                &mut self.wall_velocity,
-                &mut self.packed,
-                &mut self.packed_pos,
-                &mut self.rates_half,
-                &mut self.profile,
-            )
-            .map_err(|particle| self.left_domain(particle, &self.half.position))?;
-        }
+        self.evaluate_state(true)?;
         self.check_rates(true)?;
         let p = &self.particles;
         let rates = &self.rates_half;

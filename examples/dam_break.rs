@@ -37,6 +37,11 @@ const OPTS: &[OptSpec] = &[
         help: "x positions (m) of level probes, comma-separated",
     },
     OptSpec {
+        name: "pressure-probe",
+        takes_value: true,
+        help: "points x:y (m) of pressure probes, ';'-separated",
+    },
+    OptSpec {
         name: "h-factor",
         takes_value: true,
         help: "smoothing length / dx (1.5)",
@@ -200,6 +205,7 @@ fn simulate<K: Kernel<2>>(
     );
     runner.frames = args.frames()?;
     runner.level_probes = args.list("level-probe")?;
+    runner.pressure_probes = args.points("pressure-probe")?;
     runner.snapshots = [0.0, 0.25, 0.5, 1.0]
         .iter()
         .map(|f| (f * t_end, sph::output::ColourBy::HorizontalVelocity))

@@ -22,6 +22,16 @@ use sph::scenes::{BedKind, DamBreakBed, SceneRheology};
 
 const OPTS: &[OptSpec] = &[
     OptSpec {
+        name: "level-probe",
+        takes_value: true,
+        help: "x positions (m) of level probes, comma-separated",
+    },
+    OptSpec {
+        name: "pressure-probe",
+        takes_value: true,
+        help: "points x:y (m) of pressure probes, ';'-separated",
+    },
+    OptSpec {
         name: "bed-depth",
         takes_value: true,
         help: "bed layer depth in m (0.015; 0.018 is the classic set-up)",
@@ -160,6 +170,7 @@ fn simulate<K: Kernel<2>, R: SceneRheology>(
     );
     runner.frames = args.frames()?;
     runner.level_probes = args.list("level-probe")?;
+    runner.pressure_probes = args.points("pressure-probe")?;
     runner.title = "dam break over a mobile bed".into();
     for &t in INSTANTS.iter().filter(|&&t| t <= t_end) {
         runner.snapshots.push((t, ColourBy::Phase));

@@ -249,6 +249,22 @@ impl ExampleArgs {
         }
     }
 
+    /// Points given as `x:y;x:y;…` (e.g. `--pressure-probe 0.3429:0.01`), in m.
+    pub fn points(&self, name: &str) -> Result<Vec<Vec<f64>>, CliError> {
+        match self.values.get(name) {
+            None => Ok(Vec::new()),
+            Some(v) => v
+                .split(';')
+                .filter(|p| !p.trim().is_empty())
+                .map(|p| {
+                    p.split(':')
+                        .map(|c| parse_f64(name, c.trim()))
+                        .collect::<Result<Vec<f64>, _>>()
+                })
+                .collect(),
+        }
+    }
+
     /// Number of VTK frames to write (`--frames`, default 50; 0 with `--no-vtk`).
     pub fn frames(&self) -> Result<usize, CliError> {
         if self.flag("no-vtk") {
@@ -299,6 +315,38 @@ mod tests {
         assert_eq!(a.threads, Some(2));
         assert_eq!(a.f64_or("column-width", 1.0).unwrap(), 0.1);
         assert_eq!(a.out, PathBuf::from("out/demo"));
+    }
+
+    #[test]
+    fn probe_points_parse_and_bad_coordinates_are_named() {
+        let extra = [OptSpec {
+            name: "pressure-probe",
+            takes_value: true,
+            help: "",
+        }];
+        let a = ExampleArgs::parse(
+            "demo",
+            &extra,
+            ["--pressure-probe", "0.3:0.01;0.5:0.02"]
+                .iter()
+                .map(|s| s.to_string()),
+        )
+        .unwrap();
+        assert_eq!(
+            a.points("pressure-probe").unwrap(),
+            vec![vec![0.3, 0.01], vec![0.5, 0.02]]
+        );
+        let a = ExampleArgs::parse(
+            "demo",
+            &extra,
+            ["--pressure-probe", "0.3:x"].iter().map(|s| s.to_string()),
+        )
+        .unwrap();
+        assert!(a
+            .points("pressure-probe")
+            .unwrap_err()
+            .0
+            .contains("--pressure-probe"));
     }
 
     #[test]

@@ -63,6 +63,8 @@ pub struct Runner {
     pub gauge_samples: usize,
     /// Level probes (m).
     pub level_probes: Vec<f64>,
+    /// Pressure probes: points (m) where the fluid pressure is interpolated.
+    pub pressure_probes: Vec<Vec<f64>>,
     /// Snapshot instants (s) and what they are coloured by.
     pub snapshots: Vec<(f64, ColourBy)>,
     /// Snapshot window (m).
@@ -82,6 +84,7 @@ impl Runner {
             frames: 50,
             gauge_samples: 400,
             level_probes: Vec::new(),
+            pressure_probes: Vec::new(),
             snapshots: Vec::new(),
             snapshot_box,
             title: name.to_string(),
@@ -108,8 +111,12 @@ impl Runner {
     ) -> Result<History, Box<dyn std::error::Error>> {
         std::fs::create_dir_all(&self.out)?;
         let nphase = solver.materials().len();
-        let mut gauges =
-            GaugeWriter::create(&self.out.join("gauges.csv"), nphase, &self.level_probes)?;
+        let mut gauges = GaugeWriter::with_pressure_probes(
+            &self.out.join("gauges.csv"),
+            nphase,
+            &self.level_probes,
+            &self.pressure_probes,
+        )?;
         let mut vtk = if self.frames > 0 {
             Some(VtkOutput::new(&self.out.join("vtk"), &self.name)?)
         } else {

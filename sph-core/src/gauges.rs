@@ -213,8 +213,7 @@ impl GaugeWriter {
                 String::new()
             };
             for c in ["front_x_m", "max_height_m", "kinetic_energy_j", "mass_kg"] {
-                let (stem, unit) = c.rsplit_once('_').unwrap_or((c, ""));
-                header.push(format!("{stem}_{unit}{sfx}"));
+                header.push(format!("{c}{sfx}"));
             }
         }
         for x in level_probes {

@@ -354,7 +354,6 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         s.half.resize(n);
         s.next.resize(n);
         s.update_overburden();
-        s.update_pressure_current();
         // One evaluation of the initial state, so that gauges (neighbour
         // counts) and rates are defined before the first step.
         s.evaluate_state(false)?;
@@ -488,18 +487,6 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
                 &mut self.overburden,
             );
         }
-    }
-
-    fn update_pressure_current(&mut self) {
-        let p = &self.particles;
-        let mats = &self.materials;
-        let chi = &self.overburden;
-        self.pressure
-            .par_iter_mut()
-            .enumerate()
-            .for_each(|(i, out)| {
-                *out = mats[p.phase[i] as usize].eos.pressure(p.density[i], chi[i])
-            });
     }
 
     /// Advances one time step.
@@ -806,14 +793,8 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
                         *x = p.position[i] + p.velocity[i] * hdt;
                         *v = p.velocity[i] + r.acceleration * hdt;
                     }
-                    ParticleKind::Wall => {
-                        *x = p.position[i];
-                        *v = p.velocity[i];
-                    }
-                    ParticleKind::MovingWall => {
-                        let m = &motions[p.motion[i] as usize];
-                        *x = p.position[i] + (m.displacement_at(t + hdt) - m.displacement_at(t));
-                        *v = m.velocity_at(t + hdt);
+                    ParticleKind::Wall | ParticleKind::MovingWall => {
+                        (*x, *v) = boundary_state(p, motions, i, t, t + hdt);
                     }
                 }
                 *rho = p.density[i] + r.density_rate * hdt;
@@ -844,14 +825,8 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
                         }
                         *x = p.position[i] + vel * dt;
                     }
-                    ParticleKind::Wall => {
-                        *x = p.position[i];
-                        *v = p.velocity[i];
-                    }
-                    ParticleKind::MovingWall => {
-                        let m = &motions[p.motion[i] as usize];
-                        *x = p.position[i] + (m.displacement_at(t + dt) - m.displacement_at(t));
-                        *v = m.velocity_at(t + dt);
+                    ParticleKind::Wall | ParticleKind::MovingWall => {
+                        (*x, *v) = boundary_state(p, motions, i, t, t + dt);
                     }
                 }
                 let eps = -r.density_rate / half.density[i] * dt;
@@ -898,14 +873,8 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
                         *x = p.position[i] + vel * dt + r.acceleration * (0.5 * dt * dt);
                         *v = v_base + r.acceleration * (f * dt);
                     }
-                    ParticleKind::Wall => {
-                        *x = p.position[i];
-                        *v = p.velocity[i];
-                    }
-                    ParticleKind::MovingWall => {
-                        let m = &motions[p.motion[i] as usize];
-                        *x = p.position[i] + (m.displacement_at(t + dt) - m.displacement_at(t));
-                        *v = m.velocity_at(t + dt);
+                    ParticleKind::Wall | ParticleKind::MovingWall => {
+                        (*x, *v) = boundary_state(p, motions, i, t, t + dt);
                     }
                 }
                 *rho = rho_base + r.density_rate * (f * dt);
@@ -1074,6 +1043,28 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         }
         self.filter_stats = stats;
         Ok(())
+    }
+}
+
+/// Position and velocity at `t1` of boundary particle `i`, whose state is
+/// at `t0`: fixed walls stay, moving walls follow their prescribed motion
+/// exactly (piecewise-linear displacement).
+#[inline(always)]
+fn boundary_state<const D: usize>(
+    p: &Particles<D>,
+    motions: &[LinearMotion<D>],
+    i: usize,
+    t0: f64,
+    t1: f64,
+) -> (SVector<f64, D>, SVector<f64, D>) {
+    if p.kind[i] == ParticleKind::MovingWall {
+        let m = &motions[p.motion[i] as usize];
+        (
+            p.position[i] + (m.displacement_at(t1) - m.displacement_at(t0)),
+            m.velocity_at(t1),
+        )
+    } else {
+        (p.position[i], p.velocity[i])
     }
 }
 

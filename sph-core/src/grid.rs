@@ -261,6 +261,16 @@ impl<const D: usize> NeighbourGrid<D> {
         }
     }
 
+    /// The runs of [`NeighbourGrid::for_each_segment`] written into `out`
+    /// (cleared first), so that a hot loop can walk them without a
+    /// callback: sorted-array range `k0..k1` and the shift (m) added to
+    /// `r_ab.x` for periodic images.
+    #[inline(always)]
+    pub fn segments_into(&self, pa: &SVector<f64, D>, out: &mut Vec<(u32, u32, f64)>) {
+        out.clear();
+        self.for_each_segment(pa, |k0, k1, shift| out.push((k0 as u32, k1 as u32, shift)));
+    }
+
     /// Particle indices sorted by cell (what the segments index into).
     #[inline(always)]
     pub fn sorted(&self) -> &[u32] {

@@ -36,6 +36,7 @@
 mod config;
 mod error;
 pub mod filter;
+mod forces;
 mod gauges;
 pub mod grid;
 mod material;

@@ -29,13 +29,17 @@
 use crate::config::{Integrator, SolverConfig};
 use crate::error::SolverError;
 use crate::filter::{DensityFilter, FilterOutcome, FilterSample, NoFilter};
+use crate::forces::{
+    boundary_pass, fluid_rates, gather, new_runs, tag_of, velocity_gradient, FluidParams,
+    FluidSelf, Packed,
+};
 use crate::grid::NeighbourGrid;
 use crate::material::Material;
 use crate::motion::LinearMotion;
 use crate::overburden::Columns;
 use crate::particles::{ParticleKind, Particles};
 use crate::scene::Scene;
-use nalgebra::{SMatrix, SVector};
+use nalgebra::SVector;
 use rayon::prelude::*;
 use sph_eos::Eos;
 use sph_kernels::Kernel;
@@ -124,38 +128,6 @@ pub struct FilterStats {
     pub fallbacks: u64,
 }
 
-/// What the fluid pair loop reads about a neighbour, in cell order.
-#[derive(Debug, Clone, Copy)]
-struct Packed<const D: usize> {
-    velocity: SVector<f64, D>,
-    viscous_velocity: SVector<f64, D>,
-    volume: f64,
-    pressure: f64,
-    density: f64,
-    mass: f64,
-    viscosity: f64,
-    sound_speed: f64,
-    phase: u8,
-    fluid: bool,
-}
-
-impl<const D: usize> Default for Packed<D> {
-    fn default() -> Self {
-        Self {
-            velocity: SVector::zeros(),
-            viscous_velocity: SVector::zeros(),
-            volume: 0.0,
-            pressure: 0.0,
-            density: 0.0,
-            mass: 0.0,
-            viscosity: 0.0,
-            sound_speed: 0.0,
-            phase: 0,
-            fluid: false,
-        }
-    }
-}
-
 #[derive(Debug, Clone, Default)]
 struct StateBuf<const D: usize> {
     position: Vec<SVector<f64, D>>,
@@ -231,8 +203,7 @@ pub struct Solver<K, E, R, const D: usize> {
     viscosity: Vec<f64>,
     volume: Vec<f64>,
     wall_velocity: Vec<SVector<f64, D>>,
-    packed: Vec<Packed<D>>,
-    packed_pos: Vec<SVector<f64, D>>,
+    packed: Packed<D>,
     rates: Vec<Rates<D>>,
     rates_half: Vec<Rates<D>>,
     half: StateBuf<D>,
@@ -337,8 +308,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             viscosity: vec![0.0; n],
             volume: vec![0.0; n],
             wall_velocity: vec![SVector::zeros(); n],
-            packed: vec![Packed::default(); n],
-            packed_pos: vec![SVector::zeros(); n],
+            packed: Packed::new(n),
             rates: vec![Rates::default(); n],
             rates_half: vec![Rates::default(); n],
             half: StateBuf::default(),
@@ -461,7 +431,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         Particles::<D>::bytes_per_particle()
             + 4 * 8 // pressure, overburden, viscosity, volume
             + v // wall velocity
-            + std::mem::size_of::<Packed<D>>() + v // packed records and positions
+            + Packed::<D>::ARRAYS * 8 // packed neighbour arrays
             + 2 * std::mem::size_of::<Rates<D>>()
             + 2 * (2 * v + 8) // half and next states
             + 3 * 4 // grid: cell of, sorted, cursor share
@@ -583,7 +553,6 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             volume,
             wall_velocity,
             packed,
-            packed_pos,
             rates,
             rates_half,
             profile,
@@ -629,7 +598,6 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             volume,
             wall_velocity,
             packed,
-            packed_pos,
             out,
             profile,
         );
@@ -665,7 +633,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
     fn check_rates(&self, half: bool) -> Result<(), SolverError> {
         let rates = if half { &self.rates_half } else { &self.rates };
         let kind = &self.particles.kind;
-        let bad = (0..rates.len()).into_par_iter().find_first(|&i| {
+        let bad = first_where(rates.len(), |i| {
             let r = &rates[i];
             !r.density_rate.is_finite()
                 || (kind[i].is_fluid() && !r.acceleration.iter().all(|v| v.is_finite()))
@@ -700,27 +668,31 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         let rates = &self.rates;
         let visc = &self.viscosity;
         // One deterministic reduction: (max |a|, its particle, max μ_ab, max ν).
-        let (amax, ia, mu_max, nu_max) = (0..p.len())
+        let n = p.len();
+        let pick = |a: (f64, usize, f64, f64), b: (f64, usize, f64, f64)| {
+            let (am, ai) = if b.0 > a.0 || (b.0 == a.0 && b.1 < a.1) {
+                (b.0, b.1)
+            } else {
+                (a.0, a.1)
+            };
+            (am, ai, a.2.max(b.2), a.3.max(b.3))
+        };
+        let none = (0.0, usize::MAX, 0.0, 0.0);
+        let (amax, ia, mu_max, nu_max) = (0..n.div_ceil(SCAN_CHUNK))
             .into_par_iter()
-            .map(|i| {
-                let r = &rates[i];
-                if p.kind[i].is_fluid() {
-                    (r.acceleration.norm(), i, r.max_mu, visc[i] / p.density[i])
-                } else {
-                    (0.0, usize::MAX, r.max_mu, 0.0)
-                }
+            .map(|c| {
+                (c * SCAN_CHUNK..((c + 1) * SCAN_CHUNK).min(n))
+                    .map(|i| {
+                        let r = &rates[i];
+                        if p.kind[i].is_fluid() {
+                            (r.acceleration.norm(), i, r.max_mu, visc[i] / p.density[i])
+                        } else {
+                            (0.0, usize::MAX, r.max_mu, 0.0)
+                        }
+                    })
+                    .fold(none, pick)
             })
-            .reduce(
-                || (0.0, usize::MAX, 0.0, 0.0),
-                |a, b| {
-                    let (am, ai) = if b.0 > a.0 || (b.0 == a.0 && b.1 < a.1) {
-                        (b.0, b.1)
-                    } else {
-                        (a.0, a.1)
-                    };
-                    (am, ai, a.2.max(b.2), a.3.max(b.3))
-                },
-            );
+            .reduce(|| none, pick);
         let ia = if ia == usize::MAX { 0 } else { ia };
         let h = self.kernel.smoothing_length();
         let c_max = self.phases.sound_speed.iter().copied().fold(0.0, f64::max);
@@ -912,7 +884,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         let (lo_f, hi_f) = self.config.density_limits;
         let rho0 = &self.phases.rest_density;
         let (dmin, dmax) = (self.domain_min, self.domain_max);
-        let bad = (0..p.len()).into_par_iter().find_first(|&i| {
+        let bad = first_where(p.len(), |i| {
             let x = &next.position[i];
             let v = &next.velocity[i];
             let r = next.density[i];
@@ -1046,6 +1018,17 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
     }
 }
 
+/// Particles per task in the scans over all particles (checks, reductions).
+const SCAN_CHUNK: usize = 4096;
+
+/// The first index `i < n` with `bad(i)`, scanning chunks in parallel
+/// (the answer does not depend on the number of threads).
+fn first_where<F: Fn(usize) -> bool + Sync>(n: usize, bad: F) -> Option<usize> {
+    (0..n.div_ceil(SCAN_CHUNK))
+        .into_par_iter()
+        .find_map_first(|c| (c * SCAN_CHUNK..((c + 1) * SCAN_CHUNK).min(n)).find(|&i| bad(i)))
+}
+
 /// Position and velocity at `t1` of boundary particle `i`, whose state is
 /// at `t0`: fixed walls stay, moving walls follow their prescribed motion
 /// exactly (piecewise-linear displacement).
@@ -1068,8 +1051,9 @@ fn boundary_state<const D: usize>(
     }
 }
 
-/// One force evaluation: grid, pressure, viscosity, rates. Returns the
-/// first particle outside the grid on failure.
+/// One force evaluation: grid, pressure, packed neighbour arrays, boundary
+/// rates, viscosity, fluid rates. Returns the first particle outside the
+/// grid on failure.
 #[allow(clippy::too_many_arguments)]
 fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
     ctx: &Ctx<'_, K, E, R, D>,
@@ -1082,8 +1066,7 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
     viscosity: &mut [f64],
     volume: &mut [f64],
     wall_velocity: &mut [SVector<f64, D>],
-    packed: &mut [Packed<D>],
-    packed_pos: &mut [SVector<f64, D>],
+    pk: &mut Packed<D>,
     rates: &mut [Rates<D>],
     prof: &mut StepProfile,
 ) -> Result<(), usize> {
@@ -1094,13 +1077,29 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
         clock = now;
     };
     grid.build(pos).map_err(|e| e.particle)?;
-    lap(&mut prof.grid);
     let grid = &*grid;
     let mats = ctx.materials;
     let phase = ctx.phase;
     let kind = ctx.kind;
     let mass = ctx.mass;
     let kernel = ctx.kernel;
+    let n = pos.len();
+    let fluid = |i: usize| kind[i].is_fluid();
+    // Gather what the pair loops read about a neighbour into arrays in cell
+    // order: the loops then stream through memory, four lanes at a time.
+    let sorted = grid.sorted();
+    let at = |k: usize| sorted[k] as usize;
+    for d in 0..D {
+        gather(&mut pk.pos[d], n, |k| pos[at(k)][d]);
+        gather(&mut pk.vel[d], n, |k| vel[at(k)][d]);
+    }
+    gather(&mut pk.density, n, |k| rho[at(k)]);
+    gather(&mut pk.mass, n, |k| mass[at(k)]);
+    gather(&mut pk.sound_speed, n, |k| {
+        ctx.phases.sound_speed[phase[at(k)] as usize]
+    });
+    gather(&mut pk.tag, n, |k| tag_of(fluid(at(k)), phase[at(k)]));
+    lap(&mut prof.grid);
     pressure
         .par_iter_mut()
         .zip(volume.par_iter_mut())
@@ -1110,229 +1109,97 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
             *vol = mass[i] / rho[i];
         });
     let volume = &*volume;
+    let pressure = &*pressure;
+    gather(&mut pk.pressure, n, |k| pressure[at(k)]);
+    gather(&mut pk.volume, n, |k| volume[at(k)]);
     lap(&mut prof.pressure);
     // Boundary particles: continuity with fluid neighbours (DBC), and for
-    // the viscous terms the no-slip velocity of Adami et al. (2012),
-    // v_w = 2 v_prescribed − ṽ, ṽ the Shepard average of the fluid around.
+    // the viscous terms the no-slip velocity of Adami et al. (2012).
     let needs_wall_velocity = ctx.any_viscosity || R::NEEDS_STRAIN_RATE;
-    rates
-        .par_iter_mut()
-        .zip(wall_velocity.par_iter_mut())
-        .enumerate()
-        .for_each(|(a, (out, vw))| {
-            if kind[a].is_fluid() {
-                return;
-            }
-            let va = vel[a];
-            let mut drho = 0.0;
-            let mut nb = 0u32;
-            let mut vsum = SVector::<f64, D>::zeros();
-            let mut wsum = 0.0;
-            grid.for_each_neighbour(pos, a, |b, r, r2| {
-                if !kind[b].is_fluid() {
-                    return;
-                }
-                nb += 1;
-                let rr = r2.sqrt();
-                let gw = r * kernel.f(rr);
-                drho += volume[b] * (va - vel[b]).dot(&gw);
-                if needs_wall_velocity {
-                    let w = kernel.w(rr);
-                    vsum += vel[b] * w;
-                    wsum += w;
-                }
-            });
-            *vw = if wsum > 0.0 {
-                va * 2.0 - vsum / wsum
-            } else {
-                va
-            };
-            *out = Rates {
-                density_rate: rho[a] * drho,
-                neighbours: nb,
-                ..Rates::default()
-            };
-        });
-    let wall_velocity = &*wall_velocity;
-    lap(&mut prof.boundary);
-    // Gather what the pair loops read about a neighbour into one record per
-    // particle, stored in cell order: the loops then stream through memory.
-    let sorted = grid.sorted();
-    packed
-        .par_iter_mut()
-        .zip(packed_pos.par_iter_mut())
-        .enumerate()
-        .for_each(|(k, (out, out_pos))| {
-            let b = sorted[k] as usize;
-            let fluid = kind[b].is_fluid();
-            *out_pos = pos[b];
-            *out = Packed {
-                velocity: vel[b],
-                viscous_velocity: if fluid { vel[b] } else { wall_velocity[b] },
-                volume: volume[b],
-                pressure: pressure[b],
-                density: rho[b],
-                mass: mass[b],
-                // Strain-rate-dependent viscosities are filled in below.
-                viscosity: if fluid {
-                    mats[phase[b] as usize].rheology.effective_viscosity(0.0)
+    boundary_pass(
+        kernel,
+        grid,
+        pk,
+        fluid,
+        pos,
+        vel,
+        rho,
+        rates,
+        needs_wall_velocity.then_some(&mut *wall_velocity),
+    );
+    if needs_wall_velocity {
+        let wall_velocity = &*wall_velocity;
+        for d in 0..D {
+            gather(&mut pk.visc_vel[d], n, |k| {
+                let b = at(k);
+                if fluid(b) {
+                    vel[b][d]
                 } else {
-                    0.0
-                },
-                sound_speed: ctx.phases.sound_speed[phase[b] as usize],
-                phase: phase[b],
-                fluid,
-            };
-        });
-    lap(&mut prof.grid);
-    if R::NEEDS_STRAIN_RATE {
-        let packed_ro = &*packed;
-        let packed_pos_ro = &*packed_pos;
-        let s2 = grid.support_squared();
-        viscosity.par_iter_mut().enumerate().for_each(|(a, out)| {
-            if !kind[a].is_fluid() {
-                *out = 0.0;
-                return;
-            }
-            let va = vel[a];
-            let pos_a = pos[a];
-            // (∇v)_a = Σ_b V_b (v_b − v_a) ⊗ ∇_a W_ab (walls with their no-slip velocity).
-            let mut gv = SMatrix::<f64, D, D>::zeros();
-            grid.for_each_segment(&pos_a, |k0, k1, shift| {
-                for (xb, nbr) in packed_pos_ro[k0..k1].iter().zip(&packed_ro[k0..k1]) {
-                    let mut r = pos_a - xb;
-                    r[0] += shift;
-                    let r2 = r.norm_squared();
-                    if r2 >= s2 {
-                        continue;
-                    }
-                    let gw = r * kernel.f(r2.sqrt());
-                    gv += (nbr.viscous_velocity - va) * (gw.transpose() * nbr.volume);
+                    wall_velocity[b][d]
                 }
             });
-            let d = (gv + gv.transpose()) * 0.5;
-            *out = mats[phase[a] as usize]
-                .rheology
-                .effective_viscosity(strain_rate_magnitude(&d));
-        });
-        let viscosity_ro = &*viscosity;
-        packed
+        }
+    }
+    lap(&mut prof.boundary);
+    if R::NEEDS_STRAIN_RATE {
+        let pk_ro = &*pk;
+        viscosity
             .par_iter_mut()
             .enumerate()
-            .for_each(|(k, p)| p.viscosity = viscosity_ro[sorted[k] as usize]);
+            .for_each_init(new_runs, |runs, (a, out)| {
+                *out = if fluid(a) {
+                    let gv = velocity_gradient(kernel, grid, pk_ro, &pos[a], &vel[a], runs);
+                    let d = (gv + gv.transpose()) * 0.5;
+                    mats[phase[a] as usize]
+                        .rheology
+                        .effective_viscosity(strain_rate_magnitude(&d))
+                } else {
+                    0.0
+                };
+            });
     } else {
         viscosity.par_iter_mut().enumerate().for_each(|(a, out)| {
-            *out = if kind[a].is_fluid() {
+            *out = if fluid(a) {
                 mats[phase[a] as usize].rheology.effective_viscosity(0.0)
             } else {
                 0.0
             };
         });
     }
-    lap(&mut prof.viscosity);
-    let pressure = &*pressure;
     let viscosity = &*viscosity;
+    gather(&mut pk.viscosity, n, |k| viscosity[at(k)]);
+    lap(&mut prof.viscosity);
     let h = kernel.smoothing_length();
-    let eta2 = 0.01 * h * h;
-    let alpha = ctx.config.artificial_viscosity;
-    let delta = ctx.config.density_diffusion.unwrap_or(0.0);
-    let use_delta = delta > 0.0;
-    let xsph_eps = ctx.config.xsph.unwrap_or(0.0);
-    let use_xsph = xsph_eps > 0.0;
-    let any_visc = ctx.any_viscosity;
-    let c0 = &ctx.phases.sound_speed;
-    let rho0 = &ctx.phases.rest_density;
-    let z = D - 1;
-    let gz = ctx.gravity[z].abs();
-    let gravity = ctx.gravity;
-    let packed = &*packed;
-    let packed_pos = &*packed_pos;
-    rates.par_iter_mut().enumerate().for_each(|(a, out)| {
-        if !kind[a].is_fluid() {
-            return;
-        }
-        let pa = phase[a] as usize;
-        let pha = phase[a];
-        let va = vel[a];
-        let rhoa = rho[a];
-        let pra = pressure[a];
-        let mua = viscosity[a];
-        let c0a = c0[pa];
-        let diff_coef = delta * h * c0a;
-        let hydro = rho0[pa] * gz / (c0a * c0a);
-        let pos_a = pos[a];
-        let mut drho = 0.0;
-        let mut nb = 0u32;
-        // Sums without the 1/ρ_a factors, applied once at the end.
-        let mut acc_p = SVector::<f64, D>::zeros(); // Σ (P_a + P_b) V_b ∇W
-        let mut acc_v = SVector::<f64, D>::zeros(); // Σ m_b Π_ab ∇W
-        let mut acc_l = SVector::<f64, D>::zeros(); // Σ 2μ̃ V_b F r²/(r²+η²) v_ab
-        let mut xs = SVector::<f64, D>::zeros();
-        let mut mu_max = 0.0f64;
-        let mut diff = 0.0;
-        let s2 = grid.support_squared();
-        grid.for_each_segment(&pos_a, |k0, k1, shift| {
-            for (xb, nbr) in packed_pos[k0..k1].iter().zip(&packed[k0..k1]) {
-                let mut r = pos_a - xb;
-                r[0] += shift;
-                let r2 = r.norm_squared();
-                // The particle itself (r = 0) adds nothing to any sum below
-                // except the neighbour count, corrected after the loop.
-                if r2 >= s2 {
-                    continue;
-                }
-                nb += 1;
-                let rr = r2.sqrt();
-                let f = kernel.f(rr);
-                let gw = r * f;
-                let vab = va - nbr.velocity;
-                let volb = nbr.volume;
-                drho += volb * vab.dot(&gw);
-                acc_p += gw * ((pra + nbr.pressure) * volb);
-                // Branch-free Monaghan term: only approaching pairs (v·r < 0)
-                // contribute; the common 1/(r² + η²) serves both viscosities.
-                let inv_r2e = 1.0 / (r2 + eta2);
-                let mu_ab = h * vab.dot(&r).min(0.0) * inv_r2e;
-                mu_max = mu_max.max(-mu_ab);
-                let cbar = 0.5 * (c0a + nbr.sound_speed);
-                acc_v += gw * (nbr.mass * alpha * cbar * mu_ab * 2.0 / (rhoa + nbr.density));
-                if any_visc {
-                    let mub = if nbr.fluid { nbr.viscosity } else { mua };
-                    let sum = mua + mub;
-                    if sum > 0.0 {
-                        // Harmonic mean; equal viscosities (the common case) skip the division.
-                        let mu_pair = if mub == mua {
-                            mua
-                        } else {
-                            2.0 * mua * mub / sum
-                        };
-                        acc_l +=
-                            (va - nbr.viscous_velocity) * (2.0 * mu_pair * volb * f * r2 * inv_r2e);
-                    }
-                }
-                if nbr.fluid && nbr.phase == pha {
-                    if use_delta {
-                        // Fourtakas et al. (2019): remove the hydrostatic part
-                        // ρ0 g (z_a − z_b)/c0² of the density difference.
-                        let dyn_diff = (nbr.density - rhoa) - hydro * r[z];
-                        diff += -2.0 * dyn_diff * f * volb;
-                    }
-                    if use_xsph {
-                        xs -= vab * (nbr.mass / (0.5 * (rhoa + nbr.density)) * kernel.w(rr));
-                    }
-                }
+    let prm = FluidParams {
+        h,
+        eta2: 0.01 * h * h,
+        alpha: ctx.config.artificial_viscosity,
+        delta: ctx.config.density_diffusion.unwrap_or(0.0),
+        xsph: ctx.config.xsph.unwrap_or(0.0),
+        any_viscosity: ctx.any_viscosity,
+        gravity: ctx.gravity,
+    };
+    let pk = &*pk;
+    rates
+        .par_iter_mut()
+        .enumerate()
+        .for_each_init(new_runs, |runs, (a, out)| {
+            if !fluid(a) {
+                return;
             }
+            let pa = phase[a] as usize;
+            let me = FluidSelf {
+                pos: pos[a],
+                vel: vel[a],
+                density: rho[a],
+                pressure: pressure[a],
+                viscosity: viscosity[a],
+                sound_speed: ctx.phases.sound_speed[pa],
+                rest_density: ctx.phases.rest_density[pa],
+                phase: phase[a],
+            };
+            *out = fluid_rates(kernel, grid, pk, &prm, &me, runs);
         });
-        let inv_rhoa = 1.0 / rhoa;
-        let acc = (acc_l - acc_p) * inv_rhoa + acc_v;
-        *out = Rates {
-            acceleration: acc + gravity,
-            density_rate: rhoa * drho + diff_coef * diff,
-            xsph: xs * xsph_eps,
-            max_mu: mu_max,
-            neighbours: nb.saturating_sub(1),
-        };
-    });
     lap(&mut prof.fluid);
     Ok(())
 }

@@ -1,7 +1,7 @@
 //! Wendland C2 kernel (Wendland 1995), the "quintic" kernel of SPHysics and
 //! DualSPHysics.
 
-use crate::{check_dimension, check_smoothing_length, Kernel, KernelError};
+use crate::{check_dimension, check_smoothing_length, f64x4, Kernel, KernelError};
 use std::f64::consts::PI;
 
 /// Wendland C2 kernel: `W(q) = σ_D (1 − q/2)⁴ (2q + 1)` for `q = r/h < 2`,
@@ -81,5 +81,29 @@ impl<const D: usize> Kernel<D> for WendlandC2<D> {
         let q = r * self.inv_h;
         let t = (1.0 - 0.5 * q).max(0.0);
         -5.0 * self.sigma * t * t * t * self.inv_h * self.inv_h
+    }
+
+    #[inline(always)]
+    fn w_lanes(&self, r: f64x4) -> f64x4 {
+        let outside = r.simd_ge(f64x4::splat(2.0 * self.h));
+        let q = r * f64x4::splat(self.inv_h);
+        let t = (f64x4::ONE - f64x4::splat(0.5) * q).fast_max(f64x4::ZERO);
+        let t2 = t * t;
+        let w = f64x4::splat(self.sigma) * t2 * t2 * (f64x4::splat(2.0) * q + f64x4::ONE);
+        outside.select(f64x4::ZERO, w)
+    }
+
+    #[inline(always)]
+    fn f_lanes(&self, r: f64x4) -> f64x4 {
+        let outside = r.simd_ge(f64x4::splat(2.0 * self.h));
+        let q = r * f64x4::splat(self.inv_h);
+        let t = (f64x4::ONE - f64x4::splat(0.5) * q).fast_max(f64x4::ZERO);
+        let f = f64x4::splat(-5.0 * self.sigma)
+            * t
+            * t
+            * t
+            * f64x4::splat(self.inv_h)
+            * f64x4::splat(self.inv_h);
+        outside.select(f64x4::ZERO, f)
     }
 }

@@ -354,3 +354,45 @@ fn accessors() {
     assert_eq!(<WendlandC2<2> as Kernel<2>>::NAME, "wendland");
     assert_eq!(<CubicSpline<3> as Kernel<3>>::NAME, "cubic");
 }
+
+/// The SIMD lane forms are the scalar kernels bit for bit, including at and
+/// beyond the support radius, for both kernels in 1-, 2- and 3-D.
+fn lanes_match_scalar<const D: usize, K: Kernel<D>>(k: K) {
+    let s = k.support_radius();
+    let mut rs: Vec<f64> = (0..=2000).map(|i| 1.25 * s * i as f64 / 2000.0).collect();
+    rs.extend([0.5 * s, s, s * (1.0 - 1e-15), s * (1.0 + 1e-15)]);
+    while rs.len() % 4 != 0 {
+        rs.push(0.0);
+    }
+    for c in rs.chunks(4) {
+        let r = sph_kernels::f64x4::new([c[0], c[1], c[2], c[3]]);
+        let (w, f) = (k.w_lanes(r).to_array(), k.f_lanes(r).to_array());
+        for l in 0..4 {
+            assert_eq!(
+                w[l].to_bits(),
+                k.w(c[l]).to_bits(),
+                "{} w({})",
+                K::NAME,
+                c[l]
+            );
+            assert_eq!(
+                f[l].to_bits(),
+                k.f(c[l]).to_bits(),
+                "{} f({})",
+                K::NAME,
+                c[l]
+            );
+        }
+    }
+}
+
+#[test]
+fn simd_lanes_equal_scalar_kernels() {
+    let h = 0.0137;
+    lanes_match_scalar(WendlandC2::<1>::new(h).unwrap());
+    lanes_match_scalar(WendlandC2::<2>::new(h).unwrap());
+    lanes_match_scalar(WendlandC2::<3>::new(h).unwrap());
+    lanes_match_scalar(CubicSpline::<1>::new(h).unwrap());
+    lanes_match_scalar(CubicSpline::<2>::new(h).unwrap());
+    lanes_match_scalar(CubicSpline::<3>::new(h).unwrap());
+}

@@ -11,8 +11,7 @@
 //! sum per lane, added in a fixed order at the end), so the result does not
 //! depend on the number of threads.
 
-use crate::grid::NeighbourGrid;
-use crate::solver::Rates;
+use crate::grid::{NeighbourGrid, Runs};
 use nalgebra::{SMatrix, SVector};
 use rayon::prelude::*;
 use sph_kernels::{f64x4, Kernel};
@@ -25,27 +24,27 @@ const WALL_TAG: f64 = -1.0;
 
 /// Loads lanes `k..k + 4` of `s` (which is padded by [`LANES`]).
 #[inline(always)]
-fn load(s: &[f64], k: usize) -> f64x4 {
+pub(crate) fn load(s: &[f64], k: usize) -> f64x4 {
     let a: [f64; LANES] = s[k..k + LANES].try_into().expect("padded array");
     f64x4::new(a)
 }
 
 /// Lanes `0..rem` set (all of them when `rem ≥ 4`).
 #[inline(always)]
-fn lane_mask(rem: usize) -> f64x4 {
+pub(crate) fn lane_mask(rem: usize) -> f64x4 {
     f64x4::new([0.0, 1.0, 2.0, 3.0]).simd_lt(f64x4::splat(rem as f64))
 }
 
 /// Sum of the four lanes in a fixed order.
 #[inline(always)]
-fn hsum(v: f64x4) -> f64 {
+pub(crate) fn hsum(v: f64x4) -> f64 {
     let a = v.to_array();
     (a[0] + a[1]) + (a[2] + a[3])
 }
 
 /// Largest lane.
 #[inline(always)]
-fn hmax(v: f64x4) -> f64 {
+pub(crate) fn hmax(v: f64x4) -> f64 {
     let a = v.to_array();
     a[0].max(a[1]).max(a[2].max(a[3]))
 }
@@ -66,6 +65,8 @@ pub(crate) struct Packed<const D: usize> {
     pub pressure: Vec<f64>,
     /// Density, kg/m^D.
     pub density: Vec<f64>,
+    /// 1/density.
+    pub inv_density: Vec<f64>,
     /// Mass, kg.
     pub mass: Vec<f64>,
     /// Effective dynamic viscosity, Pa·s (0 on walls).
@@ -86,6 +87,7 @@ impl<const D: usize> Packed<D> {
             volume: v(),
             pressure: v(),
             density: v(),
+            inv_density: v(),
             mass: v(),
             viscosity: v(),
             sound_speed: v(),
@@ -94,7 +96,46 @@ impl<const D: usize> Packed<D> {
     }
 
     /// Number of `f64` arrays (for the memory report).
-    pub const ARRAYS: usize = 3 * D + 7;
+    pub const ARRAYS: usize = 3 * D + 8;
+
+    /// The arrays over the run `k0..k1` and the `LANES − 1` entries after
+    /// it (the padding keeps that in bounds), so that a loop over the run
+    /// loads lanes without a bounds check per array and chunk.
+    #[inline(always)]
+    pub fn run(&self, k0: usize, k1: usize) -> PackedRun<'_, D> {
+        let e = k1 + LANES - 1;
+        PackedRun {
+            len: k1 - k0,
+            pos: std::array::from_fn(|d| &self.pos[d][k0..e]),
+            vel: std::array::from_fn(|d| &self.vel[d][k0..e]),
+            visc_vel: std::array::from_fn(|d| &self.visc_vel[d][k0..e]),
+            volume: &self.volume[k0..e],
+            pressure: &self.pressure[k0..e],
+            density: &self.density[k0..e],
+            inv_density: &self.inv_density[k0..e],
+            mass: &self.mass[k0..e],
+            viscosity: &self.viscosity[k0..e],
+            sound_speed: &self.sound_speed[k0..e],
+            tag: &self.tag[k0..e],
+        }
+    }
+}
+
+/// [`Packed`] over one run of candidates, see [`Packed::run`].
+pub(crate) struct PackedRun<'a, const D: usize> {
+    /// Run length (each slice is `LANES − 1` longer).
+    pub len: usize,
+    pub pos: [&'a [f64]; D],
+    pub vel: [&'a [f64]; D],
+    pub visc_vel: [&'a [f64]; D],
+    pub volume: &'a [f64],
+    pub pressure: &'a [f64],
+    pub density: &'a [f64],
+    pub inv_density: &'a [f64],
+    pub mass: &'a [f64],
+    pub viscosity: &'a [f64],
+    pub sound_speed: &'a [f64],
+    pub tag: &'a [f64],
 }
 
 /// Fills `out[k] = value(k)` for every `k < n`, in parallel.
@@ -144,12 +185,9 @@ fn separation<const D: usize>(
     (r, r2, inside)
 }
 
-/// Scratch list of candidate runs `(k0, k1, shift)`, one per worker.
-pub(crate) type Runs = Vec<(u32, u32, f64)>;
-
-/// A new scratch list (room for the 75 runs of a periodic 3-D particle).
+/// A new scratch list of candidate runs, one per worker task.
 pub(crate) fn new_runs() -> Runs {
-    Vec::with_capacity(75)
+    Runs::default()
 }
 
 /// Visits the candidate chunks of particle `pos_a` that hold at least one
@@ -166,7 +204,7 @@ fn for_each_chunk<const D: usize, F>(
 {
     let s2 = grid.support_squared();
     grid.segments_into(pos_a, runs);
-    for &(k0, k1, shift) in runs.iter() {
+    for &(k0, k1, shift) in runs.as_slice() {
         let (k0, k1) = (k0 as usize, k1 as usize);
         let mut k = k0;
         while k < k1 {
@@ -179,83 +217,48 @@ fn for_each_chunk<const D: usize, F>(
     }
 }
 
-/// Boundary particles: density rate from their fluid neighbours (dynamic
-/// boundary condition, `dρ_a/dt = ρ_a Σ_b V_b v_ab·∇_a W_ab`), and with
-/// `wall_velocity` the no-slip velocity of Adami et al. (2012),
-/// `v_w = 2 v_a − ṽ`, ṽ the Shepard average of the fluid velocity around.
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn boundary_pass<K: Kernel<D>, const D: usize>(
+/// The no-slip velocity of boundary particles in the viscous terms (Adami
+/// et al. 2012), `v_w = 2 v_a − ṽ`, ṽ the Shepard average of the fluid
+/// velocity around; `v_a` where no fluid is near.
+pub(crate) fn wall_velocity_pass<K: Kernel<D>, const D: usize>(
     kernel: &K,
     grid: &NeighbourGrid<D>,
     pk: &Packed<D>,
     fluid: impl Fn(usize) -> bool + Sync,
     pos: &[SVector<f64, D>],
     vel: &[SVector<f64, D>],
-    rho: &[f64],
-    rates: &mut [Rates<D>],
-    wall_velocity: Option<&mut [SVector<f64, D>]>,
+    wall_velocity: &mut [SVector<f64, D>],
 ) {
-    let needs_wall_velocity = wall_velocity.is_some();
-    let one_pass = |runs: &mut Runs, a: usize, out: &mut Rates<D>| -> SVector<f64, D> {
-        let va = vel[a];
-        let mut drho = f64x4::ZERO;
-        let mut nb = f64x4::ZERO;
-        let mut vsum = [f64x4::ZERO; D];
-        let mut wsum = f64x4::ZERO;
-        for_each_chunk(grid, pk, &pos[a], runs, |k, r, r2, inside| {
-            let m = inside & load(&pk.tag, k).simd_ge(f64x4::ZERO);
-            let rr = r2.sqrt();
-            let f = m.select(kernel.f_lanes(rr), f64x4::ZERO);
-            let mut vdotgw = f64x4::ZERO;
-            for d in 0..D {
-                let vb = load(&pk.vel[d], k);
-                vdotgw += (f64x4::splat(va[d]) - vb) * (r[d] * f);
+    wall_velocity
+        .par_iter_mut()
+        .enumerate()
+        .for_each_init(new_runs, |runs, (a, vw)| {
+            if fluid(a) {
+                return;
             }
-            drho += load(&pk.volume, k) * vdotgw;
-            nb += m & f64x4::ONE;
-            if needs_wall_velocity {
-                let w = m.select(kernel.w_lanes(rr), f64x4::ZERO);
+            let kernel = *kernel;
+            let va = vel[a];
+            let mut vsum = [f64x4::ZERO; D];
+            let mut wsum = f64x4::ZERO;
+            for_each_chunk(grid, pk, &pos[a], runs, |k, _r, r2, inside| {
+                let m = inside & load(&pk.tag, k).simd_ge(f64x4::ZERO);
+                let w = m.select(kernel.w_lanes(r2.sqrt()), f64x4::ZERO);
                 for d in 0..D {
                     vsum[d] += load(&pk.vel[d], k) * w;
                 }
                 wsum += w;
-            }
+            });
+            let wsum = hsum(wsum);
+            *vw = if wsum > 0.0 {
+                let mut avg = SVector::<f64, D>::zeros();
+                for d in 0..D {
+                    avg[d] = hsum(vsum[d]) / wsum;
+                }
+                va * 2.0 - avg
+            } else {
+                va
+            };
         });
-        *out = Rates {
-            density_rate: rho[a] * hsum(drho),
-            neighbours: hsum(nb) as u32,
-            ..Rates::default()
-        };
-        let wsum = hsum(wsum);
-        if wsum > 0.0 {
-            let mut avg = SVector::<f64, D>::zeros();
-            for d in 0..D {
-                avg[d] = hsum(vsum[d]) / wsum;
-            }
-            va * 2.0 - avg
-        } else {
-            va
-        }
-    };
-    match wall_velocity {
-        Some(wv) => rates
-            .par_iter_mut()
-            .zip(wv.par_iter_mut())
-            .enumerate()
-            .for_each_init(new_runs, |runs, (a, (out, vw))| {
-                if !fluid(a) {
-                    *vw = one_pass(runs, a, out);
-                }
-            }),
-        None => rates
-            .par_iter_mut()
-            .enumerate()
-            .for_each_init(new_runs, |runs, (a, out)| {
-                if !fluid(a) {
-                    one_pass(runs, a, out);
-                }
-            }),
-    }
 }
 
 /// Velocity gradient of fluid particle `a`,
@@ -270,6 +273,7 @@ pub(crate) fn velocity_gradient<K: Kernel<D>, const D: usize>(
     va: &SVector<f64, D>,
     runs: &mut Runs,
 ) -> SMatrix<f64, D, D> {
+    let kernel = *kernel;
     let mut gv = [[f64x4::ZERO; D]; D];
     for_each_chunk(grid, pk, pos_a, runs, |k, r, r2, inside| {
         let f = inside.select(kernel.f_lanes(r2.sqrt()), f64x4::ZERO);
@@ -305,135 +309,4 @@ pub(crate) struct FluidParams<const D: usize> {
     pub any_viscosity: bool,
     /// Gravity, m/s².
     pub gravity: SVector<f64, D>,
-}
-
-/// The state of fluid particle `a` that its pair loop reads.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct FluidSelf<const D: usize> {
-    pub pos: SVector<f64, D>,
-    pub vel: SVector<f64, D>,
-    pub density: f64,
-    pub pressure: f64,
-    pub viscosity: f64,
-    pub sound_speed: f64,
-    pub rest_density: f64,
-    pub phase: u8,
-}
-
-/// Rates of fluid particle `a`: continuity with δ-SPH diffusion (Fourtakas
-/// et al. 2019, hydrostatic part removed), the symmetric pressure gradient
-/// `−(1/ρ_a) Σ_b (P_a + P_b) V_b ∇_a W_ab`, Monaghan's artificial viscosity,
-/// the Morris laminar viscosity with the harmonic mean of the two
-/// viscosities, and XSPH.
-#[inline(always)]
-pub(crate) fn fluid_rates<K: Kernel<D>, const D: usize>(
-    kernel: &K,
-    grid: &NeighbourGrid<D>,
-    pk: &Packed<D>,
-    prm: &FluidParams<D>,
-    a: &FluidSelf<D>,
-    runs: &mut Runs,
-) -> Rates<D> {
-    let s = f64x4::splat;
-    let z = D - 1;
-    let c0a = a.sound_speed;
-    let inv_rhoa = 1.0 / a.density;
-    let (use_delta, use_xsph, any_visc) = (prm.delta > 0.0, prm.xsph > 0.0, prm.any_viscosity);
-    let (h, eta2) = (s(prm.h), s(prm.eta2));
-    let (rhoa, mua) = (s(a.density), s(a.viscosity));
-    // Folded per-pair factors: the 1/ρ_a of the pressure and laminar terms,
-    // α c̄ m_b for Monaghan's, ρ_a and δ h c0 for the continuity equation.
-    let pra = s(a.pressure);
-    let inv_rho = s(inv_rhoa);
-    let alpha = s(prm.alpha);
-    let alpha_c0a = s(prm.alpha * c0a);
-    let diff_coef = s(-2.0 * prm.delta * prm.h * c0a);
-    let hydro = s(a.rest_density * prm.gravity[z].abs() / (c0a * c0a));
-    let pha = s(a.phase as f64);
-    let va: [f64x4; D] = std::array::from_fn(|d| s(a.vel[d]));
-    let mut nb = 0u32;
-    // Σ_b [−(P_a + P_b)/ρ_a V_b − m_b Π_ab] ∇_a W_ab + laminar term (m/s²).
-    let mut acc = [f64x4::ZERO; D];
-    // ρ_a Σ_b V_b v_ab·∇_a W_ab + δ-SPH diffusion (kg/m^D/s).
-    let mut drho = f64x4::ZERO;
-    let mut xs = [f64x4::ZERO; D];
-    let mut mu_max = f64x4::ZERO;
-    for_each_chunk(grid, pk, &a.pos, runs, |k, r, r2, inside| {
-        // The particle itself (r = 0) adds nothing to any sum below except
-        // the neighbour count, corrected after the loop.
-        nb += inside.to_bitmask().count_ones();
-        let rr = r2.sqrt();
-        let f = inside.select(kernel.f_lanes(rr), f64x4::ZERO);
-        let volb = load(&pk.volume, k);
-        let rhob = load(&pk.density, k);
-        let mut vab = [f64x4::ZERO; D];
-        let mut vdotgw = f64x4::ZERO;
-        let mut vdotr = f64x4::ZERO;
-        for d in 0..D {
-            vab[d] = va[d] - load(&pk.vel[d], k);
-            vdotgw += vab[d] * r[d];
-            vdotr += vab[d] * r[d];
-        }
-        vdotgw *= f;
-        // One division for 1/(r² + η²) and 1/(ρ_a + ρ_b).
-        let r2e = r2 + eta2;
-        let rho_sum = rhoa + rhob;
-        let inv = f64x4::ONE / (r2e * rho_sum);
-        let inv_r2e = inv * rho_sum;
-        // Monaghan term, approaching pairs only (v·r < 0):
-        // −m_b Π_ab = m_b α c̄ μ_ab 2/(ρ_a + ρ_b), μ_ab = h v·r/(r² + η²).
-        let mu_ab = h * vdotr.fast_min(f64x4::ZERO) * inv_r2e;
-        mu_max = mu_max.fast_max(inside.select(-mu_ab, f64x4::ZERO));
-        // α c̄ 2 = α (c_a + c_b).
-        let alpha_c = alpha_c0a + alpha * load(&pk.sound_speed, k);
-        let c_visc = load(&pk.mass, k) * alpha_c * (mu_ab * inv * r2e);
-        let c_p = (pra + load(&pk.pressure, k)) * volb * inv_rho;
-        let c_gw = (c_visc - c_p) * f;
-        for d in 0..D {
-            acc[d] += r[d] * c_gw;
-        }
-        let tag = load(&pk.tag, k);
-        if any_visc {
-            let mub = tag.simd_ge(f64x4::ZERO).select(load(&pk.viscosity, k), mua);
-            // Harmonic mean; equal viscosities (and two zeros) keep μ_a.
-            let mu_pair = mub
-                .simd_eq(mua)
-                .select(mua, s(2.0) * mua * mub / (mua + mub));
-            let cl = s(2.0) * mu_pair * volb * f * r2 * inv_r2e * inv_rho;
-            for d in 0..D {
-                acc[d] += (va[d] - load(&pk.visc_vel[d], k)) * cl;
-            }
-        }
-        let mut drho_pair = rhoa * volb * vdotgw;
-        if use_delta || use_xsph {
-            let same = tag.simd_eq(pha);
-            if use_delta {
-                // Fourtakas et al. (2019): remove the hydrostatic part
-                // ρ0 g (z_a − z_b)/c0² of the density difference.
-                let dyn_diff = (rhob - rhoa) - hydro * r[z];
-                drho_pair += same.select(diff_coef * dyn_diff * f * volb, f64x4::ZERO);
-            }
-            if use_xsph {
-                let w = (same & inside).select(kernel.w_lanes(rr), f64x4::ZERO);
-                let cx = load(&pk.mass, k) * s(2.0) * inv * r2e * w;
-                for d in 0..D {
-                    xs[d] -= vab[d] * cx;
-                }
-            }
-        }
-        drho += drho_pair;
-    });
-    let mut accel = prm.gravity;
-    let mut xsph = SVector::<f64, D>::zeros();
-    for d in 0..D {
-        accel[d] += hsum(acc[d]);
-        xsph[d] = hsum(xs[d]) * prm.xsph;
-    }
-    Rates {
-        acceleration: accel,
-        density_rate: hsum(drho),
-        xsph,
-        max_mu: hmax(mu_max),
-        neighbours: nb.saturating_sub(1),
-    }
 }

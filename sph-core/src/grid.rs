@@ -25,6 +25,7 @@ pub struct NeighbourGrid<const D: usize> {
     cell_start: Vec<u32>,
     cursor: Vec<u32>,
     sorted: Vec<u32>,
+    rank: Vec<u32>,
 }
 
 /// The first particle found outside the grid's domain.
@@ -61,6 +62,7 @@ impl<const D: usize> NeighbourGrid<D> {
             cell_start: Vec::new(),
             cursor: Vec::new(),
             sorted: Vec::new(),
+            rank: Vec::new(),
         }
     }
 
@@ -137,12 +139,14 @@ impl<const D: usize> NeighbourGrid<D> {
             self.cell_start[i + 1] += self.cell_start[i];
         }
         self.sorted.resize(n, 0);
+        self.rank.resize(n, 0);
         // Scatter with a running cursor per cell (reuse a copy of the starts).
         self.cursor.clear();
         self.cursor.extend_from_slice(&self.cell_start[..ncell]);
         for (i, &c) in self.cell_of.iter().enumerate() {
             let slot = &mut self.cursor[c as usize];
             self.sorted[*slot as usize] = i as u32;
+            self.rank[i] = *slot;
             *slot += 1;
         }
         Ok(())
@@ -199,7 +203,6 @@ impl<const D: usize> NeighbourGrid<D> {
         let Some(ca) = self.coords_of(pa) else {
             return;
         };
-        let nx = self.dims[0] as isize;
         // Rows of cells over the higher dimensions (offsets −2..=2); within
         // a row, cells x−2..x+2 are contiguous in the sorted array.
         let rows = 5usize.pow(D as u32 - 1);
@@ -220,25 +223,183 @@ impl<const D: usize> NeighbourGrid<D> {
             if !valid {
                 continue;
             }
-            let x0 = ca[0] as isize - 2;
-            let x1 = ca[0] as isize + 2;
-            let lo = x0.max(0) as usize;
-            let hi = x1.min(nx - 1) as usize;
-            match self.periodic_length {
-                None => self.segment(&c, lo, hi, 0.0, &mut f),
-                Some(len) => {
-                    // nx >= 6 (period >= 3 support radii): no cell twice.
-                    if x0 < 0 {
-                        // Images of the last columns, shifted by −L: r_ab gets +L.
-                        self.segment(&c, (nx + x0) as usize, (nx - 1) as usize, len, &mut f);
-                    }
-                    self.segment(&c, lo, hi, 0.0, &mut f);
-                    if x1 >= nx {
-                        self.segment(&c, 0, (x1 - nx) as usize, -len, &mut f);
-                    }
+            self.row_segments(&c, ca[0], &mut f);
+        }
+    }
+
+    /// The runs of one row of cells `row` (its x coordinate ignored): cells
+    /// `x − 2 ..= x + 2`, split across a periodic boundary.
+    #[inline(always)]
+    fn row_segments<F: FnMut(usize, usize, f64)>(&self, row: &[usize; D], x: usize, f: &mut F) {
+        let nx = self.dims[0] as isize;
+        let x0 = x as isize - 2;
+        let x1 = x as isize + 2;
+        let lo = x0.max(0) as usize;
+        let hi = x1.min(nx - 1) as usize;
+        match self.periodic_length {
+            None => self.segment(row, lo, hi, 0.0, f),
+            Some(len) => {
+                // nx >= 6 (period >= 3 support radii): no cell twice.
+                if x0 < 0 {
+                    // Images of the last columns, shifted by −L: r_ab gets +L.
+                    self.segment(row, (nx + x0) as usize, (nx - 1) as usize, len, f);
+                }
+                self.segment(row, lo, hi, 0.0, f);
+                if x1 >= nx {
+                    self.segment(row, 0, (x1 - nx) as usize, -len, f);
                 }
             }
         }
+    }
+
+    /// Runs of the *forward* candidates of the particle at sorted index
+    /// `k_a` in cell `ca`, for sweeps that evaluate each pair once: the
+    /// particles after it in its own cell and cells x+1, x+2 of its row
+    /// ([`own_row_forward_into`](Self::own_row_forward_into)), and every
+    /// row whose offset (read from the slowest axis down) is positive
+    /// ([`forward_rows_into`](Self::forward_rows_into), the same for every
+    /// particle of a cell). Every unordered pair within the support is
+    /// visited from exactly one of its two particles.
+    pub fn forward_segments_into(&self, k_a: usize, ca: &[usize; D], out: &mut Runs) {
+        let mut rows = Runs::default();
+        self.own_row_forward_into(k_a, ca, out);
+        self.forward_rows_into(ca, &mut rows);
+        for &(k0, k1, shift) in rows.as_slice() {
+            out.push(k0 as usize, k1 as usize, shift);
+        }
+    }
+
+    /// The own-row part of [`forward_segments_into`](Self::forward_segments_into)
+    /// (cleared first).
+    #[inline(always)]
+    pub fn own_row_forward_into(&self, k_a: usize, ca: &[usize; D], out: &mut Runs) {
+        out.clear();
+        let nx = self.dims[0] as isize;
+        let x1 = ca[0] as isize + 2;
+        let mut c1 = *ca;
+        c1[0] = x1.min(nx - 1) as usize;
+        let end = self.cell_start[self.linear(&c1) + 1] as usize;
+        if end > k_a + 1 {
+            out.push(k_a + 1, end, 0.0);
+        }
+        if let Some(len) = self.periodic_length {
+            if x1 >= nx {
+                self.segment(ca, 0, (x1 - nx) as usize, -len, &mut |k0, k1, shift| {
+                    out.push(k0, k1, shift)
+                });
+            }
+        }
+    }
+
+    /// The forward rows of cell `ca` (cleared first): see
+    /// [`forward_segments_into`](Self::forward_segments_into).
+    #[inline(always)]
+    pub fn forward_rows_into(&self, ca: &[usize; D], out: &mut Runs) {
+        out.clear();
+        let mut push = |k0: usize, k1: usize, shift: f64| out.push(k0, k1, shift);
+        let rows = 5usize.pow(D as u32 - 1);
+        for row in 0..rows {
+            let mut c = *ca;
+            let mut code = row;
+            let mut valid = true;
+            let mut lead = 0isize;
+            for d in 1..D {
+                let off = (code % 5) as isize - 2;
+                code /= 5;
+                if off != 0 {
+                    // Digits run from the fastest axis to the slowest: the
+                    // last nonzero one decides the direction.
+                    lead = off;
+                }
+                let v = ca[d] as isize + off;
+                if v < 0 || v >= self.dims[d] as isize {
+                    valid = false;
+                }
+                c[d] = v.max(0) as usize;
+            }
+            if valid && lead > 0 {
+                self.row_segments(&c, ca[0], &mut push);
+            }
+        }
+    }
+
+    /// Calls `f(cell, ca, k0, k1)` for every non-empty cell of the layers
+    /// `z0..z1` of the slowest axis, in cell order: its linear index,
+    /// coordinates and range `k0..k1` in [`sorted`](Self::sorted).
+    #[inline(always)]
+    pub fn for_each_cell_in_layers<F: FnMut(usize, &[usize; D], usize, usize)>(
+        &self,
+        z0: usize,
+        z1: usize,
+        mut f: F,
+    ) {
+        let per_layer: usize = self.dims[..D - 1].iter().product();
+        let mut c = [0usize; D];
+        for z in z0..z1.min(self.dims[D - 1]) {
+            c[D - 1] = z;
+            for d in 0..D - 1 {
+                c[d] = 0;
+            }
+            let first = z * per_layer;
+            for cell in first..first + per_layer {
+                let (k0, k1) = (
+                    self.cell_start[cell] as usize,
+                    self.cell_start[cell + 1] as usize,
+                );
+                if k1 > k0 {
+                    f(cell, &c, k0, k1);
+                }
+                // Next cell of the layer (odometer over the fast axes).
+                for d in 0..D - 1 {
+                    c[d] += 1;
+                    if c[d] < self.dims[d] {
+                        break;
+                    }
+                    c[d] = 0;
+                }
+            }
+        }
+    }
+
+    /// Cell coordinates of linear cell index `cell`.
+    #[inline(always)]
+    pub fn cell_coords(&self, cell: usize) -> [usize; D] {
+        let mut c = [0usize; D];
+        let mut rest = cell;
+        for d in 0..D {
+            c[d] = rest % self.dims[d];
+            rest /= self.dims[d];
+        }
+        c
+    }
+
+    /// Linear cell index of every particle (storage order), from the last
+    /// [`build`](Self::build).
+    #[inline(always)]
+    pub fn cell_of(&self) -> &[u32] {
+        &self.cell_of
+    }
+
+    /// Position of every particle (storage order) in
+    /// [`sorted`](Self::sorted): `sorted[rank[i]] == i`.
+    #[inline(always)]
+    pub fn rank(&self) -> &[u32] {
+        &self.rank
+    }
+
+    /// Sorted index of the first particle in layer `z` of the slowest axis
+    /// (cells with coordinate `z` along axis `D − 1`); `layer_start(layers())`
+    /// is the particle count.
+    #[inline(always)]
+    pub fn layer_start(&self, z: usize) -> usize {
+        let per_layer: usize = self.dims[..D - 1].iter().product();
+        self.cell_start[(z * per_layer).min(self.cell_count())] as usize
+    }
+
+    /// Number of cell layers along the slowest axis (`D − 1`).
+    #[inline(always)]
+    pub fn layers(&self) -> usize {
+        self.dims[D - 1]
     }
 
     #[inline(always)]
@@ -263,12 +424,11 @@ impl<const D: usize> NeighbourGrid<D> {
 
     /// The runs of [`NeighbourGrid::for_each_segment`] written into `out`
     /// (cleared first), so that a hot loop can walk them without a
-    /// callback: sorted-array range `k0..k1` and the shift (m) added to
-    /// `r_ab.x` for periodic images.
+    /// callback.
     #[inline(always)]
-    pub fn segments_into(&self, pa: &SVector<f64, D>, out: &mut Vec<(u32, u32, f64)>) {
+    pub fn segments_into(&self, pa: &SVector<f64, D>, out: &mut Runs) {
         out.clear();
-        self.for_each_segment(pa, |k0, k1, shift| out.push((k0 as u32, k1 as u32, shift)));
+        self.for_each_segment(pa, |k0, k1, shift| out.push(k0, k1, shift));
     }
 
     /// Particle indices sorted by cell (what the segments index into).
@@ -287,6 +447,48 @@ impl<const D: usize> NeighbourGrid<D> {
     #[inline(always)]
     pub fn support_squared(&self) -> f64 {
         self.support2
+    }
+}
+
+/// Most runs one particle can have: 5² rows in 3-D, each split in three
+/// across a periodic boundary.
+pub const MAX_RUNS: usize = 75;
+
+/// A fixed-capacity list of candidate runs `(k0, k1, shift)`: sorted-array
+/// range `k0..k1` and the shift (m) added to `r_ab.x` for periodic images.
+/// One per worker task, reused from particle to particle (no allocation).
+#[derive(Debug, Clone, Copy)]
+pub struct Runs {
+    len: usize,
+    runs: [(u32, u32, f64); MAX_RUNS],
+}
+
+impl Default for Runs {
+    fn default() -> Self {
+        Self {
+            len: 0,
+            runs: [(0, 0, 0.0); MAX_RUNS],
+        }
+    }
+}
+
+impl Runs {
+    /// Empties the list.
+    #[inline(always)]
+    pub fn clear(&mut self) {
+        self.len = 0;
+    }
+
+    #[inline(always)]
+    fn push(&mut self, k0: usize, k1: usize, shift: f64) {
+        self.runs[self.len] = (k0 as u32, k1 as u32, shift);
+        self.len += 1;
+    }
+
+    /// The runs.
+    #[inline(always)]
+    pub fn as_slice(&self) -> &[(u32, u32, f64)] {
+        &self.runs[..self.len]
     }
 }
 
@@ -333,8 +535,69 @@ mod tests {
         out
     }
 
+    /// Pairs `(a, b)` and `(b, a)` from the forward runs; each unordered
+    /// pair must appear once, so both orders together equal the full set.
+    fn forward_pairs<const D: usize>(
+        g: &NeighbourGrid<D>,
+        pos: &[SVector<f64, D>],
+    ) -> Vec<(usize, usize)> {
+        let mut out = Vec::new();
+        let mut runs = Runs::default();
+        let sorted = g.sorted();
+        for (ka, &a) in sorted.iter().enumerate() {
+            let a = a as usize;
+            assert_eq!(g.rank()[a] as usize, ka);
+            let ca = g.cell_coords(g.cell_of()[a] as usize);
+            g.forward_segments_into(ka, &ca, &mut runs);
+            for &(k0, k1, shift) in runs.as_slice() {
+                for &b in &sorted[k0 as usize..k1 as usize] {
+                    let b = b as usize;
+                    let mut r = pos[a] - pos[b];
+                    r[0] += shift;
+                    if r.norm_squared() < g.support_squared() {
+                        out.push((a, b));
+                        out.push((b, a));
+                    }
+                }
+            }
+        }
+        for a in 0..pos.len() {
+            out.push((a, a));
+        }
+        out.sort();
+        out
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(48))]
+        #[test]
+        fn forward_runs_visit_every_pair_once_2d(
+            pts in prop::collection::vec((0.0f64..1.0, 0.0f64..0.6), 1..300),
+            support in 0.05f64..0.2,
+            periodic in any::<bool>(),
+        ) {
+            let pos: Vec<_> = pts.iter().map(|&(x, y)| Vector2::new(x, y)).collect();
+            let mut g = NeighbourGrid::new(Vector2::zeros(), Vector2::new(1.0, 0.6), support, periodic);
+            g.build(&pos).unwrap();
+            let mut bf = brute_force_pairs(&pos, support, periodic.then_some(1.0));
+            bf.sort();
+            prop_assert_eq!(forward_pairs(&g, &pos), bf);
+        }
+
+        #[test]
+        fn forward_runs_visit_every_pair_once_3d(
+            pts in prop::collection::vec((0.0f64..0.5, 0.0f64..0.4, 0.0f64..0.3), 1..200),
+            support in 0.05f64..0.15,
+            periodic in any::<bool>(),
+        ) {
+            let pos: Vec<_> = pts.iter().map(|&(x, y, z)| Vector3::new(x, y, z)).collect();
+            let mut g = NeighbourGrid::new(Vector3::zeros(), Vector3::new(0.5, 0.4, 0.3), support, periodic);
+            g.build(&pos).unwrap();
+            let mut bf = brute_force_pairs(&pos, support, periodic.then_some(0.5));
+            bf.sort();
+            prop_assert_eq!(forward_pairs(&g, &pos), bf);
+        }
+
         #[test]
         fn grid_matches_brute_force_2d(
             pts in prop::collection::vec((0.0f64..1.0, 0.0f64..0.6), 1..300),

@@ -45,6 +45,7 @@ mod overburden;
 mod particles;
 mod scene;
 mod solver;
+mod sweep;
 
 pub use config::{Integrator, SolverConfig};
 pub use error::{SceneError, SolverError};

@@ -30,8 +30,7 @@ use crate::config::{Integrator, SolverConfig};
 use crate::error::SolverError;
 use crate::filter::{DensityFilter, FilterOutcome, FilterSample, NoFilter};
 use crate::forces::{
-    boundary_pass, fluid_rates, gather, new_runs, tag_of, velocity_gradient, FluidParams,
-    FluidSelf, Packed,
+    gather, new_runs, tag_of, velocity_gradient, wall_velocity_pass, FluidParams, Packed,
 };
 use crate::grid::NeighbourGrid;
 use crate::material::Material;
@@ -39,6 +38,7 @@ use crate::motion::LinearMotion;
 use crate::overburden::Columns;
 use crate::particles::{ParticleKind, Particles};
 use crate::scene::Scene;
+use crate::sweep::{sweep, Sums, SweepInput};
 use nalgebra::SVector;
 use rayon::prelude::*;
 use sph_eos::Eos;
@@ -204,6 +204,7 @@ pub struct Solver<K, E, R, const D: usize> {
     volume: Vec<f64>,
     wall_velocity: Vec<SVector<f64, D>>,
     packed: Packed<D>,
+    sums: Sums<D>,
     rates: Vec<Rates<D>>,
     rates_half: Vec<Rates<D>>,
     half: StateBuf<D>,
@@ -309,6 +310,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             volume: vec![0.0; n],
             wall_velocity: vec![SVector::zeros(); n],
             packed: Packed::new(n),
+            sums: Sums::new(n),
             rates: vec![Rates::default(); n],
             rates_half: vec![Rates::default(); n],
             half: StateBuf::default(),
@@ -432,6 +434,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             + 4 * 8 // pressure, overburden, viscosity, volume
             + v // wall velocity
             + Packed::<D>::ARRAYS * 8 // packed neighbour arrays
+            + Sums::<D>::ARRAYS * 8 // pair sums
             + 2 * std::mem::size_of::<Rates<D>>()
             + 2 * (2 * v + 8) // half and next states
             + 3 * 4 // grid: cell of, sorted, cursor share
@@ -553,6 +556,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             volume,
             wall_velocity,
             packed,
+            sums,
             rates,
             rates_half,
             profile,
@@ -598,6 +602,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             volume,
             wall_velocity,
             packed,
+            sums,
             out,
             profile,
         );
@@ -1067,6 +1072,7 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
     volume: &mut [f64],
     wall_velocity: &mut [SVector<f64, D>],
     pk: &mut Packed<D>,
+    sums: &mut Sums<D>,
     rates: &mut [Rates<D>],
     prof: &mut StepProfile,
 ) -> Result<(), usize> {
@@ -1094,6 +1100,7 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
         gather(&mut pk.vel[d], n, |k| vel[at(k)][d]);
     }
     gather(&mut pk.density, n, |k| rho[at(k)]);
+    gather(&mut pk.inv_density, n, |k| 1.0 / rho[at(k)]);
     gather(&mut pk.mass, n, |k| mass[at(k)]);
     gather(&mut pk.sound_speed, n, |k| {
         ctx.phases.sound_speed[phase[at(k)] as usize]
@@ -1113,21 +1120,10 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
     gather(&mut pk.pressure, n, |k| pressure[at(k)]);
     gather(&mut pk.volume, n, |k| volume[at(k)]);
     lap(&mut prof.pressure);
-    // Boundary particles: continuity with fluid neighbours (DBC), and for
-    // the viscous terms the no-slip velocity of Adami et al. (2012).
+    // The no-slip velocity of walls in the viscous terms (Adami et al. 2012).
     let needs_wall_velocity = ctx.any_viscosity || R::NEEDS_STRAIN_RATE;
-    boundary_pass(
-        kernel,
-        grid,
-        pk,
-        fluid,
-        pos,
-        vel,
-        rho,
-        rates,
-        needs_wall_velocity.then_some(&mut *wall_velocity),
-    );
     if needs_wall_velocity {
+        wall_velocity_pass(kernel, grid, pk, fluid, pos, vel, wall_velocity);
         let wall_velocity = &*wall_velocity;
         for d in 0..D {
             gather(&mut pk.visc_vel[d], n, |k| {
@@ -1180,26 +1176,37 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
         gravity: ctx.gravity,
     };
     let pk = &*pk;
-    rates
-        .par_iter_mut()
-        .enumerate()
-        .for_each_init(new_runs, |runs, (a, out)| {
-            if !fluid(a) {
-                return;
+    sweep(
+        &SweepInput {
+            kernel,
+            grid,
+            pk,
+            prm: &prm,
+            rest_density: &ctx.phases.rest_density,
+        },
+        sums,
+    );
+    let sums = &*sums;
+    let rank = grid.rank();
+    let gravity = ctx.gravity;
+    rates.par_iter_mut().enumerate().for_each(|(a, out)| {
+        let k = rank[a] as usize;
+        *out = if fluid(a) {
+            Rates {
+                acceleration: SVector::from_fn(|d, _| gravity[d] + sums.acc[d][k]),
+                density_rate: sums.drho[k],
+                xsph: SVector::from_fn(|d, _| sums.xs[d][k] * prm.xsph),
+                max_mu: sums.mu[k],
+                neighbours: sums.nb[k] as u32,
             }
-            let pa = phase[a] as usize;
-            let me = FluidSelf {
-                pos: pos[a],
-                vel: vel[a],
-                density: rho[a],
-                pressure: pressure[a],
-                viscosity: viscosity[a],
-                sound_speed: ctx.phases.sound_speed[pa],
-                rest_density: ctx.phases.rest_density[pa],
-                phase: phase[a],
-            };
-            *out = fluid_rates(kernel, grid, pk, &prm, &me, runs);
-        });
+        } else {
+            Rates {
+                density_rate: sums.drho[k],
+                neighbours: sums.nb[k] as u32,
+                ..Rates::default()
+            }
+        };
+    });
     lap(&mut prof.fluid);
     Ok(())
 }

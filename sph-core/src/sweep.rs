@@ -1,0 +1,436 @@
+//! The symmetric pair sweep: each pair of particles within the support is
+//! evaluated once and both of its contributions are added, the one to the
+//! forward neighbour `b` straight into its sums four lanes at a time.
+//!
+//! Work is split into bands of two cell layers along the slowest axis
+//! (y in 2-D, z in 3-D). A particle's forward neighbours lie in its own
+//! layer and the next two, so a band writes only into itself and the two
+//! layers after it: all even bands run in parallel, then all odd bands.
+//! The bands do not depend on the number of threads, and inside a band the
+//! particles are taken in cell order, so every sum is accumulated in the
+//! same order whatever the thread count.
+
+use crate::forces::{hmax, hsum, lane_mask, load, FluidParams, Packed, LANES};
+
+/// Sub-slices `k0..k1` of the sums of a view (exactly the run).
+struct RunSums<'a, const D: usize> {
+    acc: [&'a mut [f64]; D],
+    drho: &'a mut [f64],
+    xs: [&'a mut [f64]; D],
+    mu: &'a mut [f64],
+    nb: &'a mut [f64],
+}
+use crate::grid::{NeighbourGrid, Runs};
+use rayon::prelude::*;
+use sph_kernels::{f64x4, Kernel};
+
+/// Cell layers per band (at least the two layers a forward pair can reach).
+const BAND_LAYERS: usize = 2;
+
+/// Per-particle sums of the sweep in cell order, padded by [`LANES`].
+#[derive(Debug, Clone)]
+pub(crate) struct Sums<const D: usize> {
+    /// Σ of the force terms without gravity, m/s².
+    pub acc: [Vec<f64>; D],
+    /// Density rate (continuity + δ-SPH), kg/m^D/s.
+    pub drho: Vec<f64>,
+    /// XSPH velocity correction before ε, m/s.
+    pub xs: [Vec<f64>; D],
+    /// Largest |μ_ab| of the particle's pairs, m/s.
+    pub mu: Vec<f64>,
+    /// Neighbour count (as f64 lanes).
+    pub nb: Vec<f64>,
+    /// Bands of the last sweep, per colour: (first sorted index, first
+    /// layer, end layer).
+    bands: [Vec<(usize, usize, usize)>; 2],
+}
+
+impl<const D: usize> Sums<D> {
+    pub fn new(n: usize) -> Self {
+        let v = || vec![0.0; n + LANES];
+        Self {
+            acc: std::array::from_fn(|_| v()),
+            drho: v(),
+            xs: std::array::from_fn(|_| v()),
+            mu: v(),
+            nb: v(),
+            bands: [Vec::new(), Vec::new()],
+        }
+    }
+
+    /// Number of `f64` arrays (for the memory report).
+    pub const ARRAYS: usize = 2 * D + 3;
+}
+
+/// Mutable views of the sums over a range of sorted indices starting at
+/// `base`.
+struct View<'a, const D: usize> {
+    base: usize,
+    acc: [&'a mut [f64]; D],
+    drho: &'a mut [f64],
+    xs: [&'a mut [f64]; D],
+    mu: &'a mut [f64],
+    nb: &'a mut [f64],
+}
+
+impl<'a, const D: usize> View<'a, D> {
+    /// The sums of the run `k0..k1` (sorted indices).
+    #[inline(always)]
+    fn run(&mut self, k0: usize, k1: usize) -> RunSums<'_, D> {
+        let (i0, i1) = (k0 - self.base, k1 - self.base);
+        let mut acc = self.acc.iter_mut();
+        let mut xs = self.xs.iter_mut();
+        RunSums {
+            acc: std::array::from_fn(|_| &mut acc.next().expect("D arrays")[i0..i1]),
+            drho: &mut self.drho[i0..i1],
+            xs: std::array::from_fn(|_| &mut xs.next().expect("D arrays")[i0..i1]),
+            mu: &mut self.mu[i0..i1],
+            nb: &mut self.nb[i0..i1],
+        }
+    }
+
+    /// Splits at sorted index `at` (≥ base).
+    fn split_at(self, at: usize) -> (Self, Self) {
+        let m = at - self.base;
+        let mut acc = self.acc;
+        let mut xs = self.xs;
+        let mut acc_r: [&'a mut [f64]; D] = std::array::from_fn(|_| <&mut [f64]>::default());
+        let mut xs_r: [&'a mut [f64]; D] = std::array::from_fn(|_| <&mut [f64]>::default());
+        for d in 0..D {
+            let (l, r) = std::mem::take(&mut acc[d]).split_at_mut(m);
+            acc[d] = l;
+            acc_r[d] = r;
+            let (l, r) = std::mem::take(&mut xs[d]).split_at_mut(m);
+            xs[d] = l;
+            xs_r[d] = r;
+        }
+        let (drho_l, drho_r) = self.drho.split_at_mut(m);
+        let (mu_l, mu_r) = self.mu.split_at_mut(m);
+        let (nb_l, nb_r) = self.nb.split_at_mut(m);
+        (
+            View {
+                base: self.base,
+                acc,
+                drho: drho_l,
+                xs,
+                mu: mu_l,
+                nb: nb_l,
+            },
+            View {
+                base: at,
+                acc: acc_r,
+                drho: drho_r,
+                xs: xs_r,
+                mu: mu_r,
+                nb: nb_r,
+            },
+        )
+    }
+}
+
+/// Adds lanes `v` to `s[i..i + rem]` (all four when `rem ≥ 4`).
+#[inline(always)]
+fn add_lanes(s: &mut [f64], i: usize, rem: usize, v: f64x4) {
+    if rem >= LANES {
+        let cur = load(s, i);
+        s[i..i + LANES].copy_from_slice((cur + v).as_array());
+    } else {
+        let v = v.to_array();
+        for l in 0..rem {
+            s[i + l] += v[l];
+        }
+    }
+}
+
+/// Lane-wise max of `v` into `s[i..i + rem]`.
+#[inline(always)]
+fn max_lanes(s: &mut [f64], i: usize, rem: usize, v: f64x4) {
+    if rem >= LANES {
+        let cur = load(s, i);
+        s[i..i + LANES].copy_from_slice(cur.fast_max(v).as_array());
+    } else {
+        let v = v.to_array();
+        for l in 0..rem {
+            s[i + l] = s[i + l].max(v[l]);
+        }
+    }
+}
+
+/// Everything a sweep reads.
+pub(crate) struct SweepInput<'a, K, const D: usize> {
+    pub kernel: &'a K,
+    pub grid: &'a NeighbourGrid<D>,
+    pub pk: &'a Packed<D>,
+    pub prm: &'a FluidParams<D>,
+    /// Rest density of each phase, kg/m^D.
+    pub rest_density: &'a [f64],
+}
+
+/// Runs the sweep: fills `sums` (cell order) with the pair sums of every
+/// particle. Fluid particles get all terms; boundary particles only their
+/// density rate from fluid neighbours (dynamic boundary condition).
+pub(crate) fn sweep<K: Kernel<D>, const D: usize>(inp: &SweepInput<'_, K, D>, sums: &mut Sums<D>) {
+    let n = inp.grid.sorted().len();
+    let Sums {
+        acc,
+        drho,
+        xs,
+        mu,
+        nb,
+        bands,
+    } = sums;
+    let use_xsph = inp.prm.xsph > 0.0;
+    for a in acc.iter_mut() {
+        a[..n].par_iter_mut().for_each(|v| *v = 0.0);
+    }
+    for arr in [&mut *drho, &mut *mu, &mut *nb] {
+        arr[..n].par_iter_mut().for_each(|v| *v = 0.0);
+    }
+    if use_xsph {
+        for a in xs.iter_mut() {
+            a[..n].par_iter_mut().for_each(|v| *v = 0.0);
+        }
+    }
+    // One band (one task) in 1-D, where a periodic x wraps the slowest axis.
+    let layers = inp.grid.layers();
+    let band_layers = if D == 1 { layers } else { BAND_LAYERS };
+    for b in bands.iter_mut() {
+        b.clear();
+    }
+    let mut z = 0;
+    let mut j = 0;
+    while z < layers {
+        let z1 = (z + band_layers).min(layers);
+        let k0 = inp.grid.layer_start(z);
+        if inp.grid.layer_start(z1) > k0 {
+            bands[j % 2].push((k0, z, z1));
+        }
+        z += band_layers;
+        j += 1;
+    }
+    for colour in 0..2 {
+        let view = View {
+            base: 0,
+            acc: {
+                let mut it = acc.iter_mut();
+                std::array::from_fn(|_| &mut it.next().expect("D arrays")[..])
+            },
+            drho: &mut drho[..],
+            xs: {
+                let mut it = xs.iter_mut();
+                std::array::from_fn(|_| &mut it.next().expect("D arrays")[..])
+            },
+            mu: &mut mu[..],
+            nb: &mut nb[..],
+        };
+        sweep_bands(inp, &bands[colour], view);
+    }
+}
+
+/// Splits the band list in halves and runs them in parallel; the halves'
+/// write ranges do not overlap.
+fn sweep_bands<K: Kernel<D>, const D: usize>(
+    inp: &SweepInput<'_, K, D>,
+    bands: &[(usize, usize, usize)],
+    view: View<'_, D>,
+) {
+    match bands.len() {
+        0 => {}
+        1 => sweep_band(inp, bands[0].1, bands[0].2, view),
+        len => {
+            let mid = len / 2;
+            let (left, right) = view.split_at(bands[mid].0);
+            rayon::join(
+                || sweep_bands(inp, &bands[..mid], left),
+                || sweep_bands(inp, &bands[mid..], right),
+            );
+        }
+    }
+}
+
+/// The particles of one band (layers `z0..z1`, cell order) and their
+/// forward pairs; the forward rows are found once per cell.
+fn sweep_band<K: Kernel<D>, const D: usize>(
+    inp: &SweepInput<'_, K, D>,
+    z0: usize,
+    z1: usize,
+    mut view: View<'_, D>,
+) {
+    let grid = inp.grid;
+    let mut own = Runs::default();
+    let mut rows = Runs::default();
+    grid.for_each_cell_in_layers(z0, z1, |_, ca, k0, k1| {
+        grid.forward_rows_into(ca, &mut rows);
+        for ka in k0..k1 {
+            grid.own_row_forward_into(ka, ca, &mut own);
+            pair_sums(inp, ka, &own, &rows, &mut view);
+        }
+    });
+}
+
+/// Both contributions of every forward pair of particle `ka`.
+#[inline(always)]
+fn pair_sums<K: Kernel<D>, const D: usize>(
+    inp: &SweepInput<'_, K, D>,
+    ka: usize,
+    own: &Runs,
+    rows: &Runs,
+    out: &mut View<'_, D>,
+) {
+    // A local copy: its constants stay in registers (a reference could
+    // alias the sums written in the loop).
+    let kernel = *inp.kernel;
+    let (pk, prm) = (inp.pk, inp.prm);
+    let s = f64x4::splat;
+    let z = D - 1;
+    let s2 = s(inp.grid.support_squared());
+    let tag_a = pk.tag[ka];
+    let fa = tag_a >= 0.0;
+    let (use_delta, use_xsph, any_visc) = (
+        fa && prm.delta > 0.0,
+        fa && prm.xsph > 0.0,
+        prm.any_viscosity,
+    );
+    let c0a = pk.sound_speed[ka];
+    let rho_a = pk.density[ka];
+    let (rhoa, vola, massa) = (s(rho_a), s(pk.volume[ka]), s(pk.mass[ka]));
+    let (inv_rhoa, pra, mua) = (s(1.0 / rho_a), s(pk.pressure[ka]), s(pk.viscosity[ka]));
+    let (h, eta2, alpha) = (s(prm.h), s(prm.eta2), s(prm.alpha));
+    let alpha_c0a = s(prm.alpha * c0a);
+    let (diff_coef, hydro) = if use_delta {
+        let rho0 = inp.rest_density[tag_a as usize];
+        (
+            s(-2.0 * prm.delta * prm.h * c0a),
+            s(rho0 * prm.gravity[z].abs() / (c0a * c0a)),
+        )
+    } else {
+        (f64x4::ZERO, f64x4::ZERO)
+    };
+    let tag_av = s(tag_a);
+    let pos_a: [f64; D] = std::array::from_fn(|d| pk.pos[d][ka]);
+    let va: [f64x4; D] = std::array::from_fn(|d| s(pk.vel[d][ka]));
+    let vva: [f64x4; D] = std::array::from_fn(|d| s(pk.visc_vel[d][ka]));
+    let mut nb_a = 0u32;
+    let mut acc_a = [f64x4::ZERO; D];
+    let mut drho_a = f64x4::ZERO;
+    let mut xs_a = [f64x4::ZERO; D];
+    let mut mu_a = f64x4::ZERO;
+    for &(k0, k1, shift) in own.as_slice().iter().chain(rows.as_slice()) {
+        let (k0, k1) = (k0 as usize, k1 as usize);
+        let p = pk.run(k0, k1);
+        let o = out.run(k0, k1);
+        let len = p.len;
+        let mut k = 0;
+        while k < len {
+            let rem = len - k;
+            let mut r = [f64x4::ZERO; D];
+            for d in 0..D {
+                r[d] = s(pos_a[d]) - load(p.pos[d], k);
+            }
+            r[0] += s(shift);
+            let mut r2 = r[0] * r[0];
+            for d in 1..D {
+                r2 += r[d] * r[d];
+            }
+            let tag_b = load(p.tag, k);
+            let fb = tag_b.simd_ge(f64x4::ZERO);
+            let mut active = lane_mask(rem) & r2.simd_lt(s2);
+            if !fa {
+                active &= fb;
+            }
+            if active.any() {
+                nb_a += active.to_bitmask().count_ones();
+                add_lanes(o.nb, k, rem, active & f64x4::ONE);
+                let rr = r2.sqrt();
+                let f = active.select(kernel.f_lanes(rr), f64x4::ZERO);
+                let volb = load(p.volume, k);
+                let rhob = load(p.density, k);
+                let massb = load(p.mass, k);
+                let mut vab = [f64x4::ZERO; D];
+                let mut vdotr = f64x4::ZERO;
+                for d in 0..D {
+                    vab[d] = va[d] - load(p.vel[d], k);
+                    vdotr += vab[d] * r[d];
+                }
+                // v_ab·∇_a W_ab.
+                let q = vdotr * f;
+                let mut drho_pa = rhoa * volb * q;
+                let mut drho_pb = rhob * vola * q;
+                // One division for 1/(r² + η²) and 1/(ρ_a + ρ_b).
+                let r2e = r2 + eta2;
+                let rho_sum = rhoa + rhob;
+                let inv = f64x4::ONE / (r2e * rho_sum);
+                let inv_r2e = inv * rho_sum;
+                let inv_rho_sum = inv * r2e;
+                // Monaghan: m Π with μ_ab = h min(v·r, 0)/(r² + η²),
+                // α c̄ 2/(ρ_a + ρ_b) = α (c_a + c_b)/(ρ_a + ρ_b).
+                let mu_ab = h * vdotr.fast_min(f64x4::ZERO) * inv_r2e;
+                let mu_lane = active.select(-mu_ab, f64x4::ZERO);
+                mu_a = mu_a.fast_max(mu_lane);
+                max_lanes(o.mu, k, rem, mu_lane);
+                let cv = (alpha_c0a + alpha * load(p.sound_speed, k)) * mu_ab * inv_rho_sum;
+                let cp = pra + load(p.pressure, k);
+                let inv_rhob = load(p.inv_density, k);
+                // ∇_a W coefficient for a and (with ∇_b W = −∇_a W) for b.
+                let ca = (massb * cv - cp * volb * inv_rhoa) * f;
+                let cb = (cp * vola * inv_rhob - massa * cv) * f;
+                let mut acc_b = [f64x4::ZERO; D];
+                for d in 0..D {
+                    acc_a[d] += r[d] * ca;
+                    acc_b[d] = r[d] * cb;
+                }
+                if any_visc {
+                    let mub = load(p.viscosity, k);
+                    // μ_a, μ_b with a wall taking its fluid partner's value;
+                    // harmonic mean, equal values kept as they are.
+                    let m1 = if fa { mua } else { mub };
+                    let m2 = fb.select(mub, m1);
+                    let mu_pair = m2.simd_eq(m1).select(m1, s(2.0) * m1 * m2 / (m1 + m2));
+                    let cl = s(2.0) * mu_pair * f * r2 * inv_r2e;
+                    let cla = cl * volb * inv_rhoa;
+                    let clb = cl * vola * inv_rhob;
+                    for d in 0..D {
+                        acc_a[d] += (va[d] - load(p.visc_vel[d], k)) * cla;
+                        acc_b[d] += (load(p.vel[d], k) - vva[d]) * clb;
+                    }
+                }
+                if use_delta || use_xsph {
+                    let same = tag_b.simd_eq(tag_av);
+                    if use_delta {
+                        // Fourtakas et al. (2019): the hydrostatic part
+                        // ρ0 g (z_a − z_b)/c0² of ρ_b − ρ_a is removed.
+                        let t = same
+                            .select(diff_coef * ((rhob - rhoa) - hydro * r[z]) * f, f64x4::ZERO);
+                        drho_pa += t * volb;
+                        drho_pb -= t * vola;
+                    }
+                    if use_xsph {
+                        let w = (same & active).select(kernel.w_lanes(rr), f64x4::ZERO);
+                        let cx = s(2.0) * inv_rho_sum * w;
+                        for d in 0..D {
+                            xs_a[d] -= vab[d] * (massb * cx);
+                            let xb = vab[d] * (massa * cx);
+                            add_lanes(o.xs[d], k, rem, xb);
+                        }
+                    }
+                }
+                drho_a += drho_pa;
+                add_lanes(o.drho, k, rem, drho_pb);
+                for d in 0..D {
+                    add_lanes(o.acc[d], k, rem, acc_b[d]);
+                }
+            }
+            k += LANES;
+        }
+    }
+    let ia = ka - out.base;
+    for d in 0..D {
+        out.acc[d][ia] += hsum(acc_a[d]);
+        if use_xsph {
+            out.xs[d][ia] += hsum(xs_a[d]);
+        }
+    }
+    out.drho[ia] += hsum(drho_a);
+    out.mu[ia] = out.mu[ia].max(hmax(mu_a));
+    out.nb[ia] += nb_a as f64;
+}

@@ -151,6 +151,13 @@ pub(crate) fn gather<F: Fn(usize) -> f64 + Sync>(out: &mut [f64], n: usize, valu
         });
 }
 
+/// Fills `out[k] = value(k)` for every `k < n` on the calling thread.
+pub(crate) fn fill<F: Fn(usize) -> f64>(out: &mut [f64], n: usize, value: F) {
+    for (k, o) in out[..n].iter_mut().enumerate() {
+        *o = value(k);
+    }
+}
+
 /// Fills a tag array: the phase of fluid particles, [`WALL_TAG`] otherwise.
 pub(crate) fn tag_of(fluid: bool, phase: u8) -> f64 {
     if fluid {

@@ -30,7 +30,7 @@ use crate::config::{Integrator, SolverConfig};
 use crate::error::SolverError;
 use crate::filter::{DensityFilter, FilterOutcome, FilterSample, NoFilter};
 use crate::forces::{
-    gather, new_runs, tag_of, velocity_gradient, wall_velocity_pass, FluidParams, Packed,
+    fill, gather, new_runs, tag_of, velocity_gradient, wall_velocity_pass, FluidParams, Packed,
 };
 use crate::grid::NeighbourGrid;
 use crate::material::Material;
@@ -55,7 +55,10 @@ pub struct Rates<const D: usize> {
     pub density_rate: f64,
     /// XSPH velocity correction (m/s).
     pub xsph: SVector<f64, D>,
-    /// max_b |h v_ab·r_ab/(r² + η²)| (m/s), for the acoustic time step.
+    /// max |h v_ab·r_ab/(r² + η²)| (m/s) over the pairs evaluated from this
+    /// particle, for the acoustic time step. Each pair is evaluated from
+    /// one of its two particles, so the maximum over all particles is the
+    /// maximum over all pairs.
     pub max_mu: f64,
     /// Number of neighbours (itself excluded).
     pub neighbours: u32,
@@ -1095,17 +1098,36 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
     // order: the loops then stream through memory, four lanes at a time.
     let sorted = grid.sorted();
     let at = |k: usize| sorted[k] as usize;
-    for d in 0..D {
-        gather(&mut pk.pos[d], n, |k| pos[at(k)][d]);
-        gather(&mut pk.vel[d], n, |k| vel[at(k)][d]);
+    {
+        // One task per array: each streams through `sorted` once.
+        let Packed {
+            pos: pk_pos,
+            vel: pk_vel,
+            density,
+            inv_density,
+            mass: pk_mass,
+            sound_speed,
+            tag,
+            ..
+        } = &mut *pk;
+        rayon::scope(|s| {
+            for (d, out) in pk_pos.iter_mut().enumerate() {
+                s.spawn(move |_| fill(out, n, |k| pos[at(k)][d]));
+            }
+            for (d, out) in pk_vel.iter_mut().enumerate() {
+                s.spawn(move |_| fill(out, n, |k| vel[at(k)][d]));
+            }
+            s.spawn(|_| fill(density, n, |k| rho[at(k)]));
+            s.spawn(|_| fill(inv_density, n, |k| 1.0 / rho[at(k)]));
+            s.spawn(|_| fill(pk_mass, n, |k| mass[at(k)]));
+            s.spawn(|_| {
+                fill(sound_speed, n, |k| {
+                    ctx.phases.sound_speed[phase[at(k)] as usize]
+                })
+            });
+            s.spawn(|_| fill(tag, n, |k| tag_of(fluid(at(k)), phase[at(k)])));
+        });
     }
-    gather(&mut pk.density, n, |k| rho[at(k)]);
-    gather(&mut pk.inv_density, n, |k| 1.0 / rho[at(k)]);
-    gather(&mut pk.mass, n, |k| mass[at(k)]);
-    gather(&mut pk.sound_speed, n, |k| {
-        ctx.phases.sound_speed[phase[at(k)] as usize]
-    });
-    gather(&mut pk.tag, n, |k| tag_of(fluid(at(k)), phase[at(k)]));
     lap(&mut prof.grid);
     pressure
         .par_iter_mut()
@@ -1117,24 +1139,33 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
         });
     let volume = &*volume;
     let pressure = &*pressure;
-    gather(&mut pk.pressure, n, |k| pressure[at(k)]);
-    gather(&mut pk.volume, n, |k| volume[at(k)]);
+    {
+        let (pk_p, pk_v) = (&mut pk.pressure, &mut pk.volume);
+        rayon::join(
+            || fill(pk_p, n, |k| pressure[at(k)]),
+            || fill(pk_v, n, |k| volume[at(k)]),
+        );
+    }
     lap(&mut prof.pressure);
     // The no-slip velocity of walls in the viscous terms (Adami et al. 2012).
     let needs_wall_velocity = ctx.any_viscosity || R::NEEDS_STRAIN_RATE;
     if needs_wall_velocity {
         wall_velocity_pass(kernel, grid, pk, fluid, pos, vel, wall_velocity);
         let wall_velocity = &*wall_velocity;
-        for d in 0..D {
-            gather(&mut pk.visc_vel[d], n, |k| {
-                let b = at(k);
-                if fluid(b) {
-                    vel[b][d]
-                } else {
-                    wall_velocity[b][d]
-                }
-            });
-        }
+        rayon::scope(|s| {
+            for (d, out) in pk.visc_vel.iter_mut().enumerate() {
+                s.spawn(move |_| {
+                    fill(out, n, |k| {
+                        let b = at(k);
+                        if fluid(b) {
+                            vel[b][d]
+                        } else {
+                            wall_velocity[b][d]
+                        }
+                    })
+                });
+            }
+        });
     }
     lap(&mut prof.boundary);
     if R::NEEDS_STRAIN_RATE {

@@ -17,11 +17,9 @@ struct RunSums<'a, const D: usize> {
     acc: [&'a mut [f64]; D],
     drho: &'a mut [f64],
     xs: [&'a mut [f64]; D],
-    mu: &'a mut [f64],
     nb: &'a mut [f64],
 }
 use crate::grid::{NeighbourGrid, Runs};
-use rayon::prelude::*;
 use sph_kernels::{f64x4, Kernel};
 
 /// Cell layers per band (at least the two layers a forward pair can reach).
@@ -36,7 +34,7 @@ pub(crate) struct Sums<const D: usize> {
     pub drho: Vec<f64>,
     /// XSPH velocity correction before ε, m/s.
     pub xs: [Vec<f64>; D],
-    /// Largest |μ_ab| of the particle's pairs, m/s.
+    /// Largest |μ_ab| of the pairs evaluated from the particle, m/s.
     pub mu: Vec<f64>,
     /// Neighbour count (as f64 lanes).
     pub nb: Vec<f64>,
@@ -84,7 +82,6 @@ impl<'a, const D: usize> View<'a, D> {
             acc: std::array::from_fn(|_| &mut acc.next().expect("D arrays")[i0..i1]),
             drho: &mut self.drho[i0..i1],
             xs: std::array::from_fn(|_| &mut xs.next().expect("D arrays")[i0..i1]),
-            mu: &mut self.mu[i0..i1],
             nb: &mut self.nb[i0..i1],
         }
     }
@@ -142,20 +139,6 @@ fn add_lanes(s: &mut [f64], i: usize, rem: usize, v: f64x4) {
     }
 }
 
-/// Lane-wise max of `v` into `s[i..i + rem]`.
-#[inline(always)]
-fn max_lanes(s: &mut [f64], i: usize, rem: usize, v: f64x4) {
-    if rem >= LANES {
-        let cur = load(s, i);
-        s[i..i + LANES].copy_from_slice(cur.fast_max(v).as_array());
-    } else {
-        let v = v.to_array();
-        for l in 0..rem {
-            s[i + l] = s[i + l].max(v[l]);
-        }
-    }
-}
-
 /// Everything a sweep reads.
 pub(crate) struct SweepInput<'a, K, const D: usize> {
     pub kernel: &'a K,
@@ -180,17 +163,21 @@ pub(crate) fn sweep<K: Kernel<D>, const D: usize>(inp: &SweepInput<'_, K, D>, su
         bands,
     } = sums;
     let use_xsph = inp.prm.xsph > 0.0;
-    for a in acc.iter_mut() {
-        a[..n].par_iter_mut().for_each(|v| *v = 0.0);
-    }
-    for arr in [&mut *drho, &mut *mu, &mut *nb] {
-        arr[..n].par_iter_mut().for_each(|v| *v = 0.0);
-    }
-    if use_xsph {
-        for a in xs.iter_mut() {
-            a[..n].par_iter_mut().for_each(|v| *v = 0.0);
+    // One task per array (a single synchronisation).
+    rayon::scope(|s| {
+        let zero = |a: &mut Vec<f64>| a[..n].iter_mut().for_each(|v| *v = 0.0);
+        for a in acc.iter_mut() {
+            s.spawn(move |_| zero(a));
         }
-    }
+        if use_xsph {
+            for a in xs.iter_mut() {
+                s.spawn(move |_| zero(a));
+            }
+        }
+        for a in [&mut *drho, &mut *mu, &mut *nb] {
+            s.spawn(move |_| zero(a));
+        }
+    });
     // One band (one task) in 1-D, where a periodic x wraps the slowest axis.
     let layers = inp.grid.layers();
     let band_layers = if D == 1 { layers } else { BAND_LAYERS };
@@ -367,7 +354,6 @@ fn pair_sums<K: Kernel<D>, const D: usize>(
                 let mu_ab = h * vdotr.fast_min(f64x4::ZERO) * inv_r2e;
                 let mu_lane = active.select(-mu_ab, f64x4::ZERO);
                 mu_a = mu_a.fast_max(mu_lane);
-                max_lanes(o.mu, k, rem, mu_lane);
                 let cv = (alpha_c0a + alpha * load(p.sound_speed, k)) * mu_ab * inv_rho_sum;
                 let cp = pra + load(p.pressure, k);
                 let inv_rhob = load(p.inv_density, k);

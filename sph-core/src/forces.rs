@@ -105,7 +105,6 @@ impl<const D: usize> Packed<D> {
     pub fn run(&self, k0: usize, k1: usize) -> PackedRun<'_, D> {
         let e = k1 + LANES - 1;
         PackedRun {
-            len: k1 - k0,
             pos: std::array::from_fn(|d| &self.pos[d][k0..e]),
             vel: std::array::from_fn(|d| &self.vel[d][k0..e]),
             visc_vel: std::array::from_fn(|d| &self.visc_vel[d][k0..e]),
@@ -123,8 +122,6 @@ impl<const D: usize> Packed<D> {
 
 /// [`Packed`] over one run of candidates, see [`Packed::run`].
 pub(crate) struct PackedRun<'a, const D: usize> {
-    /// Run length (each slice is `LANES − 1` longer).
-    pub len: usize,
     pub pos: [&'a [f64]; D],
     pub vel: [&'a [f64]; D],
     pub visc_vel: [&'a [f64]; D],
@@ -172,7 +169,7 @@ pub(crate) fn tag_of(fluid: bool, phase: u8) -> f64 {
 /// mask of lanes inside the run (`rem` lanes) and inside the support.
 #[inline(always)]
 fn separation<const D: usize>(
-    pk: &Packed<D>,
+    pk: &PackedRun<'_, D>,
     pos_a: &SVector<f64, D>,
     k: usize,
     rem: usize,
@@ -181,7 +178,7 @@ fn separation<const D: usize>(
 ) -> ([f64x4; D], f64x4, f64x4) {
     let mut r = [f64x4::ZERO; D];
     for d in 0..D {
-        r[d] = f64x4::splat(pos_a[d]) - load(&pk.pos[d], k);
+        r[d] = f64x4::splat(pos_a[d]) - load(pk.pos[d], k);
     }
     r[0] += f64x4::splat(shift);
     let mut r2 = r[0] * r[0];
@@ -202,7 +199,7 @@ pub(crate) fn new_runs() -> Runs {
 #[inline(always)]
 fn for_each_chunk<const D: usize, F>(
     grid: &NeighbourGrid<D>,
-    pk: &Packed<D>,
+    pk: &PackedRun<'_, D>,
     pos_a: &SVector<f64, D>,
     runs: &mut Runs,
     mut body: F,
@@ -236,10 +233,9 @@ pub(crate) fn wall_velocity_pass<K: Kernel<D>, const D: usize>(
     vel: &[SVector<f64, D>],
     wall_velocity: &mut [SVector<f64, D>],
 ) {
-    wall_velocity
-        .par_iter_mut()
-        .enumerate()
-        .for_each_init(new_runs, |runs, (a, vw)| {
+    wall_velocity.par_iter_mut().enumerate().for_each_init(
+        || (new_runs(), pk.run(0, grid.sorted().len())),
+        |(runs, pk), (a, vw)| {
             if fluid(a) {
                 return;
             }
@@ -248,10 +244,10 @@ pub(crate) fn wall_velocity_pass<K: Kernel<D>, const D: usize>(
             let mut vsum = [f64x4::ZERO; D];
             let mut wsum = f64x4::ZERO;
             for_each_chunk(grid, pk, &pos[a], runs, |k, _r, r2, inside| {
-                let m = inside & load(&pk.tag, k).simd_ge(f64x4::ZERO);
+                let m = inside & load(pk.tag, k).simd_ge(f64x4::ZERO);
                 let w = m.select(kernel.w_lanes(r2.sqrt()), f64x4::ZERO);
                 for d in 0..D {
-                    vsum[d] += load(&pk.vel[d], k) * w;
+                    vsum[d] += load(pk.vel[d], k) * w;
                 }
                 wsum += w;
             });
@@ -265,7 +261,8 @@ pub(crate) fn wall_velocity_pass<K: Kernel<D>, const D: usize>(
             } else {
                 va
             };
-        });
+        },
+    );
 }
 
 /// Velocity gradient of fluid particle `a`,
@@ -275,7 +272,7 @@ pub(crate) fn wall_velocity_pass<K: Kernel<D>, const D: usize>(
 pub(crate) fn velocity_gradient<K: Kernel<D>, const D: usize>(
     kernel: &K,
     grid: &NeighbourGrid<D>,
-    pk: &Packed<D>,
+    pk: &PackedRun<'_, D>,
     pos_a: &SVector<f64, D>,
     va: &SVector<f64, D>,
     runs: &mut Runs,
@@ -284,13 +281,13 @@ pub(crate) fn velocity_gradient<K: Kernel<D>, const D: usize>(
     let mut gv = [[f64x4::ZERO; D]; D];
     for_each_chunk(grid, pk, pos_a, runs, |k, r, r2, inside| {
         let f = inside.select(kernel.f_lanes(r2.sqrt()), f64x4::ZERO);
-        let volb = load(&pk.volume, k);
+        let volb = load(pk.volume, k);
         let mut gwv = [f64x4::ZERO; D];
         for j in 0..D {
             gwv[j] = r[j] * f * volb;
         }
         for i in 0..D {
-            let dv = load(&pk.visc_vel[i], k) - f64x4::splat(va[i]);
+            let dv = load(pk.visc_vel[i], k) - f64x4::splat(va[i]);
             for j in 0..D {
                 gv[i][j] += dv * gwv[j];
             }

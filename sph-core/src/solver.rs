@@ -1170,10 +1170,9 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
     lap(&mut prof.boundary);
     if R::NEEDS_STRAIN_RATE {
         let pk_ro = &*pk;
-        viscosity
-            .par_iter_mut()
-            .enumerate()
-            .for_each_init(new_runs, |runs, (a, out)| {
+        viscosity.par_iter_mut().enumerate().for_each_init(
+            || (new_runs(), pk_ro.run(0, n)),
+            |(runs, pk_ro), (a, out)| {
                 *out = if fluid(a) {
                     let gv = velocity_gradient(kernel, grid, pk_ro, &pos[a], &vel[a], runs);
                     let d = (gv + gv.transpose()) * 0.5;
@@ -1183,7 +1182,8 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
                 } else {
                     0.0
                 };
-            });
+            },
+        );
     } else {
         viscosity.par_iter_mut().enumerate().for_each(|(a, out)| {
             *out = if fluid(a) {

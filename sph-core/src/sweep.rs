@@ -10,13 +10,14 @@
 //! particles are taken in cell order, so every sum is accumulated in the
 //! same order whatever the thread count.
 
-use crate::forces::{hmax, hsum, lane_mask, load, FluidParams, Packed, LANES};
+use crate::forces::{hmax, hsum, lane_mask, load, FluidParams, Packed, PackedRun, LANES};
 
 /// Sub-slices `k0..k1` of the sums of a view (exactly the run).
 struct RunSums<'a, const D: usize> {
     acc: [&'a mut [f64]; D],
     drho: &'a mut [f64],
     xs: [&'a mut [f64]; D],
+    mu: &'a mut [f64],
     nb: &'a mut [f64],
 }
 use crate::grid::{NeighbourGrid, Runs};
@@ -72,17 +73,19 @@ struct View<'a, const D: usize> {
 }
 
 impl<'a, const D: usize> View<'a, D> {
-    /// The sums of the run `k0..k1` (sorted indices).
+    /// All the view's arrays re-sliced to one common length, so that one
+    /// bounds check per chunk serves every array.
     #[inline(always)]
-    fn run(&mut self, k0: usize, k1: usize) -> RunSums<'_, D> {
-        let (i0, i1) = (k0 - self.base, k1 - self.base);
+    fn whole(&mut self) -> RunSums<'_, D> {
+        let len = self.drho.len();
         let mut acc = self.acc.iter_mut();
         let mut xs = self.xs.iter_mut();
         RunSums {
-            acc: std::array::from_fn(|_| &mut acc.next().expect("D arrays")[i0..i1]),
-            drho: &mut self.drho[i0..i1],
-            xs: std::array::from_fn(|_| &mut xs.next().expect("D arrays")[i0..i1]),
-            nb: &mut self.nb[i0..i1],
+            acc: std::array::from_fn(|_| &mut acc.next().expect("D arrays")[..len]),
+            drho: &mut self.drho[..len],
+            xs: std::array::from_fn(|_| &mut xs.next().expect("D arrays")[..len]),
+            mu: &mut self.mu[..len],
+            nb: &mut self.nb[..len],
         }
     }
 
@@ -246,11 +249,15 @@ fn sweep_band<K: Kernel<D>, const D: usize>(
     let grid = inp.grid;
     let mut own = Runs::default();
     let mut rows = Runs::default();
+    // Every array over the same length: one bounds check per chunk.
+    let p = inp.pk.run(0, grid.sorted().len());
+    let base = view.base;
+    let mut o = view.whole();
     grid.for_each_cell_in_layers(z0, z1, |_, ca, k0, k1| {
         grid.forward_rows_into(ca, &mut rows);
         for ka in k0..k1 {
             grid.own_row_forward_into(ka, ca, &mut own);
-            pair_sums(inp, ka, &own, &rows, &mut view);
+            pair_sums(inp, &p, &mut o, base, ka, &own, &rows);
         }
     });
 }
@@ -259,15 +266,17 @@ fn sweep_band<K: Kernel<D>, const D: usize>(
 #[inline(always)]
 fn pair_sums<K: Kernel<D>, const D: usize>(
     inp: &SweepInput<'_, K, D>,
+    p: &PackedRun<'_, D>,
+    o: &mut RunSums<'_, D>,
+    base: usize,
     ka: usize,
     own: &Runs,
     rows: &Runs,
-    out: &mut View<'_, D>,
 ) {
     // A local copy: its constants stay in registers (a reference could
     // alias the sums written in the loop).
     let kernel = *inp.kernel;
-    let (pk, prm) = (inp.pk, inp.prm);
+    let (pk, prm) = (p, inp.prm);
     let s = f64x4::splat;
     let z = D - 1;
     let s2 = s(inp.grid.support_squared());
@@ -304,12 +313,10 @@ fn pair_sums<K: Kernel<D>, const D: usize>(
     let mut mu_a = f64x4::ZERO;
     for &(k0, k1, shift) in own.as_slice().iter().chain(rows.as_slice()) {
         let (k0, k1) = (k0 as usize, k1 as usize);
-        let p = pk.run(k0, k1);
-        let o = out.run(k0, k1);
-        let len = p.len;
-        let mut k = 0;
-        while k < len {
-            let rem = len - k;
+        let mut k = k0;
+        while k < k1 {
+            let rem = k1 - k;
+            let i = k - base;
             let mut r = [f64x4::ZERO; D];
             for d in 0..D {
                 r[d] = s(pos_a[d]) - load(p.pos[d], k);
@@ -327,7 +334,7 @@ fn pair_sums<K: Kernel<D>, const D: usize>(
             }
             if active.any() {
                 nb_a += active.to_bitmask().count_ones();
-                add_lanes(o.nb, k, rem, active & f64x4::ONE);
+                add_lanes(o.nb, i, rem, active & f64x4::ONE);
                 let rr = r2.sqrt();
                 let f = active.select(kernel.f_lanes(rr), f64x4::ZERO);
                 let volb = load(p.volume, k);
@@ -396,27 +403,27 @@ fn pair_sums<K: Kernel<D>, const D: usize>(
                         for d in 0..D {
                             xs_a[d] -= vab[d] * (massb * cx);
                             let xb = vab[d] * (massa * cx);
-                            add_lanes(o.xs[d], k, rem, xb);
+                            add_lanes(o.xs[d], i, rem, xb);
                         }
                     }
                 }
                 drho_a += drho_pa;
-                add_lanes(o.drho, k, rem, drho_pb);
+                add_lanes(o.drho, i, rem, drho_pb);
                 for d in 0..D {
-                    add_lanes(o.acc[d], k, rem, acc_b[d]);
+                    add_lanes(o.acc[d], i, rem, acc_b[d]);
                 }
             }
             k += LANES;
         }
     }
-    let ia = ka - out.base;
+    let ia = ka - base;
     for d in 0..D {
-        out.acc[d][ia] += hsum(acc_a[d]);
+        o.acc[d][ia] += hsum(acc_a[d]);
         if use_xsph {
-            out.xs[d][ia] += hsum(xs_a[d]);
+            o.xs[d][ia] += hsum(xs_a[d]);
         }
     }
-    out.drho[ia] += hsum(drho_a);
-    out.mu[ia] = out.mu[ia].max(hmax(mu_a));
-    out.nb[ia] += nb_a as f64;
+    o.drho[ia] += hsum(drho_a);
+    o.mu[ia] = o.mu[ia].max(hmax(mu_a));
+    o.nb[ia] += nb_a as f64;
 }

@@ -113,16 +113,22 @@ impl<const D: usize> NeighbourGrid<D> {
         let n = positions.len();
         let mut cell_of = std::mem::take(&mut self.cell_of);
         cell_of.resize(n, 0);
-        let bad = positions
-            .par_iter()
-            .zip(cell_of.par_iter_mut())
+        const CHUNK: usize = 4096;
+        let bad = cell_of
+            .par_chunks_mut(CHUNK)
             .enumerate()
-            .filter_map(|(i, (p, c))| match self.coords_of(p) {
-                Some(cc) => {
-                    *c = self.linear(&cc) as u32;
-                    None
+            .filter_map(|(c, chunk)| {
+                let first = c * CHUNK;
+                let mut bad = None;
+                for (j, out) in chunk.iter_mut().enumerate() {
+                    match self.coords_of(&positions[first + j]) {
+                        Some(cc) => *out = self.linear(&cc) as u32,
+                        None => {
+                            bad.get_or_insert(first + j);
+                        }
+                    }
                 }
-                None => Some(i),
+                bad
             })
             .min();
         self.cell_of = cell_of;
@@ -135,8 +141,11 @@ impl<const D: usize> NeighbourGrid<D> {
         for &c in &self.cell_of {
             self.cell_start[c as usize + 1] += 1;
         }
-        for i in 0..ncell {
-            self.cell_start[i + 1] += self.cell_start[i];
+        // Running sum in a register (no store-to-load chain through memory).
+        let mut sum = 0u32;
+        for start in self.cell_start.iter_mut() {
+            sum += *start;
+            *start = sum;
         }
         self.sorted.resize(n, 0);
         self.rank.resize(n, 0);

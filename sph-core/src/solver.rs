@@ -215,6 +215,7 @@ pub struct Solver<K, E, R, const D: usize> {
     time: f64,
     step: u64,
     limits: TimeStepLimits,
+    stats: RateStats,
     filter_stats: FilterStats,
     pool: Option<rayon::ThreadPool>,
     wall_time: f64,
@@ -321,6 +322,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             time: 0.0,
             step: 0,
             limits: TimeStepLimits::default(),
+            stats: RateStats::NONE,
             filter_stats: FilterStats::default(),
             pool,
             wall_time: 0.0,
@@ -523,10 +525,15 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         self.half.resize(n);
         self.next.resize(n);
         match self.config.integrator {
-            Integrator::Symplectic => self.symplectic(dt)?,
-            Integrator::Verlet { euler_interval } => self.verlet(dt, euler_interval),
+            Integrator::Symplectic => {
+                self.symplectic(dt)?;
+                self.validate_next()?;
+            }
+            Integrator::Verlet { euler_interval } => {
+                let bad = self.verlet(dt, euler_interval);
+                self.next_error(bad)?;
+            }
         }
-        self.validate_next()?;
         // Commit: the next state becomes current.
         let p = &mut self.particles;
         if matches!(self.config.integrator, Integrator::Verlet { .. }) {
@@ -609,14 +616,20 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             out,
             profile,
         );
-        result.map_err(|particle| {
-            let pos = if half {
-                &self.half.position
-            } else {
-                &self.particles.position
-            };
-            self.left_domain(particle, pos)
-        })
+        match result {
+            Ok(stats) => {
+                self.stats = stats;
+                Ok(())
+            }
+            Err(particle) => {
+                let pos = if half {
+                    &self.half.position
+                } else {
+                    &self.particles.position
+                };
+                Err(self.left_domain(particle, pos))
+            }
+        }
     }
 
     fn set_wall_velocities_current(&mut self, t: f64) {
@@ -639,13 +652,9 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
     }
 
     fn check_rates(&self, half: bool) -> Result<(), SolverError> {
+        // Reduced by the evaluation that wrote these rates.
         let rates = if half { &self.rates_half } else { &self.rates };
-        let kind = &self.particles.kind;
-        let bad = first_where(rates.len(), |i| {
-            let r = &rates[i];
-            !r.density_rate.is_finite()
-                || (kind[i].is_fluid() && !r.acceleration.iter().all(|v| v.is_finite()))
-        });
+        let bad = self.stats.first_non_finite;
         if let Some(i) = bad {
             let r = &rates[i];
             let (quantity, value) = if !r.density_rate.is_finite() {
@@ -672,35 +681,13 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
     }
 
     fn time_step(&mut self) -> Result<f64, SolverError> {
-        let p = &self.particles;
-        let rates = &self.rates;
-        let visc = &self.viscosity;
-        // One deterministic reduction: (max |a|, its particle, max μ_ab, max ν).
-        let n = p.len();
-        let pick = |a: (f64, usize, f64, f64), b: (f64, usize, f64, f64)| {
-            let (am, ai) = if b.0 > a.0 || (b.0 == a.0 && b.1 < a.1) {
-                (b.0, b.1)
-            } else {
-                (a.0, a.1)
-            };
-            (am, ai, a.2.max(b.2), a.3.max(b.3))
-        };
-        let none = (0.0, usize::MAX, 0.0, 0.0);
-        let (amax, ia, mu_max, nu_max) = (0..n.div_ceil(SCAN_CHUNK))
-            .into_par_iter()
-            .map(|c| {
-                (c * SCAN_CHUNK..((c + 1) * SCAN_CHUNK).min(n))
-                    .map(|i| {
-                        let r = &rates[i];
-                        if p.kind[i].is_fluid() {
-                            (r.acceleration.norm(), i, r.max_mu, visc[i] / p.density[i])
-                        } else {
-                            (0.0, usize::MAX, r.max_mu, 0.0)
-                        }
-                    })
-                    .fold(none, pick)
-            })
-            .reduce(|| none, pick);
+        let st = self.stats;
+        let (amax, ia, mu_max, nu_max) = (
+            st.max_acceleration,
+            st.max_acceleration_particle,
+            st.max_mu,
+            st.max_nu,
+        );
         let ia = if ia == usize::MAX { 0 } else { ia };
         let h = self.kernel.smoothing_length();
         let c_max = self.phases.sound_speed.iter().copied().fold(0.0, f64::max);
@@ -822,8 +809,10 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         Ok(())
     }
 
-    /// Leap-frog Verlet with a periodic Euler step; writes into `next`.
-    fn verlet(&mut self, dt: f64, euler_interval: usize) {
+    /// Leap-frog Verlet with a periodic Euler step; writes into `next`,
+    /// wraps periodic positions and returns the first particle whose new
+    /// state is invalid (checked in the same pass).
+    fn verlet(&mut self, dt: f64, euler_interval: usize) -> Option<usize> {
         let t = self.time;
         let euler = self.step % euler_interval as u64 == 0;
         let p = &self.particles;
@@ -831,46 +820,62 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         let motions = &self.motions;
         let xsph = self.config.xsph.is_some();
         let rho0 = &self.phases.rest_density;
+        let check = StateCheck {
+            density_limits: self.config.density_limits,
+            rest_density: &self.phases.rest_density,
+            lo: self.domain_min,
+            hi: self.domain_max,
+        };
+        let period = self
+            .periodic_x
+            .then_some((self.domain_min[0], self.domain_max[0]));
         let next = &mut self.next;
         next.position
-            .par_iter_mut()
-            .zip(next.velocity.par_iter_mut())
-            .zip(next.density.par_iter_mut())
+            .par_chunks_mut(SCAN_CHUNK)
+            .zip(next.velocity.par_chunks_mut(SCAN_CHUNK))
+            .zip(next.density.par_chunks_mut(SCAN_CHUNK))
             .enumerate()
-            .for_each(|(i, ((x, v), rho))| {
-                let r = &rates[i];
-                let (v_base, rho_base, f) = if euler {
-                    (p.velocity[i], p.density[i], 1.0)
-                } else {
-                    (p.velocity_prev[i], p.density_prev[i], 2.0)
-                };
-                match p.kind[i] {
-                    ParticleKind::Fluid => {
-                        let mut vel = p.velocity[i];
-                        if xsph {
-                            vel += r.xsph;
+            .filter_map(|(c, ((xs, vs), rhos))| {
+                let mut bad = None;
+                for (j, ((x, v), rho)) in xs.iter_mut().zip(vs).zip(rhos).enumerate() {
+                    let i = c * SCAN_CHUNK + j;
+                    let r = &rates[i];
+                    let (v_base, rho_base, f) = if euler {
+                        (p.velocity[i], p.density[i], 1.0)
+                    } else {
+                        (p.velocity_prev[i], p.density_prev[i], 2.0)
+                    };
+                    match p.kind[i] {
+                        ParticleKind::Fluid => {
+                            let mut vel = p.velocity[i];
+                            if xsph {
+                                vel += r.xsph;
+                            }
+                            *x = p.position[i] + vel * dt + r.acceleration * (0.5 * dt * dt);
+                            *v = v_base + r.acceleration * (f * dt);
                         }
-                        *x = p.position[i] + vel * dt + r.acceleration * (0.5 * dt * dt);
-                        *v = v_base + r.acceleration * (f * dt);
+                        ParticleKind::Wall | ParticleKind::MovingWall => {
+                            (*x, *v) = boundary_state(p, motions, i, t, t + dt);
+                        }
                     }
-                    ParticleKind::Wall | ParticleKind::MovingWall => {
-                        (*x, *v) = boundary_state(p, motions, i, t, t + dt);
+                    *rho = rho_base + r.density_rate * (f * dt);
+                    if !p.kind[i].is_fluid() {
+                        *rho = rho.max(rho0[p.phase[i] as usize]);
+                    }
+                    if let Some((lo, hi)) = period {
+                        wrap_x(x, lo, hi);
+                    }
+                    if bad.is_none() && !check.ok(x, v, *rho, p.phase[i]) {
+                        bad = Some(i);
                     }
                 }
-                *rho = rho_base + r.density_rate * (f * dt);
-                if !p.kind[i].is_fluid() {
-                    *rho = rho.max(rho0[p.phase[i] as usize]);
-                }
-            });
+                bad
+            })
+            .min()
     }
 
     fn wrap(&self, x: &mut SVector<f64, D>) {
-        let len = self.domain_max[0] - self.domain_min[0];
-        if x[0] < self.domain_min[0] {
-            x[0] += len;
-        } else if x[0] >= self.domain_max[0] {
-            x[0] -= len;
-        }
+        wrap_x(x, self.domain_min[0], self.domain_max[0]);
     }
 
     fn wrap_periodic_half(&mut self) {
@@ -889,21 +894,33 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         }
         let p = &self.particles;
         let next = &self.next;
+        let check = self.state_check();
+        let bad = first_where(p.len(), |i| {
+            !check.ok(
+                &next.position[i],
+                &next.velocity[i],
+                next.density[i],
+                p.phase[i],
+            )
+        });
+        self.next_error(bad)
+    }
+
+    fn state_check(&self) -> StateCheck<'_, D> {
+        StateCheck {
+            density_limits: self.config.density_limits,
+            rest_density: &self.phases.rest_density,
+            lo: self.domain_min,
+            hi: self.domain_max,
+        }
+    }
+
+    /// The error for the first invalid particle of the next state, if any.
+    fn next_error(&self, bad: Option<usize>) -> Result<(), SolverError> {
+        let p = &self.particles;
+        let next = &self.next;
         let (lo_f, hi_f) = self.config.density_limits;
         let rho0 = &self.phases.rest_density;
-        let (dmin, dmax) = (self.domain_min, self.domain_max);
-        let bad = first_where(p.len(), |i| {
-            let x = &next.position[i];
-            let v = &next.velocity[i];
-            let r = next.density[i];
-            let r0 = rho0[p.phase[i] as usize];
-            !(x.iter().all(|c| c.is_finite())
-                && v.iter().all(|c| c.is_finite())
-                && r.is_finite()
-                && r >= lo_f * r0
-                && r <= hi_f * r0
-                && (0..D).all(|d| x[d] >= dmin[d] && x[d] <= dmax[d]))
-        });
         let Some(i) = bad else { return Ok(()) };
         let (step, time, id) = (self.step, self.time, p.id[i]);
         let x = &next.position[i];
@@ -1026,6 +1043,87 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
     }
 }
 
+/// What the time step and the finiteness check need from an evaluation,
+/// reduced while its rates are written (no second pass over them).
+#[derive(Debug, Clone, Copy)]
+struct RateStats {
+    /// Largest |a| of a fluid particle (m/s²) and that particle.
+    max_acceleration: f64,
+    max_acceleration_particle: usize,
+    /// Largest μ_ab (m/s).
+    max_mu: f64,
+    /// Largest ν = μ/ρ of a fluid particle (m²/s).
+    max_nu: f64,
+    /// First particle with a non-finite density rate or acceleration.
+    first_non_finite: Option<usize>,
+}
+
+impl RateStats {
+    const NONE: Self = Self {
+        max_acceleration: 0.0,
+        max_acceleration_particle: usize::MAX,
+        max_mu: 0.0,
+        max_nu: 0.0,
+        first_non_finite: None,
+    };
+
+    /// Order-independent merge (ties in |a| go to the lower index).
+    fn merge(self, b: Self) -> Self {
+        let (am, ai) = if b.max_acceleration > self.max_acceleration
+            || (b.max_acceleration == self.max_acceleration
+                && b.max_acceleration_particle < self.max_acceleration_particle)
+        {
+            (b.max_acceleration, b.max_acceleration_particle)
+        } else {
+            (self.max_acceleration, self.max_acceleration_particle)
+        };
+        Self {
+            max_acceleration: am,
+            max_acceleration_particle: ai,
+            max_mu: self.max_mu.max(b.max_mu),
+            max_nu: self.max_nu.max(b.max_nu),
+            first_non_finite: match (self.first_non_finite, b.first_non_finite) {
+                (Some(x), Some(y)) => Some(x.min(y)),
+                (x, y) => x.or(y),
+            },
+        }
+    }
+}
+
+/// What a valid particle state satisfies: finite, density within the
+/// limits (fractions of the phase's rest density), inside the domain.
+struct StateCheck<'a, const D: usize> {
+    density_limits: (f64, f64),
+    rest_density: &'a [f64],
+    lo: SVector<f64, D>,
+    hi: SVector<f64, D>,
+}
+
+impl<const D: usize> StateCheck<'_, D> {
+    #[inline(always)]
+    fn ok(&self, x: &SVector<f64, D>, v: &SVector<f64, D>, rho: f64, phase: u8) -> bool {
+        let r0 = self.rest_density[phase as usize];
+        let (lo_f, hi_f) = self.density_limits;
+        x.iter().all(|c| c.is_finite())
+            && v.iter().all(|c| c.is_finite())
+            && rho.is_finite()
+            && rho >= lo_f * r0
+            && rho <= hi_f * r0
+            && (0..D).all(|d| x[d] >= self.lo[d] && x[d] <= self.hi[d])
+    }
+}
+
+/// Wraps `x` into `[lo, hi)` along the periodic x axis.
+#[inline(always)]
+fn wrap_x<const D: usize>(x: &mut SVector<f64, D>, lo: f64, hi: f64) {
+    let len = hi - lo;
+    if x[0] < lo {
+        x[0] += len;
+    } else if x[0] >= hi {
+        x[0] -= len;
+    }
+}
+
 /// Particles per task in the scans over all particles (checks, reductions).
 const SCAN_CHUNK: usize = 4096;
 
@@ -1078,7 +1176,7 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
     sums: &mut Sums<D>,
     rates: &mut [Rates<D>],
     prof: &mut StepProfile,
-) -> Result<(), usize> {
+) -> Result<RateStats, usize> {
     let mut clock = Instant::now();
     let mut lap = |slot: &mut f64| {
         let now = Instant::now();
@@ -1220,24 +1318,48 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
     let sums = &*sums;
     let rank = grid.rank();
     let gravity = ctx.gravity;
-    rates.par_iter_mut().enumerate().for_each(|(a, out)| {
-        let k = rank[a] as usize;
-        *out = if fluid(a) {
-            Rates {
-                acceleration: SVector::from_fn(|d, _| gravity[d] + sums.acc[d][k]),
-                density_rate: sums.drho[k],
-                xsph: SVector::from_fn(|d, _| sums.xs[d][k] * prm.xsph),
-                max_mu: sums.mu[k],
-                neighbours: sums.nb[k] as u32,
+    let stats = rates
+        .par_chunks_mut(SCAN_CHUNK)
+        .enumerate()
+        .map(|(c, chunk)| {
+            let mut st = RateStats::NONE;
+            for (j, out) in chunk.iter_mut().enumerate() {
+                let a = c * SCAN_CHUNK + j;
+                let k = rank[a] as usize;
+                let finite;
+                *out = if fluid(a) {
+                    let r = Rates::<D> {
+                        acceleration: SVector::from_fn(|d, _| gravity[d] + sums.acc[d][k]),
+                        density_rate: sums.drho[k],
+                        xsph: SVector::from_fn(|d, _| sums.xs[d][k] * prm.xsph),
+                        max_mu: sums.mu[k],
+                        neighbours: sums.nb[k] as u32,
+                    };
+                    finite =
+                        r.density_rate.is_finite() && r.acceleration.iter().all(|v| v.is_finite());
+                    let amag = r.acceleration.norm();
+                    if amag > st.max_acceleration || st.max_acceleration_particle == usize::MAX {
+                        st.max_acceleration = amag;
+                        st.max_acceleration_particle = a;
+                    }
+                    st.max_mu = st.max_mu.max(r.max_mu);
+                    st.max_nu = st.max_nu.max(viscosity[a] / rho[a]);
+                    r
+                } else {
+                    finite = sums.drho[k].is_finite();
+                    Rates {
+                        density_rate: sums.drho[k],
+                        neighbours: sums.nb[k] as u32,
+                        ..Rates::default()
+                    }
+                };
+                if !finite && st.first_non_finite.is_none() {
+                    st.first_non_finite = Some(a);
+                }
             }
-        } else {
-            Rates {
-                density_rate: sums.drho[k],
-                neighbours: sums.nb[k] as u32,
-                ..Rates::default()
-            }
-        };
-    });
+            st
+        })
+        .reduce(|| RateStats::NONE, RateStats::merge);
     lap(&mut prof.fluid);
-    Ok(())
+    Ok(stats)
 }

@@ -1,80 +1,77 @@
-//! Criterion benchmarks: one full time step of the Martin & Moyce dam break
-//! (Symplectic and Verlet) and the neighbour-grid rebuild at 10k–160k
-//! particles. `cargo run --release --example bench_table` gives the table
-//! of step cost against size and feature (docs/benchmarks.md). Throughput is reported in particles, so
-//! criterion's "elem/s" inverts to ns per particle per step.
+//! Criterion benchmarks at about 10 k, 40 k and 160 k fluid particles
+//! (`sph::scenes::CostCase`: the DualSPHysics preset's dam break and
+//! numerics) for the Newtonian single-phase scene and the two-phase Bingham
+//! scene: the neighbour-grid rebuild, one force evaluation (grid, pressure,
+//! viscosity, pair sweep) and one full Verlet step. Throughput is in
+//! particles, so criterion's "elem/s" inverts to ns per particle (per
+//! step). `cargo run --release --example bench_table` gives the table of
+//! cost against size and feature (docs/benchmarks.md).
 //!
 //! `cargo bench --bench benches`
 
-use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use sph::core::{Integrator, Solver, SolverConfig};
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use sph::core::{NeighbourGrid, Solver};
 use sph::eos::Tait;
-use sph::kernels::WendlandC2;
-use sph::rheology::Newtonian;
-use sph::scenes::MartinMoyce;
+use sph::kernels::{Kernel, WendlandC2};
+use sph::rheology::{Bingham, Newtonian};
+use sph::scenes::{CostCase, SceneRheology};
 
-fn dam_break(dx: f64, integrator: Integrator) -> Solver<WendlandC2<2>, Tait, Newtonian, 2> {
-    let scene = MartinMoyce {
-        dx,
-        a: MartinMoyce::A,
-    }
-    .build::<Newtonian>()
-    .unwrap();
-    let config = SolverConfig {
-        integrator,
-        artificial_viscosity: 0.02,
-        density_diffusion: Some(0.1),
-        ..SolverConfig::default()
+const SIZES: [usize; 3] = [10_000, 40_000, 160_000];
+
+/// The two scenes: Newtonian single phase, and water over Bingham mud.
+fn cases(n: usize) -> [(&'static str, CostCase); 2] {
+    let newtonian = CostCase::newtonian(n);
+    let bingham = CostCase {
+        two_phases: true,
+        bingham: true,
+        ..newtonian
     };
-    let mut s = Solver::new(scene, WendlandC2::new(1.5 * dx).unwrap(), config).unwrap();
-    // Get the flow going so the step is representative.
-    for _ in 0..200 {
-        s.step().unwrap();
+    [("newtonian", newtonian), ("two_phase_bingham", bingham)]
+}
+
+/// A solver with the flow going (100 steps), so the work is representative.
+fn running<R: SceneRheology>(case: &CostCase) -> Solver<WendlandC2<2>, Tait, R, 2> {
+    let mut s = case.solver::<R>().expect("cost case builds");
+    for _ in 0..100 {
+        s.step().expect("cost case runs");
     }
     s
 }
 
-fn step(c: &mut Criterion) {
-    let mut g = c.benchmark_group("dam_break_step");
-    g.sample_size(20);
-    for (name, integ) in [
-        ("symplectic", Integrator::Symplectic),
-        ("verlet", Integrator::Verlet { euler_interval: 40 }),
-    ] {
-        let mut s = dam_break(0.05715 / 40.0, integ);
-        g.throughput(Throughput::Elements(s.particles().len() as u64));
-        g.bench_function(name, |b| b.iter(|| s.step().unwrap()));
-    }
+fn bench_solver<R: SceneRheology>(c: &mut Criterion, name: &str, case: &CostCase) {
+    let mut s = running::<R>(case);
+    let n = s.particles().len() as u64;
+    let size = case.fluid_particles;
+    let mut g = c.benchmark_group(format!("{name}/grid_build"));
+    g.sample_size(10).throughput(Throughput::Elements(n));
+    let (lo, hi) = s.domain();
+    let mut grid = NeighbourGrid::new(lo, hi, s.kernel().support_radius(), false);
+    let pos = s.particles().position.clone();
+    g.bench_function(BenchmarkId::from_parameter(size), |b| {
+        b.iter(|| grid.build(&pos).unwrap())
+    });
+    g.finish();
+    let mut g = c.benchmark_group(format!("{name}/force_evaluation"));
+    g.sample_size(10).throughput(Throughput::Elements(n));
+    g.bench_function(BenchmarkId::from_parameter(size), |b| {
+        b.iter(|| s.evaluate_rates().unwrap())
+    });
+    g.finish();
+    let mut g = c.benchmark_group(format!("{name}/step"));
+    g.sample_size(10).throughput(Throughput::Elements(n));
+    g.bench_function(BenchmarkId::from_parameter(size), |b| {
+        b.iter(|| s.step().unwrap())
+    });
     g.finish();
 }
 
-/// Counting-sort rebuild of the neighbour grid for lattices of 10k, 40k
-/// and 160k particles (the cost per particle must stay flat).
-fn grid_build(c: &mut Criterion) {
-    let mut g = c.benchmark_group("grid_build");
-    g.sample_size(20);
-    for n in [10_000usize, 40_000, 160_000] {
-        let side = (n as f64).sqrt().ceil() as usize;
-        let dx = 1.0 / side as f64;
-        let pos: Vec<nalgebra::Vector2<f64>> = (0..side * side)
-            .map(|k| {
-                nalgebra::Vector2::new(
-                    ((k % side) as f64 + 0.5) * dx,
-                    ((k / side) as f64 + 0.5) * dx,
-                )
-            })
-            .collect();
-        let mut grid = sph::core::NeighbourGrid::new(
-            nalgebra::Vector2::zeros(),
-            nalgebra::Vector2::new(1.0, 1.0),
-            2.0 * 1.414 * dx,
-            false,
-        );
-        g.throughput(Throughput::Elements(pos.len() as u64));
-        g.bench_function(format!("{n}"), |b| b.iter(|| grid.build(&pos).unwrap()));
+fn scaling(c: &mut Criterion) {
+    for n in SIZES {
+        let [(nn, newtonian), (bn, bingham)] = cases(n);
+        bench_solver::<Newtonian>(c, nn, &newtonian);
+        bench_solver::<Bingham>(c, bn, &bingham);
     }
-    g.finish();
 }
 
-criterion_group!(benches, step, grid_build);
+criterion_group!(benches, scaling);
 criterion_main!(benches);

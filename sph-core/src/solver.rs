@@ -467,6 +467,29 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         }
     }
 
+    /// One force evaluation at the current state without advancing it:
+    /// grid, pressure, viscosity and the pair sweep, as at the start of a
+    /// step; [`rates`](Self::rates), [`pressure`](Self::pressure) and
+    /// [`viscosity`](Self::viscosity) then describe the current state. For
+    /// benchmarks and diagnostics.
+    pub fn evaluate_rates(&mut self) -> Result<(), SolverError> {
+        let inner = |s: &mut Self| {
+            s.update_overburden();
+            let t = s.time;
+            s.set_wall_velocities_current(t);
+            s.evaluate_state(false)?;
+            s.check_rates(false)
+        };
+        match self.pool.take() {
+            Some(pool) => {
+                let r = pool.install(|| inner(self));
+                self.pool = Some(pool);
+                r
+            }
+            None => inner(self),
+        }
+    }
+
     /// Advances one time step.
     pub fn step(&mut self) -> Result<f64, SolverError> {
         let start = Instant::now();

@@ -378,7 +378,13 @@ fn pair_sums<K: Kernel<D>, const D: usize>(
                     // harmonic mean, equal values kept as they are.
                     let m1 = if fa { mua } else { mub };
                     let m2 = fb.select(mub, m1);
-                    let mu_pair = m2.simd_eq(m1).select(m1, s(2.0) * m1 * m2 / (m1 + m2));
+                    let equal = m2.simd_eq(m1);
+                    // Inside one fluid every lane is equal: no division.
+                    let mu_pair = if equal.all() {
+                        m1
+                    } else {
+                        equal.select(m1, s(2.0) * m1 * m2 / (m1 + m2))
+                    };
                     let cl = s(2.0) * mu_pair * f * r2 * inv_r2e;
                     let cla = cl * volb * inv_rhoa;
                     let clb = cl * vola * inv_rhob;

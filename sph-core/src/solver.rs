@@ -25,6 +25,14 @@
 //! 0.125 h²/ν_max)`; a dt below the floor, a non-finite value, a density out
 //! of range or a particle leaving the domain stops the run with a
 //! [`SolverError`], and the state before the failing step is kept.
+//!
+//! Evaluation: the neighbour grid is rebuilt and what the pair terms read is
+//! gathered into cell order (`forces.rs`); every pair is then evaluated once,
+//! four candidates at a time, and both of its contributions added
+//! (`sweep.rs`: bands of cell layers in two colours, so the sums are
+//! accumulated in the same order on any number of threads). Strain rates and
+//! wall no-slip velocities, needed before the sweep, are per-particle SIMD
+//! passes over the same arrays.
 
 use crate::config::{Integrator, SolverConfig};
 use crate::error::SolverError;
@@ -99,15 +107,17 @@ pub struct TimeStepLimits {
 /// the solver shows without a profiler.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct StepProfile {
-    /// Neighbour-grid builds (counting sort) and particle reordering.
+    /// Neighbour-grid builds (counting sort) and the gather of the
+    /// neighbour arrays into cell order.
     pub grid: f64,
     /// EOS pressure and particle volumes.
     pub pressure: f64,
-    /// Boundary-particle pass (DBC continuity, no-slip wall velocity).
+    /// No-slip wall velocity pass (scenes with a physical viscosity).
     pub boundary: f64,
     /// Strain-rate / effective-viscosity pass.
     pub viscosity: f64,
-    /// Fluid force pass (continuity, momentum, δ-SPH, XSPH).
+    /// Symmetric pair sweep (continuity of fluid and walls, momentum,
+    /// δ-SPH, XSPH) and the rates with their time-step reductions.
     pub fluid: f64,
     /// Time-step limits, integration, validation, filters, overburden.
     pub integration: f64,
@@ -1370,8 +1380,12 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
                     r
                 } else {
                     finite = sums.drho[k].is_finite();
+                    // Wall–fluid pairs evaluated from the wall count for
+                    // the acoustic time step too.
+                    st.max_mu = st.max_mu.max(sums.mu[k]);
                     Rates {
                         density_rate: sums.drho[k],
+                        max_mu: sums.mu[k],
                         neighbours: sums.nb[k] as u32,
                         ..Rates::default()
                     }

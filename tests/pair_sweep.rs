@@ -1,0 +1,182 @@
+//! The symmetric pair sweep against a brute-force O(N²) evaluation of the
+//! same equations (shared/paper.md §1–2, solver docs), on the study's
+//! two-phase wet-bed scene with its moving gate: continuity of fluid and
+//! walls (dynamic boundary condition), δ-SPH, pressure, Monaghan and
+//! laminar terms with the walls' no-slip velocity, the neighbour counts and
+//! the largest μ_ab that sets the acoustic time step. Every pair counts,
+//! including those a sweep evaluates from a wall particle.
+
+use nalgebra::Vector2;
+use sph::core::{Solver, SolverConfig};
+use sph::eos::{Eos, Tait};
+use sph::kernels::{Kernel, WendlandC2};
+use sph::rheology::Newtonian;
+use sph::scenes::DamBreakBed;
+
+struct Reference {
+    drho: Vec<f64>,
+    acc: Vec<Vector2<f64>>,
+    nb: Vec<u32>,
+    mu_max: f64,
+}
+
+fn brute_force(s: &Solver<WendlandC2<2>, Tait, Newtonian, 2>) -> Reference {
+    let p = s.particles();
+    let k = s.kernel();
+    let cfg = s.config();
+    let n = p.len();
+    let h = k.smoothing_length();
+    let s2 = k.support_radius().powi(2);
+    let eta2 = 0.01 * h * h;
+    let alpha = cfg.artificial_viscosity;
+    let delta = cfg.density_diffusion.unwrap_or(0.0);
+    let g = s.gravity();
+    let c: Vec<f64> = s
+        .materials()
+        .iter()
+        .map(|m| m.eos.reference_sound_speed())
+        .collect();
+    let rho0: Vec<f64> = s.materials().iter().map(|m| m.eos.rest_density()).collect();
+    let (pr, mu) = (s.pressure(), s.viscosity());
+    let fluid = |i: usize| p.kind[i].is_fluid();
+    let vol = |i: usize| p.mass[i] / p.density[i];
+    // Walls' no-slip velocity: 2 v_w − Shepard average of the fluid around.
+    let vv: Vec<Vector2<f64>> = (0..n)
+        .map(|a| {
+            if fluid(a) {
+                return p.velocity[a];
+            }
+            let (mut vs, mut ws) = (Vector2::zeros(), 0.0);
+            for b in (0..n).filter(|&b| fluid(b)) {
+                let r2 = (p.position[a] - p.position[b]).norm_squared();
+                if r2 < s2 {
+                    let w = k.w(r2.sqrt());
+                    vs += p.velocity[b] * w;
+                    ws += w;
+                }
+            }
+            if ws > 0.0 {
+                p.velocity[a] * 2.0 - vs / ws
+            } else {
+                p.velocity[a]
+            }
+        })
+        .collect();
+    let mut out = Reference {
+        drho: vec![0.0; n],
+        acc: vec![Vector2::zeros(); n],
+        nb: vec![0; n],
+        mu_max: 0.0,
+    };
+    for a in 0..n {
+        let (pa, ca) = (p.phase[a] as usize, c[p.phase[a] as usize]);
+        let mut acc = Vector2::zeros();
+        let mut visc_term = Vector2::zeros();
+        for b in 0..n {
+            if a == b || !(fluid(a) || fluid(b)) {
+                continue;
+            }
+            let r = p.position[a] - p.position[b];
+            let r2 = r.norm_squared();
+            if r2 >= s2 {
+                continue;
+            }
+            let f = k.f(r2.sqrt());
+            let gw = r * f;
+            let vab = p.velocity[a] - p.velocity[b];
+            let mu_ab = h * vab.dot(&r).min(0.0) / (r2 + eta2);
+            out.mu_max = out.mu_max.max(-mu_ab);
+            if !fluid(a) {
+                // Wall: continuity with its fluid neighbours only.
+                out.drho[a] += p.density[a] * vol(b) * vab.dot(&gw);
+                out.nb[a] += 1;
+                continue;
+            }
+            out.nb[a] += 1;
+            out.drho[a] += p.density[a] * vol(b) * vab.dot(&gw);
+            if fluid(b) && p.phase[b] == p.phase[a] {
+                let hydro = rho0[pa] * g[1].abs() / (ca * ca);
+                let d = (p.density[b] - p.density[a]) - hydro * r[1];
+                out.drho[a] += delta * h * ca * (-2.0 * d * f * vol(b));
+            }
+            let cb = c[p.phase[b] as usize];
+            acc -= gw * ((pr[a] + pr[b]) * vol(b) / p.density[a]);
+            acc += gw
+                * (p.mass[b] * alpha * 0.5 * (ca + cb) * mu_ab * 2.0
+                    / (p.density[a] + p.density[b]));
+            let mub = if fluid(b) { mu[b] } else { mu[a] };
+            let mu_pair = if mub == mu[a] {
+                mu[a]
+            } else {
+                2.0 * mu[a] * mub / (mu[a] + mub)
+            };
+            visc_term += (p.velocity[a] - vv[b]) * (2.0 * mu_pair * vol(b) * f * r2 / (r2 + eta2));
+        }
+        if fluid(a) {
+            out.acc[a] = g + acc + visc_term / p.density[a];
+        }
+    }
+    out
+}
+
+#[test]
+fn symmetric_sweep_matches_brute_force_pairs_on_the_wet_bed_with_its_moving_gate() {
+    let mut case = DamBreakBed::study(0.018);
+    case.dx = 0.009;
+    let config = SolverConfig {
+        artificial_viscosity: 0.02,
+        density_diffusion: Some(0.1),
+        threads: Some(2),
+        ..SolverConfig::default()
+    };
+    let mut s = Solver::new(
+        case.build::<Newtonian>().unwrap(),
+        WendlandC2::new(1.5 * case.dx).unwrap(),
+        config,
+    )
+    .unwrap();
+    // Let the gate rise and the water start moving.
+    for _ in 0..60 {
+        s.step().unwrap();
+    }
+    s.evaluate_rates().unwrap();
+    let reference = brute_force(&s);
+    let rates = s.rates();
+    let p = s.particles();
+    let scale_rho = reference.drho.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let scale_acc = reference.acc.iter().fold(0.0f64, |m, v| m.max(v.norm()));
+    assert!(scale_rho > 0.0 && scale_acc > 9.0 && reference.mu_max > 0.0);
+    let mut walls_with_fluid = 0;
+    for i in 0..p.len() {
+        assert_eq!(
+            rates[i].neighbours, reference.nb[i],
+            "neighbours of particle {i}"
+        );
+        let e = (rates[i].density_rate - reference.drho[i]).abs();
+        assert!(
+            e <= 1e-9 * scale_rho,
+            "density rate of particle {i} ({:?}): {} vs {}",
+            p.kind[i],
+            rates[i].density_rate,
+            reference.drho[i]
+        );
+        let e = (rates[i].acceleration - reference.acc[i]).norm();
+        assert!(
+            e <= 1e-9 * scale_acc,
+            "acceleration of particle {i}: {:?} vs {:?}",
+            rates[i].acceleration,
+            reference.acc[i]
+        );
+        if !p.kind[i].is_fluid() && reference.nb[i] > 0 {
+            walls_with_fluid += 1;
+        }
+    }
+    assert!(walls_with_fluid > 50);
+    // The acoustic time step sees every pair, those evaluated from walls too.
+    let mu = rates.iter().fold(0.0f64, |m, r| m.max(r.max_mu));
+    assert!(
+        (mu - reference.mu_max).abs() <= 1e-12 * reference.mu_max,
+        "max μ_ab {mu} vs {}",
+        reference.mu_max
+    );
+}

@@ -136,14 +136,15 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     let m = (layers + 1) as f64 * dx;
     let mut scene =
         SceneBuilder::<2, Tait, Newtonian>::new(dx, [-m, -m], [tank + m, tank_height + m])?;
-    // DualSPHysics' case uses artificial viscosity only (α = 0.02); the
-    // Martin & Moyce runs add water's laminar viscosity.
-    let rheology = if dsph {
-        Newtonian::inviscid()
-    } else {
-        Newtonian::new(1e-3)?
-    };
-    let water = scene.add_material(Material::new("water", Tait::new(1000.0, c0)?, rheology))?;
+    // Water's laminar viscosity on top of α = 0.02, also for the
+    // DualSPHysics preset: without it the column's corner particle leaks
+    // through the dynamic boundary at t ≈ 0.1 s (measured; the run stops
+    // with the documented error).
+    let water = scene.add_material(Material::new(
+        "water",
+        Tait::new(1000.0, c0)?,
+        Newtonian::new(1e-3)?,
+    ))?;
     scene.fill_box("water column", water, [0.0, 0.0], [a, height])?;
     scene.add_tank("tank", water, [0.0, 0.0], [tank, tank_height], layers)?;
     let scene = scene.build()?;

@@ -11,7 +11,7 @@ use sph::core::{Solver, SolverConfig};
 use sph::eos::{Eos, Tait};
 use sph::kernels::{Kernel, WendlandC2};
 use sph::rheology::Newtonian;
-use sph::scenes::DamBreakBed;
+use sph::scenes::{CostCase, DamBreakBed};
 
 struct Reference {
     drho: Vec<f64>,
@@ -179,4 +179,44 @@ fn symmetric_sweep_matches_brute_force_pairs_on_the_wet_bed_with_its_moving_gate
         "max μ_ab {mu} vs {}",
         reference.mu_max
     );
+}
+
+/// The same comparison for the DualSPHysics preset's numerics (artificial
+/// viscosity only, no laminar term, no wall velocity pass) during the
+/// collapse, when the column's foot runs along the floor.
+#[test]
+fn symmetric_sweep_matches_brute_force_pairs_without_laminar_viscosity() {
+    let mut s = CostCase {
+        laminar: false,
+        ..CostCase::newtonian(3000)
+    }
+    .solver::<Newtonian>()
+    .unwrap();
+    for _ in 0..400 {
+        s.step().unwrap();
+    }
+    s.evaluate_rates().unwrap();
+    compare(&s);
+}
+
+fn compare(s: &Solver<WendlandC2<2>, Tait, Newtonian, 2>) {
+    let reference = brute_force(s);
+    let rates = s.rates();
+    let scale_rho = reference.drho.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let scale_acc = reference.acc.iter().fold(0.0f64, |m, v| m.max(v.norm()));
+    for i in 0..s.particles().len() {
+        assert_eq!(
+            rates[i].neighbours, reference.nb[i],
+            "neighbours of particle {i}"
+        );
+        assert!((rates[i].density_rate - reference.drho[i]).abs() <= 1e-9 * scale_rho);
+        assert!(
+            (rates[i].acceleration - reference.acc[i]).norm() <= 1e-9 * scale_acc,
+            "acceleration of particle {i}: {:?} vs {:?}",
+            rates[i].acceleration,
+            reference.acc[i]
+        );
+    }
+    let mu = rates.iter().fold(0.0f64, |m, r| m.max(r.max_mu));
+    assert!((mu - reference.mu_max).abs() <= 1e-12 * reference.mu_max);
 }

@@ -75,6 +75,9 @@ pub(crate) struct Packed<const D: usize> {
     pub sound_speed: Vec<f64>,
     /// Phase index of a fluid particle, [`WALL_TAG`] for a boundary one.
     pub tag: Vec<f64>,
+    /// Number of fluid particles before each sorted index (`n + 1`
+    /// entries): a run `k0..k1` holds fluid iff the two counts differ.
+    pub fluid_before: Vec<u32>,
 }
 
 impl<const D: usize> Packed<D> {
@@ -92,6 +95,7 @@ impl<const D: usize> Packed<D> {
             viscosity: v(),
             sound_speed: v(),
             tag: v(),
+            fluid_before: vec![0; n + 1],
         }
     }
 
@@ -116,6 +120,7 @@ impl<const D: usize> Packed<D> {
             viscosity: &self.viscosity[k0..e],
             sound_speed: &self.sound_speed[k0..e],
             tag: &self.tag[k0..e],
+            fluid_before: &self.fluid_before,
         }
     }
 }
@@ -133,6 +138,15 @@ pub(crate) struct PackedRun<'a, const D: usize> {
     pub viscosity: &'a [f64],
     pub sound_speed: &'a [f64],
     pub tag: &'a [f64],
+    pub fluid_before: &'a [u32],
+}
+
+impl<const D: usize> PackedRun<'_, D> {
+    /// Whether the run `k0..k1` holds no fluid particle.
+    #[inline(always)]
+    pub fn dry(&self, k0: usize, k1: usize) -> bool {
+        self.fluid_before[k1] == self.fluid_before[k0]
+    }
 }
 
 /// Fills `out[k] = value(k)` for every `k < n`, in parallel.
@@ -202,6 +216,7 @@ fn for_each_chunk<const D: usize, F>(
     pk: &PackedRun<'_, D>,
     pos_a: &SVector<f64, D>,
     runs: &mut Runs,
+    fluid_only: bool,
     mut body: F,
 ) where
     F: FnMut(usize, &[f64x4; D], f64x4, f64x4),
@@ -210,6 +225,9 @@ fn for_each_chunk<const D: usize, F>(
     grid.segments_into(pos_a, runs);
     for &(k0, k1, shift) in runs.as_slice() {
         let (k0, k1) = (k0 as usize, k1 as usize);
+        if fluid_only && pk.dry(k0, k1) {
+            continue;
+        }
         let mut k = k0;
         while k < k1 {
             let (r, r2, inside) = separation(pk, pos_a, k, k1 - k, shift, s2);
@@ -243,7 +261,7 @@ pub(crate) fn wall_velocity_pass<K: Kernel<D>, const D: usize>(
             let va = vel[a];
             let mut vsum = [f64x4::ZERO; D];
             let mut wsum = f64x4::ZERO;
-            for_each_chunk(grid, pk, &pos[a], runs, |k, _r, r2, inside| {
+            for_each_chunk(grid, pk, &pos[a], runs, true, |k, _r, r2, inside| {
                 let m = inside & load(pk.tag, k).simd_ge(f64x4::ZERO);
                 let w = m.select(kernel.w_lanes(r2.sqrt()), f64x4::ZERO);
                 for d in 0..D {
@@ -279,7 +297,7 @@ pub(crate) fn velocity_gradient<K: Kernel<D>, const D: usize>(
 ) -> SMatrix<f64, D, D> {
     let kernel = *kernel;
     let mut gv = [[f64x4::ZERO; D]; D];
-    for_each_chunk(grid, pk, pos_a, runs, |k, r, r2, inside| {
+    for_each_chunk(grid, pk, pos_a, runs, false, |k, r, r2, inside| {
         let f = inside.select(kernel.f_lanes(r2.sqrt()), f64x4::ZERO);
         let volb = load(pk.volume, k);
         let mut gwv = [f64x4::ZERO; D];

@@ -1239,6 +1239,7 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
             mass: pk_mass,
             sound_speed,
             tag,
+            fluid_before,
             ..
         } = &mut *pk;
         rayon::scope(|s| {
@@ -1257,6 +1258,15 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
                 })
             });
             s.spawn(|_| fill(tag, n, |k| tag_of(fluid(at(k)), phase[at(k)])));
+            s.spawn(|_| {
+                let mut count = 0u32;
+                for (k, c) in fluid_before.iter_mut().enumerate() {
+                    *c = count;
+                    if k < n && fluid(at(k)) {
+                        count += 1;
+                    }
+                }
+            });
         });
     }
     lap(&mut prof.grid);

@@ -313,6 +313,10 @@ fn pair_sums<K: Kernel<D>, const D: usize>(
     let mut mu_a = f64x4::ZERO;
     for &(k0, k1, shift) in own.as_slice().iter().chain(rows.as_slice()) {
         let (k0, k1) = (k0 as usize, k1 as usize);
+        // A wall pairs with fluid only.
+        if !fa && p.dry(k0, k1) {
+            continue;
+        }
         let mut k = k0;
         while k < k1 {
             let rem = k1 - k;

@@ -38,7 +38,7 @@ impl Feature {
 
     fn name(self) -> &'static str {
         match self {
-            Feature::Inviscid => "− laminar term (α only, the DualSPHysics preset)",
+            Feature::Inviscid => "− laminar term (artificial viscosity α only)",
             Feature::Plain => "Newtonian, one phase",
             Feature::Mls => "+ MLS every 30 steps",
             Feature::Bingham => "+ Bingham rheology (strain-rate pass)",

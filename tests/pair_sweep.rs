@@ -220,3 +220,58 @@ fn compare(s: &Solver<WendlandC2<2>, Tait, Newtonian, 2>) {
     let mu = rates.iter().fold(0.0f64, |m, r| m.max(r.max_mu));
     assert!((mu - reference.mu_max).abs() <= 1e-12 * reference.mu_max);
 }
+
+/// A piston pushing into water at rest: at the first evaluation the only
+/// approaching pairs are wall–fluid ones, many of them evaluated from the
+/// piston's side, and their μ_ab must set the acoustic time step.
+#[test]
+fn a_piston_into_still_water_sets_the_acoustic_time_step() {
+    use sph::core::{LinearMotion, Material, SceneBuilder};
+    let dx = 0.01;
+    let mut b = SceneBuilder::<2, Tait, Newtonian>::new(dx, [-0.05, -0.05], [0.65, 0.35]).unwrap();
+    let water = b
+        .add_material(Material::new(
+            "water",
+            Tait::new(1000.0, 20.0).unwrap(),
+            Newtonian::new(1e-3).unwrap(),
+        ))
+        .unwrap();
+    b.fill_box("water", water, [0.1, 0.0], [0.5, 0.2]).unwrap();
+    b.add_tank("tank", water, [0.0, 0.0], [0.6, 0.3], 3)
+        .unwrap();
+    let motion = b
+        .add_motion(
+            "piston",
+            LinearMotion::new(0.0, nalgebra::Vector2::new(0.5, 0.0)),
+        )
+        .unwrap();
+    b.add_moving_box("piston", water, [0.07, 0.0], [0.1, 0.25], motion)
+        .unwrap();
+    let config = SolverConfig {
+        artificial_viscosity: 0.02,
+        density_diffusion: Some(0.1),
+        ..SolverConfig::default()
+    };
+    let mut s = Solver::new(
+        b.build().unwrap(),
+        WendlandC2::new(1.5 * dx).unwrap(),
+        config,
+    )
+    .unwrap();
+    s.evaluate_rates().unwrap();
+    let reference = brute_force(&s);
+    assert!(reference.mu_max > 0.0);
+    let mu = s.rates().iter().fold(0.0f64, |m, r| m.max(r.max_mu));
+    assert!(
+        (mu - reference.mu_max).abs() <= 1e-12 * reference.mu_max,
+        "max μ_ab {mu} vs {}",
+        reference.mu_max
+    );
+    compare(&s);
+    // The time step the solver takes uses it.
+    s.step().unwrap();
+    let lim = s.time_step_limits();
+    let h = 1.5 * dx;
+    let expected = s.config().cfl * h / (20.0 + reference.mu_max);
+    assert!((lim.acoustic - expected).abs() <= 1e-12 * expected);
+}

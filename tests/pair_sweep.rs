@@ -140,45 +140,12 @@ fn symmetric_sweep_matches_brute_force_pairs_on_the_wet_bed_with_its_moving_gate
         s.step().unwrap();
     }
     s.evaluate_rates().unwrap();
-    let reference = brute_force(&s);
-    let rates = s.rates();
+    let reference = compare(&s);
     let p = s.particles();
-    let scale_rho = reference.drho.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    let scale_acc = reference.acc.iter().fold(0.0f64, |m, v| m.max(v.norm()));
-    assert!(scale_rho > 0.0 && scale_acc > 9.0 && reference.mu_max > 0.0);
-    let mut walls_with_fluid = 0;
-    for i in 0..p.len() {
-        assert_eq!(
-            rates[i].neighbours, reference.nb[i],
-            "neighbours of particle {i}"
-        );
-        let e = (rates[i].density_rate - reference.drho[i]).abs();
-        assert!(
-            e <= 1e-9 * scale_rho,
-            "density rate of particle {i} ({:?}): {} vs {}",
-            p.kind[i],
-            rates[i].density_rate,
-            reference.drho[i]
-        );
-        let e = (rates[i].acceleration - reference.acc[i]).norm();
-        assert!(
-            e <= 1e-9 * scale_acc,
-            "acceleration of particle {i}: {:?} vs {:?}",
-            rates[i].acceleration,
-            reference.acc[i]
-        );
-        if !p.kind[i].is_fluid() && reference.nb[i] > 0 {
-            walls_with_fluid += 1;
-        }
-    }
+    let walls_with_fluid = (0..p.len())
+        .filter(|&i| !p.kind[i].is_fluid() && reference.nb[i] > 0)
+        .count();
     assert!(walls_with_fluid > 50);
-    // The acoustic time step sees every pair, those evaluated from walls too.
-    let mu = rates.iter().fold(0.0f64, |m, r| m.max(r.max_mu));
-    assert!(
-        (mu - reference.mu_max).abs() <= 1e-12 * reference.mu_max,
-        "max μ_ab {mu} vs {}",
-        reference.mu_max
-    );
 }
 
 /// The same comparison for the DualSPHysics preset's numerics (artificial
@@ -199,17 +166,28 @@ fn symmetric_sweep_matches_brute_force_pairs_without_laminar_viscosity() {
     compare(&s);
 }
 
-fn compare(s: &Solver<WendlandC2<2>, Tait, Newtonian, 2>) {
+/// Asserts the solver's rates equal the brute-force ones (to 1e-9 of the
+/// largest value, which a missing or wrong pair term exceeds by far), and
+/// returns the reference.
+fn compare(s: &Solver<WendlandC2<2>, Tait, Newtonian, 2>) -> Reference {
     let reference = brute_force(s);
     let rates = s.rates();
+    let p = s.particles();
     let scale_rho = reference.drho.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let scale_acc = reference.acc.iter().fold(0.0f64, |m, v| m.max(v.norm()));
-    for i in 0..s.particles().len() {
+    assert!(scale_rho > 0.0 && scale_acc > 9.0 && reference.mu_max > 0.0);
+    for i in 0..p.len() {
         assert_eq!(
             rates[i].neighbours, reference.nb[i],
             "neighbours of particle {i}"
         );
-        assert!((rates[i].density_rate - reference.drho[i]).abs() <= 1e-9 * scale_rho);
+        assert!(
+            (rates[i].density_rate - reference.drho[i]).abs() <= 1e-9 * scale_rho,
+            "density rate of particle {i} ({:?}): {} vs {}",
+            p.kind[i],
+            rates[i].density_rate,
+            reference.drho[i]
+        );
         assert!(
             (rates[i].acceleration - reference.acc[i]).norm() <= 1e-9 * scale_acc,
             "acceleration of particle {i}: {:?} vs {:?}",
@@ -217,8 +195,14 @@ fn compare(s: &Solver<WendlandC2<2>, Tait, Newtonian, 2>) {
             reference.acc[i]
         );
     }
+    // The acoustic time step sees every pair, those evaluated from walls too.
     let mu = rates.iter().fold(0.0f64, |m, r| m.max(r.max_mu));
-    assert!((mu - reference.mu_max).abs() <= 1e-12 * reference.mu_max);
+    assert!(
+        (mu - reference.mu_max).abs() <= 1e-12 * reference.mu_max,
+        "max μ_ab {mu} vs {}",
+        reference.mu_max
+    );
+    reference
 }
 
 /// A piston pushing into water at rest: at the first evaluation the only
@@ -259,15 +243,7 @@ fn a_piston_into_still_water_sets_the_acoustic_time_step() {
     )
     .unwrap();
     s.evaluate_rates().unwrap();
-    let reference = brute_force(&s);
-    assert!(reference.mu_max > 0.0);
-    let mu = s.rates().iter().fold(0.0f64, |m, r| m.max(r.max_mu));
-    assert!(
-        (mu - reference.mu_max).abs() <= 1e-12 * reference.mu_max,
-        "max μ_ab {mu} vs {}",
-        reference.mu_max
-    );
-    compare(&s);
+    let reference = compare(&s);
     // The time step the solver takes uses it.
     s.step().unwrap();
     let lim = s.time_step_limits();

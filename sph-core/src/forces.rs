@@ -31,7 +31,7 @@ pub(crate) fn load(s: &[f64], k: usize) -> f64x4 {
 
 /// Lanes `0..rem` set (all of them when `rem ≥ 4`).
 #[inline(always)]
-pub(crate) fn lane_mask(rem: usize) -> f64x4 {
+fn lane_mask(rem: usize) -> f64x4 {
     f64x4::new([0.0, 1.0, 2.0, 3.0]).simd_lt(f64x4::splat(rem as f64))
 }
 
@@ -102,30 +102,30 @@ impl<const D: usize> Packed<D> {
     /// Number of `f64` arrays (for the memory report).
     pub const ARRAYS: usize = 3 * D + 8;
 
-    /// The arrays over the run `k0..k1` and the `LANES − 1` entries after
-    /// it (the padding keeps that in bounds), so that a loop over the run
-    /// loads lanes without a bounds check per array and chunk.
+    /// Every array over its first `n + LANES − 1` entries (one common
+    /// length), so that loops load lanes with one bounds check per chunk
+    /// for all arrays.
     #[inline(always)]
-    pub fn run(&self, k0: usize, k1: usize) -> PackedRun<'_, D> {
-        let e = k1 + LANES - 1;
+    pub fn lanes(&self, n: usize) -> PackedRun<'_, D> {
+        let e = n + LANES - 1;
         PackedRun {
-            pos: std::array::from_fn(|d| &self.pos[d][k0..e]),
-            vel: std::array::from_fn(|d| &self.vel[d][k0..e]),
-            visc_vel: std::array::from_fn(|d| &self.visc_vel[d][k0..e]),
-            volume: &self.volume[k0..e],
-            pressure: &self.pressure[k0..e],
-            density: &self.density[k0..e],
-            inv_density: &self.inv_density[k0..e],
-            mass: &self.mass[k0..e],
-            viscosity: &self.viscosity[k0..e],
-            sound_speed: &self.sound_speed[k0..e],
-            tag: &self.tag[k0..e],
+            pos: std::array::from_fn(|d| &self.pos[d][..e]),
+            vel: std::array::from_fn(|d| &self.vel[d][..e]),
+            visc_vel: std::array::from_fn(|d| &self.visc_vel[d][..e]),
+            volume: &self.volume[..e],
+            pressure: &self.pressure[..e],
+            density: &self.density[..e],
+            inv_density: &self.inv_density[..e],
+            mass: &self.mass[..e],
+            viscosity: &self.viscosity[..e],
+            sound_speed: &self.sound_speed[..e],
+            tag: &self.tag[..e],
             fluid_before: &self.fluid_before,
         }
     }
 }
 
-/// [`Packed`] over one run of candidates, see [`Packed::run`].
+/// [`Packed`] with all arrays of one length, see [`Packed::lanes`].
 pub(crate) struct PackedRun<'a, const D: usize> {
     pub pos: [&'a [f64]; D],
     pub vel: [&'a [f64]; D],
@@ -182,7 +182,7 @@ pub(crate) fn tag_of(fluid: bool, phase: u8) -> f64 {
 /// `shift` on x) for candidates `k..k + 4`, their squared length and the
 /// mask of lanes inside the run (`rem` lanes) and inside the support.
 #[inline(always)]
-fn separation<const D: usize>(
+pub(crate) fn separation<const D: usize>(
     pk: &PackedRun<'_, D>,
     pos_a: &SVector<f64, D>,
     k: usize,
@@ -252,7 +252,7 @@ pub(crate) fn wall_velocity_pass<K: Kernel<D>, const D: usize>(
     wall_velocity: &mut [SVector<f64, D>],
 ) {
     wall_velocity.par_iter_mut().enumerate().for_each_init(
-        || (new_runs(), pk.run(0, grid.sorted().len())),
+        || (new_runs(), pk.lanes(grid.sorted().len())),
         |(runs, pk), (a, vw)| {
             if fluid(a) {
                 return;

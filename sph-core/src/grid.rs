@@ -580,34 +580,6 @@ mod tests {
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(48))]
         #[test]
-        fn forward_runs_visit_every_pair_once_2d(
-            pts in prop::collection::vec((0.0f64..1.0, 0.0f64..0.6), 1..300),
-            support in 0.05f64..0.2,
-            periodic in any::<bool>(),
-        ) {
-            let pos: Vec<_> = pts.iter().map(|&(x, y)| Vector2::new(x, y)).collect();
-            let mut g = NeighbourGrid::new(Vector2::zeros(), Vector2::new(1.0, 0.6), support, periodic);
-            g.build(&pos).unwrap();
-            let mut bf = brute_force_pairs(&pos, support, periodic.then_some(1.0));
-            bf.sort();
-            prop_assert_eq!(forward_pairs(&g, &pos), bf);
-        }
-
-        #[test]
-        fn forward_runs_visit_every_pair_once_3d(
-            pts in prop::collection::vec((0.0f64..0.5, 0.0f64..0.4, 0.0f64..0.3), 1..200),
-            support in 0.05f64..0.15,
-            periodic in any::<bool>(),
-        ) {
-            let pos: Vec<_> = pts.iter().map(|&(x, y, z)| Vector3::new(x, y, z)).collect();
-            let mut g = NeighbourGrid::new(Vector3::zeros(), Vector3::new(0.5, 0.4, 0.3), support, periodic);
-            g.build(&pos).unwrap();
-            let mut bf = brute_force_pairs(&pos, support, periodic.then_some(0.5));
-            bf.sort();
-            prop_assert_eq!(forward_pairs(&g, &pos), bf);
-        }
-
-        #[test]
         fn grid_matches_brute_force_2d(
             pts in prop::collection::vec((0.0f64..1.0, 0.0f64..0.6), 1..300),
             support in 0.05f64..0.2,
@@ -620,7 +592,9 @@ mod tests {
             g.build(&pos).unwrap();
             let mut bf = brute_force_pairs(&pos, support, periodic.then_some(1.0));
             bf.sort();
-            prop_assert_eq!(grid_pairs(&g, &pos), bf);
+            prop_assert_eq!(grid_pairs(&g, &pos), bf.clone());
+            // The forward runs visit each of those pairs exactly once.
+            prop_assert_eq!(forward_pairs(&g, &pos), bf);
         }
 
         #[test]
@@ -634,7 +608,8 @@ mod tests {
             g.build(&pos).unwrap();
             let mut bf = brute_force_pairs(&pos, support, periodic.then_some(0.5));
             bf.sort();
-            prop_assert_eq!(grid_pairs(&g, &pos), bf);
+            prop_assert_eq!(grid_pairs(&g, &pos), bf.clone());
+            prop_assert_eq!(forward_pairs(&g, &pos), bf);
         }
     }
 

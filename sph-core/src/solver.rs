@@ -110,7 +110,7 @@ pub struct StepProfile {
     /// Neighbour-grid builds (counting sort) and the gather of the
     /// neighbour arrays into cell order.
     pub grid: f64,
-    /// EOS pressure and particle volumes.
+    /// EOS pressure.
     pub pressure: f64,
     /// No-slip wall velocity pass (scenes with a physical viscosity).
     pub boundary: f64,
@@ -214,7 +214,6 @@ pub struct Solver<K, E, R, const D: usize> {
     pressure: Vec<f64>,
     overburden: Vec<f64>,
     viscosity: Vec<f64>,
-    volume: Vec<f64>,
     wall_velocity: Vec<SVector<f64, D>>,
     packed: Packed<D>,
     sums: Sums<D>,
@@ -321,7 +320,6 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             pressure: vec![0.0; n],
             overburden: vec![0.0; n],
             viscosity: vec![0.0; n],
-            volume: vec![0.0; n],
             wall_velocity: vec![SVector::zeros(); n],
             packed: Packed::new(n),
             sums: Sums::new(n),
@@ -446,7 +444,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
     pub fn bytes_per_particle(&self) -> usize {
         let v = std::mem::size_of::<SVector<f64, D>>();
         Particles::<D>::bytes_per_particle()
-            + 4 * 8 // pressure, overburden, viscosity, volume
+            + 3 * 8 // pressure, overburden, viscosity
             + v // wall velocity
             + Packed::<D>::ARRAYS * 8 // packed neighbour arrays
             + Sums::<D>::ARRAYS * 8 // pair sums
@@ -483,36 +481,37 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
     /// [`viscosity`](Self::viscosity) then describe the current state. For
     /// benchmarks and diagnostics.
     pub fn evaluate_rates(&mut self) -> Result<(), SolverError> {
-        let inner = |s: &mut Self| {
-            s.update_overburden();
-            let t = s.time;
-            s.set_wall_velocities_current(t);
-            s.evaluate_state(false)?;
-            s.check_rates(false)
-        };
-        match self.pool.take() {
-            Some(pool) => {
-                let r = pool.install(|| inner(self));
-                self.pool = Some(pool);
-                r
-            }
-            None => inner(self),
-        }
+        self.in_pool(Self::evaluate_current)
     }
 
     /// Advances one time step.
     pub fn step(&mut self) -> Result<f64, SolverError> {
         let start = Instant::now();
-        let result = match self.pool.take() {
+        let result = self.in_pool(Self::step_inner);
+        self.wall_time += start.elapsed().as_secs_f64();
+        result
+    }
+
+    /// Runs `f` inside the solver's own thread pool, if it has one.
+    fn in_pool<T: Send>(&mut self, f: impl FnOnce(&mut Self) -> T + Send) -> T {
+        match self.pool.take() {
             Some(pool) => {
-                let r = pool.install(|| self.step_inner());
+                let r = pool.install(|| f(self));
                 self.pool = Some(pool);
                 r
             }
-            None => self.step_inner(),
-        };
-        self.wall_time += start.elapsed().as_secs_f64();
-        result
+            None => f(self),
+        }
+    }
+
+    /// Overburden, wall velocities at the current time, and the force
+    /// evaluation of the current state with its finiteness check.
+    fn evaluate_current(&mut self) -> Result<(), SolverError> {
+        self.update_overburden();
+        let t = self.time;
+        self.set_wall_velocities_current(t);
+        self.evaluate_state(false)?;
+        self.check_rates(false)
     }
 
     /// Runs until `t_end` (s), calling `observer` after every step (and once
@@ -548,12 +547,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
                 self.apply_filter()?;
             }
         }
-        self.update_overburden();
-        let t = self.time;
-        self.set_wall_velocities_current(t);
-        // Evaluation at the current state.
-        self.evaluate_state(false)?;
-        self.check_rates(false)?;
+        self.evaluate_current()?;
         let dt = self.time_step()?;
         self.half.resize(n);
         self.next.resize(n);
@@ -596,7 +590,6 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             overburden,
             pressure,
             viscosity,
-            volume,
             wall_velocity,
             packed,
             sums,
@@ -642,7 +635,6 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             overburden,
             pressure,
             viscosity,
-            volume,
             wall_velocity,
             packed,
             sums,
@@ -1203,7 +1195,6 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
     chi: &[f64],
     pressure: &mut [f64],
     viscosity: &mut [f64],
-    volume: &mut [f64],
     wall_velocity: &mut [SVector<f64, D>],
     pk: &mut Packed<D>,
     sums: &mut Sums<D>,
@@ -1236,6 +1227,7 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
             vel: pk_vel,
             density,
             inv_density,
+            volume: pk_volume,
             mass: pk_mass,
             sound_speed,
             tag,
@@ -1251,6 +1243,7 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
             }
             s.spawn(|_| fill(density, n, |k| rho[at(k)]));
             s.spawn(|_| fill(inv_density, n, |k| 1.0 / rho[at(k)]));
+            s.spawn(|_| fill(pk_volume, n, |k| mass[at(k)] / rho[at(k)]));
             s.spawn(|_| fill(pk_mass, n, |k| mass[at(k)]));
             s.spawn(|_| {
                 fill(sound_speed, n, |k| {
@@ -1270,23 +1263,11 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
         });
     }
     lap(&mut prof.grid);
-    pressure
-        .par_iter_mut()
-        .zip(volume.par_iter_mut())
-        .enumerate()
-        .for_each(|(i, (out, vol))| {
-            *out = mats[phase[i] as usize].eos.pressure(rho[i], chi[i]);
-            *vol = mass[i] / rho[i];
-        });
-    let volume = &*volume;
+    pressure.par_iter_mut().enumerate().for_each(|(i, out)| {
+        *out = mats[phase[i] as usize].eos.pressure(rho[i], chi[i]);
+    });
     let pressure = &*pressure;
-    {
-        let (pk_p, pk_v) = (&mut pk.pressure, &mut pk.volume);
-        rayon::join(
-            || fill(pk_p, n, |k| pressure[at(k)]),
-            || fill(pk_v, n, |k| volume[at(k)]),
-        );
-    }
+    gather(&mut pk.pressure, n, |k| pressure[at(k)]);
     lap(&mut prof.pressure);
     // The no-slip velocity of walls in the viscous terms (Adami et al. 2012).
     let needs_wall_velocity = ctx.any_viscosity || R::NEEDS_STRAIN_RATE;
@@ -1312,7 +1293,7 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
     if R::NEEDS_STRAIN_RATE {
         let pk_ro = &*pk;
         viscosity.par_iter_mut().enumerate().for_each_init(
-            || (new_runs(), pk_ro.run(0, n)),
+            || (new_runs(), pk_ro.lanes(n)),
             |(runs, pk_ro), (a, out)| {
                 *out = if fluid(a) {
                     let gv = velocity_gradient(kernel, grid, pk_ro, &pos[a], &vel[a], runs);

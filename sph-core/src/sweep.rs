@@ -10,7 +10,8 @@
 //! particles are taken in cell order, so every sum is accumulated in the
 //! same order whatever the thread count.
 
-use crate::forces::{hmax, hsum, lane_mask, load, FluidParams, Packed, PackedRun, LANES};
+use crate::forces::{hmax, hsum, load, separation, FluidParams, Packed, PackedRun, LANES};
+use nalgebra::SVector;
 
 /// Sub-slices `k0..k1` of the sums of a view (exactly the run).
 struct RunSums<'a, const D: usize> {
@@ -250,7 +251,7 @@ fn sweep_band<K: Kernel<D>, const D: usize>(
     let mut own = Runs::default();
     let mut rows = Runs::default();
     // Every array over the same length: one bounds check per chunk.
-    let p = inp.pk.run(0, grid.sorted().len());
+    let p = inp.pk.lanes(grid.sorted().len());
     let base = view.base;
     let mut o = view.whole();
     grid.for_each_cell_in_layers(z0, z1, |_, ca, k0, k1| {
@@ -279,7 +280,7 @@ fn pair_sums<K: Kernel<D>, const D: usize>(
     let (pk, prm) = (p, inp.prm);
     let s = f64x4::splat;
     let z = D - 1;
-    let s2 = s(inp.grid.support_squared());
+    let support2 = inp.grid.support_squared();
     let tag_a = pk.tag[ka];
     let fa = tag_a >= 0.0;
     let (use_delta, use_xsph, any_visc) = (
@@ -303,7 +304,7 @@ fn pair_sums<K: Kernel<D>, const D: usize>(
         (f64x4::ZERO, f64x4::ZERO)
     };
     let tag_av = s(tag_a);
-    let pos_a: [f64; D] = std::array::from_fn(|d| pk.pos[d][ka]);
+    let pos_a = SVector::<f64, D>::from_fn(|d, _| pk.pos[d][ka]);
     let va: [f64x4; D] = std::array::from_fn(|d| s(pk.vel[d][ka]));
     let vva: [f64x4; D] = std::array::from_fn(|d| s(pk.visc_vel[d][ka]));
     let mut nb_a = 0u32;
@@ -321,18 +322,9 @@ fn pair_sums<K: Kernel<D>, const D: usize>(
         while k < k1 {
             let rem = k1 - k;
             let i = k - base;
-            let mut r = [f64x4::ZERO; D];
-            for d in 0..D {
-                r[d] = s(pos_a[d]) - load(p.pos[d], k);
-            }
-            r[0] += s(shift);
-            let mut r2 = r[0] * r[0];
-            for d in 1..D {
-                r2 += r[d] * r[d];
-            }
+            let (r, r2, mut active) = separation(p, &pos_a, k, rem, shift, support2);
             let tag_b = load(p.tag, k);
             let fb = tag_b.simd_ge(f64x4::ZERO);
-            let mut active = lane_mask(rem) & r2.simd_lt(s2);
             if !fa {
                 active &= fb;
             }

@@ -62,6 +62,11 @@ const OPTS: &[OptSpec] = &[
         help: "artificial viscosity (0.02)",
     },
     OptSpec {
+        name: "viscosity",
+        takes_value: true,
+        help: "water's dynamic viscosity in Pa s (1e-3; preset: 0, artificial viscosity only)",
+    },
+    OptSpec {
         name: "sound-speed",
         takes_value: true,
         help: "c0 in m/s (10 sqrt(2 g H))",
@@ -136,14 +141,13 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     let m = (layers + 1) as f64 * dx;
     let mut scene =
         SceneBuilder::<2, Tait, Newtonian>::new(dx, [-m, -m], [tank + m, tank_height + m])?;
-    // Water's laminar viscosity on top of α = 0.02, also for the
-    // DualSPHysics preset: without it the column's corner particle leaks
-    // through the dynamic boundary at t ≈ 0.1 s (measured; the run stops
-    // with the documented error).
+    // Water's laminar viscosity on top of α; the DualSPHysics preset, like
+    // DualSPHysics' own case, has artificial viscosity only.
+    let viscosity = args.f64_or("viscosity", if dsph { 0.0 } else { 1e-3 })?;
     let water = scene.add_material(Material::new(
         "water",
         Tait::new(1000.0, c0)?,
-        Newtonian::new(1e-3)?,
+        Newtonian::new(viscosity)?,
     ))?;
     scene.fill_box("water column", water, [0.0, 0.0], [a, height])?;
     scene.add_tank("tank", water, [0.0, 0.0], [tank, tank_height], layers)?;
@@ -151,9 +155,10 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
 
     let h = h_factor * dx;
     println!(
-        "dam_break{}: a = {a} m, H = {height} m, tank {tank} m, dx = {dx} m, h = {h:.5} m, c0 = {c0:.2} m/s, {:?}, density: {density}, t_end = {t_end} s",
+        "dam_break{}: a = {a} m, H = {height} m, tank {tank} m, dx = {dx} m, h = {h:.5} m, c0 = {c0:.2} m/s, {:?}, density: {density}, alpha = {}, viscosity = {viscosity} Pa s, t_end = {t_end} s",
         if dsph { " (preset dualsphysics-val2d)" } else { "" },
-        integrator
+        integrator,
+        config.artificial_viscosity,
     );
     match args.kernel {
         KernelChoice::Wendland => simulate(

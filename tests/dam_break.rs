@@ -5,7 +5,7 @@ use sph::eos::Tait;
 use sph::kernels::WendlandC2;
 use sph::reference::martin_moyce_error;
 use sph::rheology::Newtonian;
-use sph::scenes::MartinMoyce;
+use sph::scenes::{CostCase, MartinMoyce};
 
 const A: f64 = 0.05715;
 
@@ -83,4 +83,48 @@ fn results_are_bitwise_identical_on_one_and_two_threads() {
             assert_eq!(p1.density[i].to_bits(), p2.density[i].to_bits());
         }
     }
+}
+
+/// DualSPHysics' 2-D dam break (the `--preset dualsphysics-val2d` numerics,
+/// artificial viscosity α = 0.02 only, dynamic boundary particles) at a
+/// coarse 1 250 fluid particles, through the impact on the far wall: no
+/// fluid particle may cross the centre line of the first wall layer
+/// (Δx/2 behind a wall face) at any step, and mass is conserved.
+#[test]
+fn artificial_viscosity_only_dam_break_keeps_the_water_inside_the_tank() {
+    let case = CostCase {
+        fluid_particles: 1250,
+        laminar: false,
+        two_phases: false,
+        bingham: false,
+        mls: false,
+    };
+    let mut s = case.solver::<Newtonian>().unwrap();
+    let dx = (2.0f64 / 1250.0).sqrt();
+    let mass0 = s.phase_gauges()[0].mass;
+    let mut violation = None;
+    let mut impact = false;
+    s.run_until(0.7, |s| {
+        let p = s.particles();
+        for i in 0..p.len() {
+            if !p.kind[i].is_fluid() {
+                continue;
+            }
+            let x = p.position[i];
+            impact |= x[0] > 4.0 - 2.0 * dx;
+            if violation.is_none()
+                && !(x[0] > -0.5 * dx && x[0] < 4.0 + 0.5 * dx && x[1] > -0.5 * dx)
+            {
+                violation = Some((s.steps(), s.time(), i, x));
+            }
+        }
+    })
+    .unwrap();
+    println!("{}", s.summary());
+    assert!(impact, "the surge must reach the far wall within 0.7 s");
+    assert_eq!(
+        violation, None,
+        "a fluid particle crossed a wall (step, t, particle, x)"
+    );
+    assert_eq!(s.phase_gauges()[0].mass, mass0);
 }

@@ -613,6 +613,29 @@ mod tests {
         }
     }
 
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(32))]
+        /// The two-half counting sort equals a serial stable sort by cell,
+        /// `rank` is its inverse and every cell range holds its particles.
+        #[test]
+        fn build_is_the_stable_sort_by_cell(
+            pts in prop::collection::vec((0.0f64..1.0, 0.0f64..0.6), 0..400),
+            support in 0.05f64..0.3,
+        ) {
+            let pos: Vec<_> = pts.iter().map(|&(x, y)| Vector2::new(x, y)).collect();
+            let mut g = NeighbourGrid::new(Vector2::zeros(), Vector2::new(1.0, 0.6), support, false);
+            g.build(&pos).unwrap();
+            let mut expected: Vec<u32> = (0..pos.len() as u32).collect();
+            expected.sort_by_key(|&i| g.cell_of()[i as usize]);
+            prop_assert_eq!(g.sorted(), &expected[..]);
+            for (k, &i) in g.sorted().iter().enumerate() {
+                prop_assert_eq!(g.rank()[i as usize] as usize, k);
+                let c = g.cell_of()[i as usize] as usize;
+                prop_assert!(g.cell_start[c] as usize <= k && k < g.cell_start[c + 1] as usize);
+            }
+        }
+    }
+
     #[test]
     fn pairs_at_exactly_the_support_radius_are_excluded_consistently() {
         // Lattice with spacing equal to the support radius: nearest

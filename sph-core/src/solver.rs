@@ -1306,7 +1306,7 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
                 };
             },
         );
-    } else {
+    } else if ctx.any_viscosity {
         viscosity.par_iter_mut().enumerate().for_each(|(a, out)| {
             *out = if fluid(a) {
                 mats[phase[a] as usize].rheology.effective_viscosity(0.0)
@@ -1315,8 +1315,12 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
             };
         });
     }
+    // Without a strain rate and with no viscous phase every viscosity is 0,
+    // as both arrays were allocated: nothing to compute or gather.
     let viscosity = &*viscosity;
-    gather(&mut pk.viscosity, n, |k| viscosity[at(k)]);
+    if ctx.any_viscosity || R::NEEDS_STRAIN_RATE {
+        gather(&mut pk.viscosity, n, |k| viscosity[at(k)]);
+    }
     lap(&mut prof.viscosity);
     let h = kernel.smoothing_length();
     let prm = FluidParams {

@@ -1,6 +1,7 @@
 //! Observables: per-phase front, height, energy and mass; level and
 //! pressure probes; CSV gauge files; the one-line run summary.
 
+use crate::config::Integrator;
 use crate::solver::Solver;
 use nalgebra::SVector;
 use sph_eos::Eos;
@@ -127,6 +128,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             wall_time: self.wall_time(),
             threads: self.threads(),
             evaluations_per_step: self.evaluations_per_step(),
+            integrator: self.config().integrator,
         }
     }
 }
@@ -146,6 +148,8 @@ pub struct RunSummary {
     pub threads: usize,
     /// Force evaluations per step (2 Symplectic, 1 Verlet).
     pub evaluations_per_step: usize,
+    /// Time integration scheme.
+    pub integrator: Integrator,
 }
 
 impl RunSummary {
@@ -162,12 +166,17 @@ impl fmt::Display for RunSummary {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
-            "particles {}, steps {}, simulated {:.4} s, wall {:.2} s, {:.0} ns/particle/step ({} force evaluations/step), threads {}",
+            "particles {}, steps {}, simulated {:.4} s, wall {:.2} s, {:.0} ns/particle/step ({}, {} force evaluations/step), threads {}",
             self.particles,
             self.steps,
             self.simulated_time,
             self.wall_time,
             self.ns_per_particle_step(),
+            match self.integrator {
+                Integrator::Symplectic => "Symplectic".to_string(),
+                Integrator::Verlet { euler_interval } =>
+                    format!("Verlet, Euler every {euler_interval} steps"),
+            },
             self.evaluations_per_step,
             self.threads
         )

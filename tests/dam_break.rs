@@ -100,7 +100,7 @@ fn artificial_viscosity_only_dam_break_keeps_the_water_inside_the_tank() {
         mls: false,
     };
     let mut s = case.solver::<Newtonian>().unwrap();
-    let dx = (2.0f64 / 1250.0).sqrt();
+    let (dx, tank) = (case.dx(), 4.0 * CostCase::COLUMN_WIDTH);
     let mass0 = s.phase_gauges()[0].mass;
     let mut violation = None;
     let mut impact = false;
@@ -111,9 +111,9 @@ fn artificial_viscosity_only_dam_break_keeps_the_water_inside_the_tank() {
                 continue;
             }
             let x = p.position[i];
-            impact |= x[0] > 4.0 - 2.0 * dx;
+            impact |= x[0] > tank - 2.0 * dx;
             if violation.is_none()
-                && !(x[0] > -0.5 * dx && x[0] < 4.0 + 0.5 * dx && x[1] > -0.5 * dx)
+                && !(x[0] > -0.5 * dx && x[0] < tank + 0.5 * dx && x[1] > -0.5 * dx)
             {
                 violation = Some((s.steps(), s.time(), i, x));
             }

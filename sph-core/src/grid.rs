@@ -615,7 +615,7 @@ mod tests {
 
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(32))]
-        /// The two-half counting sort equals a serial stable sort by cell,
+        /// The counting sort equals a stable comparison sort by cell,
         /// `rank` is its inverse and every cell range holds its particles.
         #[test]
         fn build_is_the_stable_sort_by_cell(

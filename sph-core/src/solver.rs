@@ -1269,9 +1269,11 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
     let pressure = &*pressure;
     gather(&mut pk.pressure, n, |k| pressure[at(k)]);
     lap(&mut prof.pressure);
+    // Whether any pair term is viscous (a viscous phase, or a rheology whose
+    // viscosity follows the strain rate).
+    let viscous = ctx.any_viscosity || R::NEEDS_STRAIN_RATE;
     // The no-slip velocity of walls in the viscous terms (Adami et al. 2012).
-    let needs_wall_velocity = ctx.any_viscosity || R::NEEDS_STRAIN_RATE;
-    if needs_wall_velocity {
+    if viscous {
         wall_velocity_pass(kernel, grid, pk, fluid, pos, vel, wall_velocity);
         let wall_velocity = &*wall_velocity;
         rayon::scope(|s| {
@@ -1315,10 +1317,10 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
             };
         });
     }
-    // Without a strain rate and with no viscous phase every viscosity is 0,
-    // as both arrays were allocated: nothing to compute or gather.
+    // Otherwise every viscosity is 0, as both arrays were allocated: nothing
+    // to compute or gather.
     let viscosity = &*viscosity;
-    if ctx.any_viscosity || R::NEEDS_STRAIN_RATE {
+    if viscous {
         gather(&mut pk.viscosity, n, |k| viscosity[at(k)]);
     }
     lap(&mut prof.viscosity);

@@ -40,6 +40,16 @@ impl CostCase {
         }
     }
 
+    /// Column width a (m).
+    pub const COLUMN_WIDTH: f64 = 1.0;
+
+    /// Particle spacing (m) that fills the a × 2a column with about
+    /// `fluid_particles` particles.
+    pub fn dx(&self) -> f64 {
+        let a = Self::COLUMN_WIDTH;
+        (2.0 * a * a / self.fluid_particles as f64).sqrt()
+    }
+
     /// Builds the solver (rheology type `R` must represent Bingham when
     /// `bingham` is set).
     pub fn solver<R: SceneRheology>(
@@ -48,8 +58,8 @@ impl CostCase {
         if self.fluid_particles == 0 {
             return Err("fluid_particles must be positive, got 0".into());
         }
-        let a = 1.0;
-        let dx = (2.0 * a * a / self.fluid_particles as f64).sqrt();
+        let a = Self::COLUMN_WIDTH;
+        let dx = self.dx();
         let m = 4.0 * dx;
         let c0 = 20.0 * (G * 2.0 * a).sqrt();
         let mut b = SceneBuilder::<2, Tait, R>::new(dx, [-m, -m], [4.0 * a + m, 3.0 * a + m])?;

@@ -1,6 +1,6 @@
 //! The symmetric pair sweep: each pair of particles within the support is
 //! evaluated once and both of its contributions are added, the one to the
-//! forward neighbour `b` straight into its sums four lanes at a time.
+//! forward neighbour `b` straight into its sums two lanes at a time.
 //!
 //! Work is split into bands of two cell layers along the slowest axis
 //! (y in 2-D, z in 3-D). A particle's forward neighbours lie in its own
@@ -10,7 +10,7 @@
 //! particles are taken in cell order, so every sum is accumulated in the
 //! same order whatever the thread count.
 
-use crate::forces::{hmax, hsum, load, separation, FluidParams, Packed, PackedRun, LANES};
+use crate::forces::{hmin, hsum, load, separation, FluidParams, Packed, PackedRun, LANES};
 use nalgebra::SVector;
 
 /// Sub-slices `k0..k1` of the sums of a view (exactly the run).
@@ -22,7 +22,7 @@ struct RunSums<'a, const D: usize> {
     nb: &'a mut [f64],
 }
 use crate::grid::{NeighbourGrid, Runs};
-use sph_kernels::{f64x4, Kernel};
+use sph_kernels::{f64x2, Kernel};
 
 /// Cell layers per band (at least the two layers a forward pair can reach).
 const BAND_LAYERS: usize = 2;
@@ -129,9 +129,9 @@ impl<'a, const D: usize> View<'a, D> {
     }
 }
 
-/// Adds lanes `v` to `s[i..i + rem]` (all four when `rem ≥ 4`).
+/// Adds lanes `v` to `s[i..i + rem]` (both when `rem ≥ 2`).
 #[inline(always)]
-fn add_lanes(s: &mut [f64], i: usize, rem: usize, v: f64x4) {
+fn add_lanes(s: &mut [f64], i: usize, rem: usize, v: f64x2) {
     if rem >= LANES {
         let cur = load(s, i);
         s[i..i + LANES].copy_from_slice((cur + v).as_array());
@@ -278,7 +278,7 @@ fn pair_sums<K: Kernel<D>, const D: usize>(
     // alias the sums written in the loop).
     let kernel = *inp.kernel;
     let (pk, prm) = (p, inp.prm);
-    let s = f64x4::splat;
+    let s = f64x2::splat;
     let z = D - 1;
     let support2 = inp.grid.support_squared();
     let tag_a = pk.tag[ka];
@@ -291,7 +291,10 @@ fn pair_sums<K: Kernel<D>, const D: usize>(
     let c0a = pk.sound_speed[ka];
     let rho_a = pk.density[ka];
     let (rhoa, vola, massa) = (s(rho_a), s(pk.volume[ka]), s(pk.mass[ka]));
-    let (inv_rhoa, pra, mua) = (s(1.0 / rho_a), s(pk.pressure[ka]), s(pk.viscosity[ka]));
+    let neg_massa = s(-pk.mass[ka]);
+    let inv_rho_a = 1.0 / rho_a;
+    let (inv_rhoa, pra, mua) = (s(inv_rho_a), s(pk.pressure[ka]), s(pk.viscosity[ka]));
+    let two_inv_rhoa = s(2.0 * inv_rho_a);
     let (h, eta2, alpha) = (s(prm.h), s(prm.eta2), s(prm.alpha));
     let alpha_c0a = s(prm.alpha * c0a);
     let (diff_coef, hydro) = if use_delta {
@@ -301,17 +304,18 @@ fn pair_sums<K: Kernel<D>, const D: usize>(
             s(rho0 * prm.gravity[z].abs() / (c0a * c0a)),
         )
     } else {
-        (f64x4::ZERO, f64x4::ZERO)
+        (f64x2::ZERO, f64x2::ZERO)
     };
     let tag_av = s(tag_a);
     let pos_a = SVector::<f64, D>::from_fn(|d, _| pk.pos[d][ka]);
-    let va: [f64x4; D] = std::array::from_fn(|d| s(pk.vel[d][ka]));
-    let vva: [f64x4; D] = std::array::from_fn(|d| s(pk.visc_vel[d][ka]));
+    let va: [f64x2; D] = std::array::from_fn(|d| s(pk.vel[d][ka]));
+    let vva: [f64x2; D] = std::array::from_fn(|d| s(pk.visc_vel[d][ka]));
     let mut nb_a = 0u32;
-    let mut acc_a = [f64x4::ZERO; D];
-    let mut drho_a = f64x4::ZERO;
-    let mut xs_a = [f64x4::ZERO; D];
-    let mut mu_a = f64x4::ZERO;
+    let mut acc_a = [f64x2::ZERO; D];
+    let mut drho_a = f64x2::ZERO;
+    let mut xs_a = [f64x2::ZERO; D];
+    // The most negative μ_ab (−max |μ_ab|).
+    let mut mu_a = f64x2::ZERO;
     for &(k0, k1, shift) in own.as_slice().iter().chain(rows.as_slice()) {
         let (k0, k1) = (k0 as usize, k1 as usize);
         // A wall pairs with fluid only.
@@ -324,46 +328,42 @@ fn pair_sums<K: Kernel<D>, const D: usize>(
             let i = k - base;
             let (r, r2, mut active) = separation(p, &pos_a, k, rem, shift, support2);
             let tag_b = load(p.tag, k);
-            let fb = tag_b.simd_ge(f64x4::ZERO);
+            let fb = tag_b.simd_ge(f64x2::ZERO);
             if !fa {
                 active &= fb;
             }
             if active.any() {
                 nb_a += active.to_bitmask().count_ones();
-                add_lanes(o.nb, i, rem, active & f64x4::ONE);
+                add_lanes(o.nb, i, rem, active & f64x2::ONE);
                 let rr = r2.sqrt();
-                let f = active.select(kernel.f_lanes(rr), f64x4::ZERO);
+                let f = active.select(kernel.f_lanes(rr), f64x2::ZERO);
                 let volb = load(p.volume, k);
                 let rhob = load(p.density, k);
                 let massb = load(p.mass, k);
-                let mut vab = [f64x4::ZERO; D];
-                let mut vdotr = f64x4::ZERO;
+                let mut vab = [f64x2::ZERO; D];
+                let mut vdotr = f64x2::ZERO;
                 for d in 0..D {
                     vab[d] = va[d] - load(p.vel[d], k);
                     vdotr += vab[d] * r[d];
                 }
-                // v_ab·∇_a W_ab.
-                let q = vdotr * f;
-                let mut drho_pa = rhoa * volb * q;
-                let mut drho_pb = rhob * vola * q;
                 // One division for 1/(r² + η²) and 1/(ρ_a + ρ_b).
                 let r2e = r2 + eta2;
                 let rho_sum = rhoa + rhob;
-                let inv = f64x4::ONE / (r2e * rho_sum);
+                let inv = f64x2::ONE / (r2e * rho_sum);
                 let inv_r2e = inv * rho_sum;
-                let inv_rho_sum = inv * r2e;
                 // Monaghan: m Π with μ_ab = h min(v·r, 0)/(r² + η²),
                 // α c̄ 2/(ρ_a + ρ_b) = α (c_a + c_b)/(ρ_a + ρ_b).
-                let mu_ab = h * vdotr.fast_min(f64x4::ZERO) * inv_r2e;
-                let mu_lane = active.select(-mu_ab, f64x4::ZERO);
-                mu_a = mu_a.fast_max(mu_lane);
-                let cv = (alpha_c0a + alpha * load(p.sound_speed, k)) * mu_ab * inv_rho_sum;
-                let cp = pra + load(p.pressure, k);
+                let mu_ab = h * vdotr.fast_min(f64x2::ZERO) * inv_r2e;
+                mu_a = mu_a.fast_min(active.select(mu_ab, f64x2::ZERO));
+                let cv = (alpha_c0a + alpha * load(p.sound_speed, k)) * mu_ab * (inv * r2e);
                 let inv_rhob = load(p.inv_density, k);
-                // ∇_a W coefficient for a and (with ∇_b W = −∇_a W) for b.
-                let ca = (massb * cv - cp * volb * inv_rhoa) * f;
-                let cb = (cp * vola * inv_rhob - massa * cv) * f;
-                let mut acc_b = [f64x4::ZERO; D];
+                // Pressure and Π: with V = m/ρ, the ∇_a W coefficients are
+                // m_b g for a and −m_a g for b (∇_b W = −∇_a W), where
+                // g = (Π-part − (P_a + P_b)/(ρ_a ρ_b)) F.
+                let g = (cv - (pra + load(p.pressure, k)) * inv_rhob * inv_rhoa) * f;
+                let ca = massb * g;
+                let cb = neg_massa * g;
+                let mut acc_b = [f64x2::ZERO; D];
                 for d in 0..D {
                     acc_a[d] += r[d] * ca;
                     acc_b[d] = r[d] * cb;
@@ -381,27 +381,32 @@ fn pair_sums<K: Kernel<D>, const D: usize>(
                     } else {
                         equal.select(m1, s(2.0) * m1 * m2 / (m1 + m2))
                     };
-                    let cl = s(2.0) * mu_pair * f * r2 * inv_r2e;
-                    let cla = cl * volb * inv_rhoa;
-                    let clb = cl * vola * inv_rhob;
+                    // 2 μ r² F/((r² + η²) ρ_a ρ_b), times m_b for a and
+                    // m_a for b.
+                    let cl = mu_pair * (f * r2) * inv_r2e * inv_rhob * two_inv_rhoa;
+                    let cla = cl * massb;
+                    let clb = cl * massa;
                     for d in 0..D {
                         acc_a[d] += (va[d] - load(p.visc_vel[d], k)) * cla;
                         acc_b[d] += (load(p.vel[d], k) - vva[d]) * clb;
                     }
                 }
+                // Continuity ρ_a V_b v_ab·∇_a W (and ρ_b V_a v_ab·∇_a W for
+                // b), with the δ-SPH term u of Fourtakas et al. (2019):
+                // −2δhc0 (ρ_b − ρ_a − ρ0 g (z_a − z_b)/c0²) F, same phase
+                // only (the hydrostatic part of ρ_b − ρ_a removed).
+                let (mut dpa, mut dpb) = (rhoa * vdotr, rhob * vdotr);
                 if use_delta || use_xsph {
                     let same = tag_b.simd_eq(tag_av);
                     if use_delta {
-                        // Fourtakas et al. (2019): the hydrostatic part
-                        // ρ0 g (z_a − z_b)/c0² of ρ_b − ρ_a is removed.
-                        let t = same
-                            .select(diff_coef * ((rhob - rhoa) - hydro * r[z]) * f, f64x4::ZERO);
-                        drho_pa += t * volb;
-                        drho_pb -= t * vola;
+                        let u =
+                            same.select(diff_coef * ((rhob - rhoa) - hydro * r[z]), f64x2::ZERO);
+                        dpa += u;
+                        dpb -= u;
                     }
                     if use_xsph {
-                        let w = (same & active).select(kernel.w_lanes(rr), f64x4::ZERO);
-                        let cx = s(2.0) * inv_rho_sum * w;
+                        let w = (same & active).select(kernel.w_lanes(rr), f64x2::ZERO);
+                        let cx = s(2.0) * (inv * r2e) * w;
                         for d in 0..D {
                             xs_a[d] -= vab[d] * (massb * cx);
                             let xb = vab[d] * (massa * cx);
@@ -409,8 +414,8 @@ fn pair_sums<K: Kernel<D>, const D: usize>(
                         }
                     }
                 }
-                drho_a += drho_pa;
-                add_lanes(o.drho, i, rem, drho_pb);
+                drho_a += dpa * f * volb;
+                add_lanes(o.drho, i, rem, dpb * f * vola);
                 for d in 0..D {
                     add_lanes(o.acc[d], i, rem, acc_b[d]);
                 }
@@ -426,6 +431,6 @@ fn pair_sums<K: Kernel<D>, const D: usize>(
         }
     }
     o.drho[ia] += hsum(drho_a);
-    o.mu[ia] = o.mu[ia].max(hmax(mu_a));
+    o.mu[ia] = o.mu[ia].max(-hmin(mu_a));
     o.nb[ia] += nb_a as f64;
 }

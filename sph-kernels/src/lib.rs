@@ -45,9 +45,9 @@ mod wendland;
 pub use cubic_spline::CubicSpline;
 pub use error::KernelError;
 pub use wendland::WendlandC2;
-/// Four `f64` lanes, the SIMD width of the solver's pair loops
+/// Two `f64` lanes, the SIMD width of the solver's pair loops
 /// (re-exported from the `wide` crate).
-pub use wide::f64x4;
+pub use wide::f64x2;
 
 use nalgebra::SVector;
 
@@ -69,20 +69,20 @@ pub trait Kernel<const D: usize>: Copy + Send + Sync + std::fmt::Debug {
     fn dw_dr(&self, r: f64) -> f64;
     /// `F(r) = (1/r) dW/dr` in 1/m^(D+2), finite at `r = 0`.
     fn f(&self, r: f64) -> f64;
-    /// `W` at four distances at once, for SIMD pair loops. Each lane equals
+    /// `W` at two distances at once, for SIMD pair loops. Each lane equals
     /// [`Kernel::w`] bit for bit (the default evaluates lane by lane;
     /// implementations override it with branch-free lane arithmetic).
     #[inline(always)]
-    fn w_lanes(&self, r: f64x4) -> f64x4 {
+    fn w_lanes(&self, r: f64x2) -> f64x2 {
         let r = r.to_array();
-        f64x4::new([self.w(r[0]), self.w(r[1]), self.w(r[2]), self.w(r[3])])
+        f64x2::new([self.w(r[0]), self.w(r[1])])
     }
-    /// `F = (1/r) dW/dr` at four distances at once; each lane equals
+    /// `F = (1/r) dW/dr` at two distances at once; each lane equals
     /// [`Kernel::f`] bit for bit.
     #[inline(always)]
-    fn f_lanes(&self, r: f64x4) -> f64x4 {
+    fn f_lanes(&self, r: f64x2) -> f64x2 {
         let r = r.to_array();
-        f64x4::new([self.f(r[0]), self.f(r[1]), self.f(r[2]), self.f(r[3])])
+        f64x2::new([self.f(r[0]), self.f(r[1])])
     }
     /// Gradient `∇_a W(r_a − r_b) = F(|r_ab|) r_ab` for `r_ab = r_a − r_b`.
     #[inline(always)]

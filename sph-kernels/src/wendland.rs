@@ -1,7 +1,7 @@
 //! Wendland C2 kernel (Wendland 1995), the "quintic" kernel of SPHysics and
 //! DualSPHysics.
 
-use crate::{check_dimension, check_smoothing_length, f64x4, Kernel, KernelError};
+use crate::{check_dimension, check_smoothing_length, f64x2, Kernel, KernelError};
 use std::f64::consts::PI;
 
 /// Wendland C2 kernel: `W(q) = σ_D (1 − q/2)⁴ (2q + 1)` for `q = r/h < 2`,
@@ -19,6 +19,11 @@ pub struct WendlandC2<const D: usize> {
     h: f64,
     inv_h: f64,
     sigma: f64,
+    /// `0.5/h`, so that `1 − q/2 = 1 − r·(0.5/h)` (the same bits: halving
+    /// is exact).
+    half_inv_h: f64,
+    /// `−5σ/h²`, the factor of `F = −5σ/h² (1 − q/2)³`.
+    f_coef: f64,
 }
 
 impl<const D: usize> WendlandC2<D> {
@@ -31,10 +36,13 @@ impl<const D: usize> WendlandC2<D> {
             2 => 7.0 / (4.0 * PI * h * h),
             _ => 21.0 / (16.0 * PI * h * h * h),
         };
+        let inv_h = 1.0 / h;
         Ok(Self {
             h,
-            inv_h: 1.0 / h,
+            inv_h,
             sigma,
+            half_inv_h: 0.5 * inv_h,
+            f_coef: -5.0 * sigma * inv_h * inv_h,
         })
     }
 }
@@ -73,37 +81,30 @@ impl<const D: usize> Kernel<D> for WendlandC2<D> {
         -5.0 * self.sigma * q * t * t * t * self.inv_h
     }
 
+    /// `F = −5σ/h² t³`, `t = 1 − q/2`; exactly 0 from `r = 2h` on.
     #[inline(always)]
     fn f(&self, r: f64) -> f64 {
         if r >= 2.0 * self.h {
             return 0.0;
         }
-        let q = r * self.inv_h;
-        let t = (1.0 - 0.5 * q).max(0.0);
-        -5.0 * self.sigma * t * t * t * self.inv_h * self.inv_h
+        let t = (1.0 - r * self.half_inv_h).max(0.0);
+        self.f_coef * t * (t * t)
     }
 
     #[inline(always)]
-    fn w_lanes(&self, r: f64x4) -> f64x4 {
-        let outside = r.simd_ge(f64x4::splat(2.0 * self.h));
-        let q = r * f64x4::splat(self.inv_h);
-        let t = (f64x4::ONE - f64x4::splat(0.5) * q).fast_max(f64x4::ZERO);
+    fn w_lanes(&self, r: f64x2) -> f64x2 {
+        let outside = r.simd_ge(f64x2::splat(2.0 * self.h));
+        let q = r * f64x2::splat(self.inv_h);
+        let t = (f64x2::ONE - f64x2::splat(0.5) * q).fast_max(f64x2::ZERO);
         let t2 = t * t;
-        let w = f64x4::splat(self.sigma) * t2 * t2 * (f64x4::splat(2.0) * q + f64x4::ONE);
-        outside.select(f64x4::ZERO, w)
+        let w = f64x2::splat(self.sigma) * t2 * t2 * (f64x2::splat(2.0) * q + f64x2::ONE);
+        outside.select(f64x2::ZERO, w)
     }
 
     #[inline(always)]
-    fn f_lanes(&self, r: f64x4) -> f64x4 {
-        let outside = r.simd_ge(f64x4::splat(2.0 * self.h));
-        let q = r * f64x4::splat(self.inv_h);
-        let t = (f64x4::ONE - f64x4::splat(0.5) * q).fast_max(f64x4::ZERO);
-        let f = f64x4::splat(-5.0 * self.sigma)
-            * t
-            * t
-            * t
-            * f64x4::splat(self.inv_h)
-            * f64x4::splat(self.inv_h);
-        outside.select(f64x4::ZERO, f)
+    fn f_lanes(&self, r: f64x2) -> f64x2 {
+        let outside = r.simd_ge(f64x2::splat(2.0 * self.h));
+        let t = (f64x2::ONE - r * f64x2::splat(self.half_inv_h)).fast_max(f64x2::ZERO);
+        outside.select(f64x2::ZERO, f64x2::splat(self.f_coef) * t * (t * t))
     }
 }

@@ -237,12 +237,6 @@ fn simulate<K: Kernel<2>>(
         "{summary}; wall per simulated second {:.1} s",
         summary.wall_time / summary.simulated_time
     );
-    let pr = solver.profile();
-    let share = |x: f64| 100.0 * x / pr.total().max(1e-300);
-    println!(
-        "profile: grid {:.0} %, pressure {:.0} %, boundary {:.0} %, viscosity {:.0} %, fluid forces {:.0} %, integration {:.0} %",
-        share(pr.grid), share(pr.pressure), share(pr.boundary), share(pr.viscosity), share(pr.fluid), share(pr.integration)
-    );
     println!("{err_text}; wall {:.2} s", summary.wall_time);
     println!("outputs in {}", args.out.display());
     Ok(())

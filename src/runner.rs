@@ -186,18 +186,7 @@ impl Runner {
         }
         self.plot_gauges(&history, solver)?;
         if self.progress {
-            let p = solver.profile();
-            let t = p.total().max(1e-300);
-            let pc = |x: f64| 100.0 * x / t;
-            eprintln!(
-                "  time shares: grid and packing {:.1} %, pressure {:.1} %, wall velocity {:.1} %, viscosity {:.1} %, pair sweep and rates {:.1} %, integration {:.1} %",
-                pc(p.grid),
-                pc(p.pressure),
-                pc(p.boundary),
-                pc(p.viscosity),
-                pc(p.fluid),
-                pc(p.integration)
-            );
+            eprintln!("  time shares: {}", solver.profile());
         }
         Ok(history)
     }

@@ -215,7 +215,8 @@ pub(crate) fn new_runs() -> Runs {
 }
 
 /// Visits the candidate chunks of particle `pos_a` that hold at least one
-/// neighbour: `body(k, r_ab, r², inside)`.
+/// neighbour (one fluid neighbour with `fluid_only`): `body(k, r_ab, r²,
+/// inside)`, `inside` the mask of those neighbours.
 #[inline(always)]
 fn for_each_chunk<const D: usize, F>(
     grid: &NeighbourGrid<D>,
@@ -236,7 +237,10 @@ fn for_each_chunk<const D: usize, F>(
         }
         let mut k = k0;
         while k < k1 {
-            let (r, r2, inside) = separation(pk, pos_a, k, k1 - k, shift, s2);
+            let (r, r2, mut inside) = separation(pk, pos_a, k, k1 - k, shift, s2);
+            if fluid_only {
+                inside &= load(pk.tag, k).simd_ge(f64x2::ZERO);
+            }
             if inside.any() {
                 body(k, &r, r2, inside);
             }
@@ -267,9 +271,8 @@ pub(crate) fn wall_velocity_pass<K: Kernel<D>, const D: usize>(
             let va = vel[a];
             let mut vsum = [f64x2::ZERO; D];
             let mut wsum = f64x2::ZERO;
-            for_each_chunk(grid, pk, &pos[a], runs, true, |k, _r, r2, inside| {
-                let m = inside & load(pk.tag, k).simd_ge(f64x2::ZERO);
-                let w = m.select(kernel.w_lanes(r2.sqrt()), f64x2::ZERO);
+            for_each_chunk(grid, pk, &pos[a], runs, true, |k, _r, r2, fluid_b| {
+                let w = fluid_b.select(kernel.w_lanes(r2.sqrt()), f64x2::ZERO);
                 for d in 0..D {
                     vsum[d] += load(pk.vel[d], k) * w;
                 }

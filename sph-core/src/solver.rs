@@ -130,6 +130,23 @@ impl StepProfile {
     }
 }
 
+/// The parts as percentages of the total, in one line.
+impl std::fmt::Display for StepProfile {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let pc = |x: f64| 100.0 * x / self.total().max(1e-300);
+        write!(
+            f,
+            "grid and packing {:.1} %, pressure {:.1} %, wall velocity {:.1} %, viscosity {:.1} %, pair sweep and rates {:.1} %, integration {:.1} %",
+            pc(self.grid),
+            pc(self.pressure),
+            pc(self.boundary),
+            pc(self.viscosity),
+            pc(self.fluid),
+            pc(self.integration)
+        )
+    }
+}
+
 /// Counters of the density filter.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct FilterStats {

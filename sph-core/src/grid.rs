@@ -23,7 +23,6 @@ pub struct NeighbourGrid<const D: usize> {
     support2: f64,
     cell_of: Vec<u32>,
     cell_start: Vec<u32>,
-    cursor: Vec<u32>,
     sorted: Vec<u32>,
     rank: Vec<u32>,
 }
@@ -60,7 +59,6 @@ impl<const D: usize> NeighbourGrid<D> {
             support2: support_radius * support_radius,
             cell_of: Vec::new(),
             cell_start: Vec::new(),
-            cursor: Vec::new(),
             sorted: Vec::new(),
             rank: Vec::new(),
         }
@@ -136,10 +134,13 @@ impl<const D: usize> NeighbourGrid<D> {
             return Err(OutsideGrid { particle });
         }
         let ncell = self.cell_count();
+        // Counts of cell c at c + 2: after the running sum, entry c + 1 is
+        // the start of cell c, and serves as its cursor in the scatter,
+        // which leaves it at the start of cell c + 1. No copy of the starts.
         self.cell_start.clear();
-        self.cell_start.resize(ncell + 1, 0);
+        self.cell_start.resize(ncell + 2, 0);
         for &c in &self.cell_of {
-            self.cell_start[c as usize + 1] += 1;
+            self.cell_start[c as usize + 2] += 1;
         }
         // Running sum in a register (no store-to-load chain through memory).
         let mut sum = 0u32;
@@ -149,11 +150,8 @@ impl<const D: usize> NeighbourGrid<D> {
         }
         self.sorted.resize(n, 0);
         self.rank.resize(n, 0);
-        // Scatter with a running cursor per cell (reuse a copy of the starts).
-        self.cursor.clear();
-        self.cursor.extend_from_slice(&self.cell_start[..ncell]);
         for (i, &c) in self.cell_of.iter().enumerate() {
-            let slot = &mut self.cursor[c as usize];
+            let slot = &mut self.cell_start[c as usize + 1];
             self.sorted[*slot as usize] = i as u32;
             self.rank[i] = *slot;
             *slot += 1;

@@ -1251,23 +1251,46 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
             fluid_before,
             ..
         } = &mut *pk;
+        // Five tasks, each reading a source array once through `sorted`
+        // and writing every packed array derived from it.
         rayon::scope(|s| {
-            for (d, out) in pk_pos.iter_mut().enumerate() {
-                s.spawn(move |_| fill(out, n, |k| pos[at(k)][d]));
-            }
-            for (d, out) in pk_vel.iter_mut().enumerate() {
-                s.spawn(move |_| fill(out, n, |k| vel[at(k)][d]));
-            }
-            s.spawn(|_| fill(density, n, |k| rho[at(k)]));
-            s.spawn(|_| fill(inv_density, n, |k| 1.0 / rho[at(k)]));
-            s.spawn(|_| fill(pk_volume, n, |k| mass[at(k)] / rho[at(k)]));
-            s.spawn(|_| fill(pk_mass, n, |k| mass[at(k)]));
             s.spawn(|_| {
-                fill(sound_speed, n, |k| {
-                    ctx.phases.sound_speed[phase[at(k)] as usize]
-                })
+                for k in 0..n {
+                    let x = &pos[at(k)];
+                    for d in 0..D {
+                        pk_pos[d][k] = x[d];
+                    }
+                }
             });
-            s.spawn(|_| fill(tag, n, |k| tag_of(fluid(at(k)), phase[at(k)])));
+            s.spawn(|_| {
+                for k in 0..n {
+                    let v = &vel[at(k)];
+                    for d in 0..D {
+                        pk_vel[d][k] = v[d];
+                    }
+                }
+            });
+            s.spawn(|_| {
+                let (density, inv_density) = (&mut density[..n], &mut inv_density[..n]);
+                let (pk_volume, pk_mass) = (&mut pk_volume[..n], &mut pk_mass[..n]);
+                for k in 0..n {
+                    let b = at(k);
+                    let (r, m) = (rho[b], mass[b]);
+                    density[k] = r;
+                    inv_density[k] = 1.0 / r;
+                    pk_volume[k] = m / r;
+                    pk_mass[k] = m;
+                }
+            });
+            s.spawn(|_| {
+                let (sound_speed, tag) = (&mut sound_speed[..n], &mut tag[..n]);
+                for k in 0..n {
+                    let b = at(k);
+                    let ph = phase[b];
+                    sound_speed[k] = ctx.phases.sound_speed[ph as usize];
+                    tag[k] = tag_of(fluid(b), ph);
+                }
+            });
             s.spawn(|_| {
                 let mut count = 0u32;
                 for (k, c) in fluid_before.iter_mut().enumerate() {

@@ -77,8 +77,9 @@ pub(crate) struct Packed<const D: usize> {
     pub mass: Vec<f64>,
     /// Effective dynamic viscosity, Pa·s (0 on walls).
     pub viscosity: Vec<f64>,
-    /// Sound speed of the particle's phase, m/s.
-    pub sound_speed: Vec<f64>,
+    /// α c0 of the particle's phase (Monaghan's α times its reference
+    /// sound speed), m/s.
+    pub alpha_c: Vec<f64>,
     /// Phase index of a fluid particle, [`WALL_TAG`] for a boundary one.
     pub tag: Vec<f64>,
     /// Number of fluid particles before each sorted index (`n + 1`
@@ -99,7 +100,7 @@ impl<const D: usize> Packed<D> {
             inv_density: v(),
             mass: v(),
             viscosity: v(),
-            sound_speed: v(),
+            alpha_c: v(),
             tag: v(),
             fluid_before: vec![0; n + 1],
         }
@@ -124,7 +125,7 @@ impl<const D: usize> Packed<D> {
             inv_density: &self.inv_density[..e],
             mass: &self.mass[..e],
             viscosity: &self.viscosity[..e],
-            sound_speed: &self.sound_speed[..e],
+            alpha_c: &self.alpha_c[..e],
             tag: &self.tag[..e],
             fluid_before: &self.fluid_before,
         }
@@ -142,7 +143,7 @@ pub(crate) struct PackedRun<'a, const D: usize> {
     pub inv_density: &'a [f64],
     pub mass: &'a [f64],
     pub viscosity: &'a [f64],
-    pub sound_speed: &'a [f64],
+    pub alpha_c: &'a [f64],
     pub tag: &'a [f64],
     pub fluid_before: &'a [u32],
 }
@@ -205,7 +206,13 @@ pub(crate) fn separation<const D: usize>(
     for d in 1..D {
         r2 += r[d] * r[d];
     }
-    let inside = lane_mask(rem) & r2.simd_lt(f64x2::splat(support2));
+    let inside = r2.simd_lt(f64x2::splat(support2));
+    // Only a run's last chunk can stick out of it.
+    let inside = if rem < LANES {
+        inside & lane_mask(rem)
+    } else {
+        inside
+    };
     (r, r2, inside)
 }
 
@@ -330,8 +337,6 @@ pub(crate) struct FluidParams<const D: usize> {
     pub h: f64,
     /// Regularisation η² = 0.01 h², m².
     pub eta2: f64,
-    /// Monaghan artificial viscosity α.
-    pub alpha: f64,
     /// δ-SPH coefficient (0: off).
     pub delta: f64,
     /// XSPH ε (0: off).

@@ -1246,7 +1246,7 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
             inv_density,
             volume: pk_volume,
             mass: pk_mass,
-            sound_speed,
+            alpha_c,
             tag,
             fluid_before,
             ..
@@ -1283,11 +1283,12 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
                 }
             });
             s.spawn(|_| {
-                let (sound_speed, tag) = (&mut sound_speed[..n], &mut tag[..n]);
+                let (alpha_c, tag) = (&mut alpha_c[..n], &mut tag[..n]);
+                let alpha = ctx.config.artificial_viscosity;
                 for k in 0..n {
                     let b = at(k);
                     let ph = phase[b];
-                    sound_speed[k] = ctx.phases.sound_speed[ph as usize];
+                    alpha_c[k] = alpha * ctx.phases.sound_speed[ph as usize];
                     tag[k] = tag_of(fluid(b), ph);
                 }
             });
@@ -1368,7 +1369,6 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
     let prm = FluidParams {
         h,
         eta2: 0.01 * h * h,
-        alpha: ctx.config.artificial_viscosity,
         delta: ctx.config.density_diffusion.unwrap_or(0.0),
         xsph: ctx.config.xsph.unwrap_or(0.0),
         any_viscosity: ctx.any_viscosity,
@@ -1382,6 +1382,7 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
             pk,
             prm: &prm,
             rest_density: &ctx.phases.rest_density,
+            sound_speed: &ctx.phases.sound_speed,
         },
         sums,
     );

@@ -151,6 +151,8 @@ pub(crate) struct SweepInput<'a, K, const D: usize> {
     pub prm: &'a FluidParams<D>,
     /// Rest density of each phase, kg/m^D.
     pub rest_density: &'a [f64],
+    /// Reference sound speed of each phase, m/s.
+    pub sound_speed: &'a [f64],
 }
 
 /// Runs the sweep: fills `sums` (cell order) with the pair sums of every
@@ -288,17 +290,18 @@ fn pair_sums<K: Kernel<D>, const D: usize>(
         fa && prm.xsph > 0.0,
         prm.any_viscosity,
     );
-    let c0a = pk.sound_speed[ka];
+
     let rho_a = pk.density[ka];
     let (rhoa, vola, massa) = (s(rho_a), s(pk.volume[ka]), s(pk.mass[ka]));
     let neg_massa = s(-pk.mass[ka]);
     let inv_rho_a = 1.0 / rho_a;
     let (inv_rhoa, pra, mua) = (s(inv_rho_a), s(pk.pressure[ka]), s(pk.viscosity[ka]));
     let two_inv_rhoa = s(2.0 * inv_rho_a);
-    let (h, eta2, alpha) = (s(prm.h), s(prm.eta2), s(prm.alpha));
-    let alpha_c0a = s(prm.alpha * c0a);
+    let (h, eta2) = (s(prm.h), s(prm.eta2));
+    let alpha_c0a = s(pk.alpha_c[ka]);
     let (diff_coef, hydro) = if use_delta {
         let rho0 = inp.rest_density[tag_a as usize];
+        let c0a = inp.sound_speed[tag_a as usize];
         (
             s(-2.0 * prm.delta * prm.h * c0a),
             s(rho0 * prm.gravity[z].abs() / (c0a * c0a)),
@@ -355,7 +358,7 @@ fn pair_sums<K: Kernel<D>, const D: usize>(
                 // α c̄ 2/(ρ_a + ρ_b) = α (c_a + c_b)/(ρ_a + ρ_b).
                 let mu_ab = h * vdotr.fast_min(f64x2::ZERO) * inv_r2e;
                 mu_a = mu_a.fast_min(active.select(mu_ab, f64x2::ZERO));
-                let cv = (alpha_c0a + alpha * load(p.sound_speed, k)) * mu_ab * (inv * r2e);
+                let cv = (alpha_c0a + load(p.alpha_c, k)) * mu_ab * (inv * r2e);
                 let inv_rhob = load(p.inv_density, k);
                 // Pressure and Π: with V = m/ρ, the ∇_a W coefficients are
                 // m_b g for a and −m_a g for b (∇_b W = −∇_a W), where

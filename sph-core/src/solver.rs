@@ -28,7 +28,7 @@
 //!
 //! Evaluation: the neighbour grid is rebuilt and what the pair terms read is
 //! gathered into cell order (`forces.rs`); every pair is then evaluated once,
-//! four candidates at a time, and both of its contributions added
+//! two candidates at a time, and both of its contributions added
 //! (`sweep.rs`: bands of cell layers in two colours, so the sums are
 //! accumulated in the same order on any number of threads). Strain rates and
 //! wall no-slip velocities, needed before the sweep, are per-particle SIMD
@@ -1234,7 +1234,7 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
     let n = pos.len();
     let fluid = |i: usize| kind[i].is_fluid();
     // Gather what the pair loops read about a neighbour into arrays in cell
-    // order: the loops then stream through memory, four lanes at a time.
+    // order: the loops then stream through memory, two lanes at a time.
     let sorted = grid.sorted();
     let at = |k: usize| sorted[k] as usize;
     {

@@ -105,8 +105,15 @@ impl<const D: usize> NeighbourGrid<D> {
         idx
     }
 
-    /// Rebuilds the grid for `positions` by counting sort (stable, so the
-    /// order inside a cell is the storage order).
+    /// Rebuilds the grid for `positions`: particles sorted by cell, in
+    /// storage order inside a cell (the order of a stable counting sort).
+    ///
+    /// Between two steps few particles change cell, so the previous order
+    /// is first re-sorted by insertion (key: cell, then storage index),
+    /// which costs about one pass when little has moved; when that would
+    /// take more than a few passes' worth of moves (first build, particle
+    /// count changed, storage permuted), a counting sort is used instead.
+    /// Both give the same order.
     pub fn build(&mut self, positions: &[SVector<f64, D>]) -> Result<(), OutsideGrid> {
         let n = positions.len();
         let mut cell_of = std::mem::take(&mut self.cell_of);
@@ -133,6 +140,9 @@ impl<const D: usize> NeighbourGrid<D> {
         if let Some(particle) = bad {
             return Err(OutsideGrid { particle });
         }
+        if self.resort(n) {
+            return Ok(());
+        }
         let ncell = self.cell_count();
         // Counts of cell c at c + 2: after the running sum, entry c + 1 is
         // the start of cell c, and serves as its cursor in the scatter,
@@ -157,6 +167,56 @@ impl<const D: usize> NeighbourGrid<D> {
             *slot += 1;
         }
         Ok(())
+    }
+
+    /// Insertion sort of the previous order by (cell, storage index), then
+    /// the cell starts and ranks; `false` (order left a permutation, grid
+    /// not finished) when the previous order does not fit or the moves
+    /// exceed the budget.
+    fn resort(&mut self, n: usize) -> bool {
+        if self.sorted.len() != n || self.rank.len() != n {
+            return false;
+        }
+        let ncell = self.cell_count();
+        let cell_of = &self.cell_of;
+        let key = |i: u32| ((cell_of[i as usize] as u64) << 32) | i as u64;
+        let sorted = &mut self.sorted;
+        // About four passes' worth of element moves.
+        let mut budget = 4 * n + 64;
+        for k in 1..n {
+            let x = sorted[k];
+            let kx = key(x);
+            let mut j = k;
+            while j > 0 && key(sorted[j - 1]) > kx {
+                j -= 1;
+            }
+            if j < k {
+                if k - j > budget {
+                    return false;
+                }
+                budget -= k - j;
+                sorted.copy_within(j..k, j + 1);
+                sorted[j] = x;
+            }
+        }
+        // Cell starts from the sorted cells, in one sequential pass:
+        // `cell_start[c]` is the first sorted index with a cell ≥ c.
+        self.cell_start.resize(ncell + 2, 0);
+        let mut c = 0usize;
+        for (k, &i) in sorted.iter().enumerate() {
+            let ck = cell_of[i as usize] as usize;
+            while c <= ck {
+                self.cell_start[c] = k as u32;
+                c += 1;
+            }
+        }
+        for start in &mut self.cell_start[c..] {
+            *start = n as u32;
+        }
+        for (k, &i) in sorted.iter().enumerate() {
+            self.rank[i as usize] = k as u32;
+        }
+        true
     }
 
     /// Particle indices in cell order: reordering storage by this puts
@@ -631,6 +691,38 @@ mod tests {
                 let c = g.cell_of()[i as usize] as usize;
                 prop_assert!(g.cell_start[c] as usize <= k && k < g.cell_start[c + 1] as usize);
             }
+        }
+
+        /// A rebuild after the particles moved (the insertion re-sort of the
+        /// previous order, or its counting-sort fallback when too much
+        /// moved) gives exactly what a fresh grid gives.
+        #[test]
+        fn rebuild_after_moves_equals_a_fresh_build(
+            pts in prop::collection::vec((0.0f64..1.0, 0.0f64..0.6), 0..400),
+            moves in prop::collection::vec((-0.05f64..0.05, -0.05f64..0.05), 400),
+            scale in prop::sample::select(vec![0.0, 0.1, 1.0, 10.0]),
+            support in 0.05f64..0.3,
+        ) {
+            let pos: Vec<_> = pts.iter().map(|&(x, y)| Vector2::new(x, y)).collect();
+            let lo = Vector2::zeros();
+            let hi = Vector2::new(1.0, 0.6);
+            let mut g = NeighbourGrid::new(lo, hi, support, false);
+            g.build(&pos).unwrap();
+            let moved: Vec<_> = pos
+                .iter()
+                .zip(&moves)
+                .map(|(p, &(dx, dy))| {
+                    let q = p + Vector2::new(dx, dy) * scale;
+                    Vector2::new(q.x.clamp(0.0, 1.0), q.y.clamp(0.0, 0.6))
+                })
+                .collect();
+            g.build(&moved).unwrap();
+            let mut fresh = NeighbourGrid::new(lo, hi, support, false);
+            fresh.build(&moved).unwrap();
+            prop_assert_eq!(g.sorted(), fresh.sorted());
+            prop_assert_eq!(g.rank(), fresh.rank());
+            let ncell = fresh.cell_count();
+            prop_assert_eq!(&g.cell_start[..=ncell], &fresh.cell_start[..=ncell]);
         }
     }
 

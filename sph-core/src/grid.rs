@@ -408,6 +408,10 @@ impl<const D: usize> NeighbourGrid<D> {
                 c[d] = 0;
             }
             let first = z * per_layer;
+            // An empty layer (the air above the flow) in one test.
+            if self.cell_start[first] == self.cell_start[first + per_layer] {
+                continue;
+            }
             for cell in first..first + per_layer {
                 let (k0, k1) = (
                     self.cell_start[cell] as usize,

@@ -219,6 +219,16 @@ impl<const D: usize> NeighbourGrid<D> {
         true
     }
 
+    /// Tells the grid that storage was just permuted into its cell order
+    /// ([`cell_order`](Self::cell_order)): the previous order becomes the
+    /// identity, so the next [`build`](Self::build) re-sorts cheaply instead
+    /// of falling back to the counting sort.
+    pub fn storage_now_in_cell_order(&mut self) {
+        for (k, s) in self.sorted.iter_mut().enumerate() {
+            *s = k as u32;
+        }
+    }
+
     /// Particle indices in cell order: reordering storage by this puts
     /// neighbours next to each other in memory.
     pub fn cell_order(&self) -> &[u32] {
@@ -728,6 +738,33 @@ mod tests {
             let ncell = fresh.cell_count();
             prop_assert_eq!(&g.cell_start[..=ncell], &fresh.cell_start[..=ncell]);
         }
+    }
+
+    #[test]
+    fn storage_permuted_into_cell_order_rebuilds_to_the_identity() {
+        // A shuffled lattice, then storage permuted into the grid's cell
+        // order (as the solver's periodic reorder does).
+        let mut pos: Vec<Vector2<f64>> = (0..300)
+            .map(|i| {
+                Vector2::new(
+                    ((i * 37) % 100) as f64 * 0.01,
+                    ((i * 11) % 30) as f64 * 0.02,
+                )
+            })
+            .collect();
+        let mut g = NeighbourGrid::new(Vector2::zeros(), Vector2::new(1.0, 0.6), 0.07, false);
+        g.build(&pos).unwrap();
+        let order = g.cell_order().to_vec();
+        pos = order.iter().map(|&i| pos[i as usize]).collect();
+        g.storage_now_in_cell_order();
+        g.build(&pos).unwrap();
+        let identity: Vec<u32> = (0..pos.len() as u32).collect();
+        assert_eq!(g.sorted(), &identity[..]);
+        assert_eq!(g.rank(), &identity[..]);
+        let mut fresh = NeighbourGrid::new(Vector2::zeros(), Vector2::new(1.0, 0.6), 0.07, false);
+        fresh.build(&pos).unwrap();
+        let ncell = fresh.cell_count();
+        assert_eq!(&g.cell_start[..=ncell], &fresh.cell_start[..=ncell]);
     }
 
     #[test]

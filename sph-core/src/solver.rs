@@ -1018,6 +1018,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             .map_err(|e| self.left_domain(e.particle, &self.particles.position))?;
         let order = self.grid.cell_order().to_vec();
         self.particles.permute(&order);
+        self.grid.storage_now_in_cell_order();
         // Derived arrays follow the particles (they are also recomputed).
         let mut tmp = Vec::with_capacity(order.len());
         for arr in [

@@ -290,7 +290,6 @@ fn pair_sums<K: Kernel<D>, const D: usize>(
         fa && prm.xsph > 0.0,
         prm.any_viscosity,
     );
-
     let rho_a = pk.density[ka];
     let (rhoa, vola, massa) = (s(rho_a), s(pk.volume[ka]), s(pk.mass[ka]));
     let neg_massa = s(-pk.mass[ka]);

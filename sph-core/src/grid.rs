@@ -1,4 +1,5 @@
-//! Uniform cell grid for neighbour search, rebuilt by counting sort.
+//! Uniform cell grid for neighbour search, rebuilt each step by re-sorting
+//! the previous order (counting sort when too much moved).
 //!
 //! Cells are at least half a support radius wide, so every neighbour of a
 //! particle lies within two cells of its own along each axis (`5^D` cells;
@@ -112,7 +113,9 @@ impl<const D: usize> NeighbourGrid<D> {
     /// is first re-sorted by insertion (key: cell, then storage index),
     /// which costs about one pass when little has moved; when that would
     /// take more than a few passes' worth of moves (first build, particle
-    /// count changed, storage permuted), a counting sort is used instead.
+    /// count changed, storage permuted without
+    /// [`storage_now_in_cell_order`](Self::storage_now_in_cell_order)), a
+    /// counting sort is used instead.
     /// Both give the same order.
     pub fn build(&mut self, positions: &[SVector<f64, D>]) -> Result<(), OutsideGrid> {
         let n = positions.len();
@@ -687,7 +690,7 @@ mod tests {
 
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(32))]
-        /// The counting sort equals a stable comparison sort by cell,
+        /// A first build (the counting sort) equals a stable comparison sort by cell,
         /// `rank` is its inverse and every cell range holds its particles.
         #[test]
         fn build_is_the_stable_sort_by_cell(

@@ -107,7 +107,7 @@ pub struct TimeStepLimits {
 /// the solver shows without a profiler.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct StepProfile {
-    /// Neighbour-grid builds (counting sort) and the gather of the
+    /// Neighbour-grid rebuilds and the gather of the
     /// neighbour arrays into cell order.
     pub grid: f64,
     /// EOS pressure.
@@ -1252,7 +1252,7 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
             fluid_before,
             ..
         } = &mut *pk;
-        // Five tasks, each reading a source array once through `sorted`
+        // Four tasks, each reading a source array once through `sorted`
         // and writing every packed array derived from it.
         rayon::scope(|s| {
             s.spawn(|_| {
@@ -1286,21 +1286,16 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
             s.spawn(|_| {
                 let (alpha_c, tag) = (&mut alpha_c[..n], &mut tag[..n]);
                 let alpha = ctx.config.artificial_viscosity;
+                let mut count = 0u32;
                 for k in 0..n {
                     let b = at(k);
-                    let ph = phase[b];
+                    let (ph, is_fluid) = (phase[b], fluid(b));
                     alpha_c[k] = alpha * ctx.phases.sound_speed[ph as usize];
-                    tag[k] = tag_of(fluid(b), ph);
+                    tag[k] = tag_of(is_fluid, ph);
+                    fluid_before[k] = count;
+                    count += is_fluid as u32;
                 }
-            });
-            s.spawn(|_| {
-                let mut count = 0u32;
-                for (k, c) in fluid_before.iter_mut().enumerate() {
-                    *c = count;
-                    if k < n && fluid(at(k)) {
-                        count += 1;
-                    }
-                }
+                fluid_before[n] = count;
             });
         });
     }

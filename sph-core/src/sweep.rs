@@ -216,26 +216,50 @@ pub(crate) fn sweep<K: Kernel<D>, const D: usize>(inp: &SweepInput<'_, K, D>, su
             mu: &mut mu[..],
             nb: &mut nb[..],
         };
-        sweep_bands(inp, &bands[colour], view);
+        let (visc, delta, xsph) = (
+            inp.prm.any_viscosity,
+            inp.prm.delta > 0.0,
+            inp.prm.xsph > 0.0,
+        );
+        // One specialised loop per combination of the optional terms: no
+        // flag is tested per pair, and the accumulators of an absent term
+        // take no register.
+        macro_rules! run {
+            ($($v:literal $d:literal $x:literal),*) => {
+                match (visc, delta, xsph) {
+                    $(($v, $d, $x) => sweep_bands::<K, D, $v, $d, $x>(inp, &bands[colour], view),)*
+                }
+            };
+        }
+        run!(
+            false false false, false false true, false true false, false true true,
+            true false false, true false true, true true false, true true true
+        );
     }
 }
 
 /// Splits the band list in halves and runs them in parallel; the halves'
 /// write ranges do not overlap.
-fn sweep_bands<K: Kernel<D>, const D: usize>(
+fn sweep_bands<
+    K: Kernel<D>,
+    const D: usize,
+    const VISC: bool,
+    const DELTA: bool,
+    const XSPH: bool,
+>(
     inp: &SweepInput<'_, K, D>,
     bands: &[(usize, usize, usize)],
     view: View<'_, D>,
 ) {
     match bands.len() {
         0 => {}
-        1 => sweep_band(inp, bands[0].1, bands[0].2, view),
+        1 => sweep_band::<K, D, VISC, DELTA, XSPH>(inp, bands[0].1, bands[0].2, view),
         len => {
             let mid = len / 2;
             let (left, right) = view.split_at(bands[mid].0);
             rayon::join(
-                || sweep_bands(inp, &bands[..mid], left),
-                || sweep_bands(inp, &bands[mid..], right),
+                || sweep_bands::<K, D, VISC, DELTA, XSPH>(inp, &bands[..mid], left),
+                || sweep_bands::<K, D, VISC, DELTA, XSPH>(inp, &bands[mid..], right),
             );
         }
     }
@@ -243,7 +267,13 @@ fn sweep_bands<K: Kernel<D>, const D: usize>(
 
 /// The particles of one band (layers `z0..z1`, cell order) and their
 /// forward pairs; the forward rows are found once per cell.
-fn sweep_band<K: Kernel<D>, const D: usize>(
+fn sweep_band<
+    K: Kernel<D>,
+    const D: usize,
+    const VISC: bool,
+    const DELTA: bool,
+    const XSPH: bool,
+>(
     inp: &SweepInput<'_, K, D>,
     z0: usize,
     z1: usize,
@@ -260,14 +290,31 @@ fn sweep_band<K: Kernel<D>, const D: usize>(
         grid.forward_rows_into(ca, &mut rows);
         for ka in k0..k1 {
             grid.own_row_forward_into(ka, ca, &mut own);
-            pair_sums(inp, &p, &mut o, base, ka, &own, &rows);
+            // Fluid particles get every term; a wall only the terms of
+            // its fluid neighbours and its own density rate.
+            if p.tag[ka] >= 0.0 {
+                pair_sums::<K, D, true, VISC, DELTA, XSPH>(inp, &p, &mut o, base, ka, &own, &rows);
+            } else {
+                pair_sums::<K, D, false, VISC, false, false>(
+                    inp, &p, &mut o, base, ka, &own, &rows,
+                );
+            }
         }
     });
 }
 
-/// Both contributions of every forward pair of particle `ka`.
+/// Both contributions of every forward pair of particle `ka`: `FA` whether
+/// `ka` is fluid, `VISC`, `DELTA` and `XSPH` whether the viscous, δ-SPH and
+/// XSPH terms are on.
 #[inline(always)]
-fn pair_sums<K: Kernel<D>, const D: usize>(
+fn pair_sums<
+    K: Kernel<D>,
+    const D: usize,
+    const FA: bool,
+    const VISC: bool,
+    const DELTA: bool,
+    const XSPH: bool,
+>(
     inp: &SweepInput<'_, K, D>,
     p: &PackedRun<'_, D>,
     o: &mut RunSums<'_, D>,
@@ -284,12 +331,8 @@ fn pair_sums<K: Kernel<D>, const D: usize>(
     let z = D - 1;
     let support2 = inp.grid.support_squared();
     let tag_a = pk.tag[ka];
-    let fa = tag_a >= 0.0;
-    let (use_delta, use_xsph, any_visc) = (
-        fa && prm.delta > 0.0,
-        fa && prm.xsph > 0.0,
-        prm.any_viscosity,
-    );
+    let fa = FA;
+    let (use_delta, use_xsph, any_visc) = (FA && DELTA, FA && XSPH, VISC);
     let rho_a = pk.density[ka];
     let (rhoa, vola, massa) = (s(rho_a), s(pk.volume[ka]), s(pk.mass[ka]));
     let neg_massa = s(-pk.mass[ka]);
@@ -367,7 +410,10 @@ fn pair_sums<K: Kernel<D>, const D: usize>(
                 let cb = neg_massa * g;
                 let mut acc_b = [f64x2::ZERO; D];
                 for d in 0..D {
-                    acc_a[d] += r[d] * ca;
+                    // A wall's own acceleration is not used.
+                    if FA {
+                        acc_a[d] += r[d] * ca;
+                    }
                     acc_b[d] = r[d] * cb;
                 }
                 if any_visc {
@@ -389,7 +435,9 @@ fn pair_sums<K: Kernel<D>, const D: usize>(
                     let cla = cl * massb;
                     let clb = cl * massa;
                     for d in 0..D {
-                        acc_a[d] += (va[d] - load(p.visc_vel[d], k)) * cla;
+                        if FA {
+                            acc_a[d] += (va[d] - load(p.visc_vel[d], k)) * cla;
+                        }
                         acc_b[d] += (load(p.vel[d], k) - vva[d]) * clb;
                     }
                 }
@@ -427,7 +475,9 @@ fn pair_sums<K: Kernel<D>, const D: usize>(
     }
     let ia = ka - base;
     for d in 0..D {
-        o.acc[d][ia] += hsum(acc_a[d]);
+        if FA {
+            o.acc[d][ia] += hsum(acc_a[d]);
+        }
         if use_xsph {
             o.xs[d][ia] += hsum(xs_a[d]);
         }

@@ -18,6 +18,7 @@
 //! one thread: 434 → 316 ns per particle and step).
 
 use crate::grid::{NeighbourGrid, Runs};
+use crate::parts::{part_len, run_parts};
 use nalgebra::{SMatrix, SVector};
 use rayon::prelude::*;
 use sph_kernels::{f64x2, Kernel};
@@ -158,22 +159,12 @@ impl<const D: usize> PackedRun<'_, D> {
 
 /// Fills `out[k] = value(k)` for every `k < n`, in parallel.
 pub(crate) fn gather<F: Fn(usize) -> f64 + Sync>(out: &mut [f64], n: usize, value: F) {
-    const CHUNK: usize = 4096;
-    out[..n]
-        .par_chunks_mut(CHUNK)
-        .enumerate()
-        .for_each(|(c, chunk)| {
-            for (j, o) in chunk.iter_mut().enumerate() {
-                *o = value(c * CHUNK + j);
-            }
-        });
-}
-
-/// Fills `out[k] = value(k)` for every `k < n` on the calling thread.
-pub(crate) fn fill<F: Fn(usize) -> f64>(out: &mut [f64], n: usize, value: F) {
-    for (k, o) in out[..n].iter_mut().enumerate() {
-        *o = value(k);
-    }
+    let len = part_len(n);
+    run_parts(out[..n].chunks_mut(len).enumerate(), |(c, chunk)| {
+        for (j, o) in chunk.iter_mut().enumerate() {
+            *o = value(c * len + j);
+        }
+    });
 }
 
 /// Fills a tag array: the phase of fluid particles, [`WALL_TAG`] otherwise.
@@ -268,35 +259,46 @@ pub(crate) fn wall_velocity_pass<K: Kernel<D>, const D: usize>(
     vel: &[SVector<f64, D>],
     wall_velocity: &mut [SVector<f64, D>],
 ) {
-    wall_velocity.par_iter_mut().enumerate().for_each_init(
-        || (new_runs(), pk.lanes(grid.sorted().len())),
-        |(runs, pk), (a, vw)| {
-            if fluid(a) {
-                return;
-            }
-            let kernel = *kernel;
-            let va = vel[a];
-            let mut vsum = [f64x2::ZERO; D];
-            let mut wsum = f64x2::ZERO;
-            for_each_chunk(grid, pk, &pos[a], runs, true, |k, _r, r2, fluid_b| {
-                let w = fluid_b.select(kernel.w_lanes(r2.sqrt()), f64x2::ZERO);
-                for d in 0..D {
-                    vsum[d] += load(pk.vel[d], k) * w;
+    // Boundary particles sit together in storage (the bottom wall first
+    // after a reorder): one job per chunk of 64, so that the second thread
+    // can take part of them (rayon splits a range only when it is stolen).
+    const CHUNK: usize = 64;
+    wall_velocity
+        .par_chunks_mut(CHUNK)
+        .with_max_len(1)
+        .enumerate()
+        .for_each_init(
+            || (new_runs(), pk.lanes(grid.sorted().len())),
+            |(runs, pk), (c, chunk)| {
+                for (j, vw) in chunk.iter_mut().enumerate() {
+                    let a = c * CHUNK + j;
+                    if fluid(a) {
+                        continue;
+                    }
+                    let kernel = *kernel;
+                    let va = vel[a];
+                    let mut vsum = [f64x2::ZERO; D];
+                    let mut wsum = f64x2::ZERO;
+                    for_each_chunk(grid, pk, &pos[a], runs, true, |k, _r, r2, fluid_b| {
+                        let w = fluid_b.select(kernel.w_lanes(r2.sqrt()), f64x2::ZERO);
+                        for d in 0..D {
+                            vsum[d] += load(pk.vel[d], k) * w;
+                        }
+                        wsum += w;
+                    });
+                    let wsum = hsum(wsum);
+                    *vw = if wsum > 0.0 {
+                        let mut avg = SVector::<f64, D>::zeros();
+                        for d in 0..D {
+                            avg[d] = hsum(vsum[d]) / wsum;
+                        }
+                        va * 2.0 - avg
+                    } else {
+                        va
+                    };
                 }
-                wsum += w;
-            });
-            let wsum = hsum(wsum);
-            *vw = if wsum > 0.0 {
-                let mut avg = SVector::<f64, D>::zeros();
-                for d in 0..D {
-                    avg[d] = hsum(vsum[d]) / wsum;
-                }
-                va * 2.0 - avg
-            } else {
-                va
-            };
-        },
-    );
+            },
+        );
 }
 
 /// Velocity gradient of fluid particle `a`,

@@ -11,8 +11,8 @@
 //! threads. Along a periodic x axis the images across the boundary are
 //! visited with the shift `±L` added to `r_ab`.
 
+use crate::parts::{part_len, run_parts};
 use nalgebra::SVector;
-use rayon::prelude::*;
 
 /// Neighbour grid over a fixed rectangular domain.
 #[derive(Debug, Clone)]
@@ -121,24 +121,25 @@ impl<const D: usize> NeighbourGrid<D> {
         let n = positions.len();
         let mut cell_of = std::mem::take(&mut self.cell_of);
         cell_of.resize(n, 0);
-        const CHUNK: usize = 4096;
-        let bad = cell_of
-            .par_chunks_mut(CHUNK)
-            .enumerate()
-            .filter_map(|(c, chunk)| {
-                let first = c * CHUNK;
-                let mut bad = None;
-                for (j, out) in chunk.iter_mut().enumerate() {
-                    match self.coords_of(&positions[first + j]) {
-                        Some(cc) => *out = self.linear(&cc) as u32,
-                        None => {
-                            bad.get_or_insert(first + j);
-                        }
+        // Cut as every pass of a step is (see `parts`).
+        let len = part_len(n);
+        let bad = run_parts(cell_of.chunks_mut(len).enumerate(), |(c, chunk)| {
+            let first = c * len;
+            let mut bad = None;
+            for (j, out) in chunk.iter_mut().enumerate() {
+                match self.coords_of(&positions[first + j]) {
+                    Some(cc) => *out = self.linear(&cc) as u32,
+                    None => {
+                        bad.get_or_insert(first + j);
                     }
                 }
-                bad
-            })
-            .min();
+            }
+            bad
+        })
+        .into_iter()
+        .flatten()
+        .flatten()
+        .min();
         self.cell_of = cell_of;
         if let Some(particle) = bad {
             return Err(OutsideGrid { particle });

@@ -43,6 +43,7 @@ mod material;
 mod motion;
 mod overburden;
 mod particles;
+mod parts;
 mod scene;
 mod solver;
 mod sweep;

@@ -38,13 +38,14 @@ use crate::config::{Integrator, SolverConfig};
 use crate::error::SolverError;
 use crate::filter::{DensityFilter, FilterOutcome, FilterSample, NoFilter};
 use crate::forces::{
-    fill, gather, new_runs, tag_of, velocity_gradient, wall_velocity_pass, FluidParams, Packed,
+    gather, new_runs, tag_of, velocity_gradient, wall_velocity_pass, FluidParams, Packed,
 };
 use crate::grid::NeighbourGrid;
 use crate::material::Material;
 use crate::motion::LinearMotion;
 use crate::overburden::Columns;
 use crate::particles::{ParticleKind, Particles};
+use crate::parts::{part_len, run_parts};
 use crate::scene::Scene;
 use crate::sweep::{sweep, Sums, SweepInput};
 use nalgebra::SVector;
@@ -872,48 +873,53 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             .periodic_x
             .then_some((self.domain_min[0], self.domain_max[0]));
         let next = &mut self.next;
-        next.position
-            .par_chunks_mut(SCAN_CHUNK)
-            .zip(next.velocity.par_chunks_mut(SCAN_CHUNK))
-            .zip(next.density.par_chunks_mut(SCAN_CHUNK))
-            .enumerate()
-            .filter_map(|(c, ((xs, vs), rhos))| {
-                let mut bad = None;
-                for (j, ((x, v), rho)) in xs.iter_mut().zip(vs).zip(rhos).enumerate() {
-                    let i = c * SCAN_CHUNK + j;
-                    let r = &rates[i];
-                    let (v_base, rho_base, f) = if euler {
-                        (p.velocity[i], p.density[i], 1.0)
-                    } else {
-                        (p.velocity_prev[i], p.density_prev[i], 2.0)
-                    };
-                    match p.kind[i] {
-                        ParticleKind::Fluid => {
-                            let mut vel = p.velocity[i];
-                            if xsph {
-                                vel += r.xsph;
-                            }
-                            *x = p.position[i] + vel * dt + r.acceleration * (0.5 * dt * dt);
-                            *v = v_base + r.acceleration * (f * dt);
+        let len = part_len(p.len());
+        let parts = next
+            .position
+            .chunks_mut(len)
+            .zip(next.velocity.chunks_mut(len))
+            .zip(next.density.chunks_mut(len))
+            .enumerate();
+        run_parts(parts, |(c, ((xs, vs), rhos))| {
+            let mut bad = None;
+            for (j, ((x, v), rho)) in xs.iter_mut().zip(vs).zip(rhos).enumerate() {
+                let i = c * len + j;
+                let r = &rates[i];
+                let (v_base, rho_base, f) = if euler {
+                    (p.velocity[i], p.density[i], 1.0)
+                } else {
+                    (p.velocity_prev[i], p.density_prev[i], 2.0)
+                };
+                match p.kind[i] {
+                    ParticleKind::Fluid => {
+                        let mut vel = p.velocity[i];
+                        if xsph {
+                            vel += r.xsph;
                         }
-                        ParticleKind::Wall | ParticleKind::MovingWall => {
-                            (*x, *v) = boundary_state(p, motions, i, t, t + dt);
-                        }
+                        *x = p.position[i] + vel * dt + r.acceleration * (0.5 * dt * dt);
+                        *v = v_base + r.acceleration * (f * dt);
                     }
-                    *rho = rho_base + r.density_rate * (f * dt);
-                    if !p.kind[i].is_fluid() {
-                        *rho = rho.max(rho0[p.phase[i] as usize]);
-                    }
-                    if let Some((lo, hi)) = period {
-                        wrap_x(x, lo, hi);
-                    }
-                    if bad.is_none() && !check.ok(x, v, *rho, p.phase[i]) {
-                        bad = Some(i);
+                    ParticleKind::Wall | ParticleKind::MovingWall => {
+                        (*x, *v) = boundary_state(p, motions, i, t, t + dt);
                     }
                 }
-                bad
-            })
-            .min()
+                *rho = rho_base + r.density_rate * (f * dt);
+                if !p.kind[i].is_fluid() {
+                    *rho = rho.max(rho0[p.phase[i] as usize]);
+                }
+                if let Some((lo, hi)) = period {
+                    wrap_x(x, lo, hi);
+                }
+                if bad.is_none() && !check.ok(x, v, *rho, p.phase[i]) {
+                    bad = Some(i);
+                }
+            }
+            bad
+        })
+        .into_iter()
+        .flatten()
+        .flatten()
+        .min()
     }
 
     fn wrap(&self, x: &mut SVector<f64, D>) {
@@ -1252,56 +1258,88 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
             fluid_before,
             ..
         } = &mut *pk;
-        // Four tasks, each reading a source array once through `sorted`
-        // and writing every packed array derived from it.
-        rayon::scope(|s| {
-            s.spawn(|_| {
-                for k in 0..n {
-                    let x = &pos[at(k)];
-                    for d in 0..D {
-                        pk_pos[d][k] = x[d];
-                    }
+        // Cut in parts, one per thread (see `parts`): part t reads the
+        // particles that thread t integrated, as storage is kept close to
+        // cell order.
+        let vectors = |k0: usize, src: &[SVector<f64, D>], out: [&mut [f64]; D]| {
+            for (x, k) in (0..out[0].len()).zip(k0..) {
+                let v = &src[at(k)];
+                for d in 0..D {
+                    out[d][x] = v[d];
                 }
-            });
-            s.spawn(|_| {
-                for k in 0..n {
-                    let v = &vel[at(k)];
-                    for d in 0..D {
-                        pk_vel[d][k] = v[d];
-                    }
-                }
-            });
-            s.spawn(|_| {
-                let (density, inv_density) = (&mut density[..n], &mut inv_density[..n]);
-                let (pk_volume, pk_mass) = (&mut pk_volume[..n], &mut pk_mass[..n]);
-                for k in 0..n {
-                    let b = at(k);
-                    let (r, m) = (rho[b], mass[b]);
-                    density[k] = r;
-                    inv_density[k] = 1.0 / r;
-                    pk_volume[k] = m / r;
-                    pk_mass[k] = m;
-                }
-            });
-            s.spawn(|_| {
-                let (alpha_c, tag) = (&mut alpha_c[..n], &mut tag[..n]);
-                let alpha = ctx.config.artificial_viscosity;
-                let mut count = 0u32;
-                for k in 0..n {
-                    let b = at(k);
-                    let (ph, is_fluid) = (phase[b], fluid(b));
-                    alpha_c[k] = alpha * ctx.phases.sound_speed[ph as usize];
-                    tag[k] = tag_of(is_fluid, ph);
-                    fluid_before[k] = count;
-                    count += is_fluid as u32;
-                }
-                fluid_before[n] = count;
-            });
+            }
+        };
+        let alpha = ctx.config.artificial_viscosity;
+        let len = part_len(n);
+        let mut pos_it = pk_pos.each_mut().map(|v| v[..n].chunks_mut(len));
+        let mut vel_it = pk_vel.each_mut().map(|v| v[..n].chunks_mut(len));
+        let mut rho_it = density[..n].chunks_mut(len);
+        let mut inv_it = inv_density[..n].chunks_mut(len);
+        let mut vol_it = pk_volume[..n].chunks_mut(len);
+        let mut mass_it = pk_mass[..n].chunks_mut(len);
+        let mut ac_it = alpha_c[..n].chunks_mut(len);
+        let mut tag_it = tag[..n].chunks_mut(len);
+        let parts = (0..n.div_ceil(len)).map(|c| {
+            let mut next = || rho_it.next().expect("one chunk per part");
+            let d = next();
+            (
+                c * len,
+                pos_it
+                    .each_mut()
+                    .map(|i| i.next().expect("one chunk per part")),
+                vel_it
+                    .each_mut()
+                    .map(|i| i.next().expect("one chunk per part")),
+                d,
+                inv_it.next().expect("one chunk per part"),
+                vol_it.next().expect("one chunk per part"),
+                mass_it.next().expect("one chunk per part"),
+                ac_it.next().expect("one chunk per part"),
+                tag_it.next().expect("one chunk per part"),
+            )
         });
+        run_parts(
+            parts,
+            |(k0, p, v, density, inv_density, volume, pk_mass, alpha_c, tag)| {
+                vectors(k0, pos, p);
+                vectors(k0, vel, v);
+                let len = density.len();
+                let (inv_density, volume, pk_mass) = (
+                    &mut inv_density[..len],
+                    &mut volume[..len],
+                    &mut pk_mass[..len],
+                );
+                for j in 0..len {
+                    let b = at(k0 + j);
+                    let (r, m) = (rho[b], mass[b]);
+                    density[j] = r;
+                    inv_density[j] = 1.0 / r;
+                    volume[j] = m / r;
+                    pk_mass[j] = m;
+                }
+                let (alpha_c, tag) = (&mut alpha_c[..len], &mut tag[..len]);
+                for j in 0..len {
+                    let b = at(k0 + j);
+                    let ph = phase[b];
+                    alpha_c[j] = alpha * ctx.phases.sound_speed[ph as usize];
+                    tag[j] = tag_of(fluid(b), ph);
+                }
+            },
+        );
+        let mut count = 0u32;
+        for k in 0..n {
+            fluid_before[k] = count;
+            count += (tag[k] >= 0.0) as u32;
+        }
+        fluid_before[n] = count;
     }
     lap(&mut prof.grid);
-    pressure.par_iter_mut().enumerate().for_each(|(i, out)| {
-        *out = mats[phase[i] as usize].eos.pressure(rho[i], chi[i]);
+    let len = part_len(n);
+    run_parts(pressure.chunks_mut(len).enumerate(), |(c, part)| {
+        for (j, out) in part.iter_mut().enumerate() {
+            let i = c * len + j;
+            *out = mats[phase[i] as usize].eos.pressure(rho[i], chi[i]);
+        }
     });
     let pressure = &*pressure;
     gather(&mut pk.pressure, n, |k| pressure[at(k)]);
@@ -1313,18 +1351,21 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
     if viscous {
         wall_velocity_pass(kernel, grid, pk, fluid, pos, vel, wall_velocity);
         let wall_velocity = &*wall_velocity;
-        rayon::scope(|s| {
-            for (d, out) in pk.visc_vel.iter_mut().enumerate() {
-                s.spawn(move |_| {
-                    fill(out, n, |k| {
-                        let b = at(k);
-                        if fluid(b) {
-                            vel[b][d]
-                        } else {
-                            wall_velocity[b][d]
-                        }
-                    })
-                });
+        let len = part_len(n);
+        let mut out_it = pk.visc_vel.each_mut().map(|v| v[..n].chunks_mut(len));
+        let parts = (0..n.div_ceil(len)).map(|c| {
+            (
+                c * len,
+                out_it.each_mut().map(|i| i.next().expect("one per part")),
+            )
+        });
+        run_parts(parts, |(k0, out)| {
+            for j in 0..out[0].len() {
+                let b = at(k0 + j);
+                let v = if fluid(b) { &vel[b] } else { &wall_velocity[b] };
+                for d in 0..D {
+                    out[d][j] = v[d];
+                }
             }
         });
     }
@@ -1346,12 +1387,16 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
             },
         );
     } else if ctx.any_viscosity {
-        viscosity.par_iter_mut().enumerate().for_each(|(a, out)| {
-            *out = if fluid(a) {
-                mats[phase[a] as usize].rheology.effective_viscosity(0.0)
-            } else {
-                0.0
-            };
+        let len = part_len(n);
+        run_parts(viscosity.chunks_mut(len).enumerate(), |(c, part)| {
+            for (j, out) in part.iter_mut().enumerate() {
+                let a = c * len + j;
+                *out = if fluid(a) {
+                    mats[phase[a] as usize].rheology.effective_viscosity(0.0)
+                } else {
+                    0.0
+                };
+            }
         });
     }
     // Otherwise every viscosity is 0, as both arrays were allocated: nothing
@@ -1385,52 +1430,51 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
     let sums = &*sums;
     let rank = grid.rank();
     let gravity = ctx.gravity;
-    let stats = rates
-        .par_chunks_mut(SCAN_CHUNK)
-        .enumerate()
-        .map(|(c, chunk)| {
-            let mut st = RateStats::NONE;
-            for (j, out) in chunk.iter_mut().enumerate() {
-                let a = c * SCAN_CHUNK + j;
-                let k = rank[a] as usize;
-                let finite;
-                *out = if fluid(a) {
-                    let r = Rates::<D> {
-                        acceleration: SVector::from_fn(|d, _| gravity[d] + sums.acc[d][k]),
-                        density_rate: sums.drho[k],
-                        xsph: SVector::from_fn(|d, _| sums.xs[d][k] * prm.xsph),
-                        max_mu: sums.mu[k],
-                        neighbours: sums.nb[k] as u32,
-                    };
-                    finite =
-                        r.density_rate.is_finite() && r.acceleration.iter().all(|v| v.is_finite());
-                    let amag = r.acceleration.norm();
-                    if amag > st.max_acceleration || st.max_acceleration_particle == usize::MAX {
-                        st.max_acceleration = amag;
-                        st.max_acceleration_particle = a;
-                    }
-                    st.max_mu = st.max_mu.max(r.max_mu);
-                    st.max_nu = st.max_nu.max(viscosity[a] / rho[a]);
-                    r
-                } else {
-                    finite = sums.drho[k].is_finite();
-                    // Wall–fluid pairs evaluated from the wall count for
-                    // the acoustic time step too.
-                    st.max_mu = st.max_mu.max(sums.mu[k]);
-                    Rates {
-                        density_rate: sums.drho[k],
-                        max_mu: sums.mu[k],
-                        neighbours: sums.nb[k] as u32,
-                        ..Rates::default()
-                    }
+    let len = part_len(n);
+    let stats = run_parts(rates.chunks_mut(len).enumerate(), |(c, chunk)| {
+        let mut st = RateStats::NONE;
+        for (j, out) in chunk.iter_mut().enumerate() {
+            let a = c * len + j;
+            let k = rank[a] as usize;
+            let finite;
+            *out = if fluid(a) {
+                let r = Rates::<D> {
+                    acceleration: SVector::from_fn(|d, _| gravity[d] + sums.acc[d][k]),
+                    density_rate: sums.drho[k],
+                    xsph: SVector::from_fn(|d, _| sums.xs[d][k] * prm.xsph),
+                    max_mu: sums.mu[k],
+                    neighbours: sums.nb[k] as u32,
                 };
-                if !finite && st.first_non_finite.is_none() {
-                    st.first_non_finite = Some(a);
+                finite = r.density_rate.is_finite() && r.acceleration.iter().all(|v| v.is_finite());
+                let amag = r.acceleration.norm();
+                if amag > st.max_acceleration || st.max_acceleration_particle == usize::MAX {
+                    st.max_acceleration = amag;
+                    st.max_acceleration_particle = a;
                 }
+                st.max_mu = st.max_mu.max(r.max_mu);
+                st.max_nu = st.max_nu.max(viscosity[a] / rho[a]);
+                r
+            } else {
+                finite = sums.drho[k].is_finite();
+                // Wall–fluid pairs evaluated from the wall count for
+                // the acoustic time step too.
+                st.max_mu = st.max_mu.max(sums.mu[k]);
+                Rates {
+                    density_rate: sums.drho[k],
+                    max_mu: sums.mu[k],
+                    neighbours: sums.nb[k] as u32,
+                    ..Rates::default()
+                }
+            };
+            if !finite && st.first_non_finite.is_none() {
+                st.first_non_finite = Some(a);
             }
-            st
-        })
-        .reduce(|| RateStats::NONE, RateStats::merge);
+        }
+        st
+    })
+    .into_iter()
+    .flatten()
+    .fold(RateStats::NONE, RateStats::merge);
     lap(&mut prof.fluid);
     Ok(stats)
 }

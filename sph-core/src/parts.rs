@@ -1,0 +1,106 @@
+//! Static splitting of the cheap, memory-bound passes of a step: every
+//! pass cuts its index range into the same contiguous parts, one per
+//! thread, and part `t` runs on pool thread `t` when that thread is free.
+//!
+//! On the 2-core machines this was tuned on, reading data the other core
+//! wrote last costs about three times as much as reading one's own: a
+//! packing pass that took 8 ns per particle on one thread took 23 ns on
+//! one of two threads, right after a pass that had split the same arrays
+//! differently. Keeping each thread on the same part of the arrays from
+//! pass to pass keeps the data in its core's cache. Work stealing still
+//! balances: a thread that finds its own part taken runs another.
+//!
+//! Results do not depend on the split: each index is computed alone, and
+//! reductions merge the parts in index order.
+
+use std::sync::Mutex;
+
+/// Most parts a pass is cut into.
+pub(crate) const MAX_PARTS: usize = 8;
+
+/// Number of parts for the current pool.
+pub(crate) fn part_count() -> usize {
+    rayon::current_num_threads().clamp(1, MAX_PARTS)
+}
+
+/// Length of each part (the last may be shorter) for `n` indices.
+pub(crate) fn part_len(n: usize) -> usize {
+    n.div_ceil(part_count()).max(1)
+}
+
+fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// Runs `f` on each item (at most [`MAX_PARTS`], in index order), item `i`
+/// preferably on pool thread `i`; returns the results by item index.
+pub(crate) fn run_parts<A: Send, R: Send>(
+    items: impl Iterator<Item = A>,
+    f: impl Fn(A) -> R + Sync,
+) -> [Option<R>; MAX_PARTS] {
+    let slots: [Mutex<Option<A>>; MAX_PARTS] = std::array::from_fn(|_| Mutex::new(None));
+    let mut count = 0;
+    for (i, a) in items.enumerate() {
+        assert!(i < MAX_PARTS, "more than MAX_PARTS parts");
+        *lock(&slots[i]) = Some(a);
+        count += 1;
+    }
+    let results: [Mutex<Option<R>>; MAX_PARTS] = std::array::from_fn(|_| Mutex::new(None));
+    let job = || {
+        let me = rayon::current_thread_index().unwrap_or(0);
+        // One's own part first, then any other left.
+        let taken = (0..count)
+            .map(|j| (me + j) % count)
+            .find_map(|i| lock(&slots[i]).take().map(|a| (i, a)));
+        if let Some((i, a)) = taken {
+            let r = f(a);
+            *lock(&results[i]) = Some(r);
+        }
+    };
+    if count > 1 {
+        rayon::scope(|s| {
+            for _ in 1..count {
+                s.spawn(|_| job());
+            }
+            job();
+        });
+    } else {
+        job();
+    }
+    results.map(|m| m.into_inner().unwrap_or_else(|e| e.into_inner()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every part runs exactly once and its result lands at its index,
+    /// whatever the pool size (including more threads than parts).
+    #[test]
+    fn each_part_runs_once_and_results_keep_their_index() {
+        for threads in [1, 2, 3, 12] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .expect("pool");
+            pool.install(|| {
+                let n = 1001;
+                let mut data = vec![0u32; n];
+                let len = part_len(n);
+                let out = run_parts(data.chunks_mut(len).enumerate(), |(c, chunk)| {
+                    for (j, x) in chunk.iter_mut().enumerate() {
+                        *x += (c * len + j) as u32;
+                    }
+                    chunk.len()
+                });
+                assert!(data.iter().enumerate().all(|(i, &x)| x == i as u32));
+                let parts = n.div_ceil(len);
+                assert_eq!(parts, part_count());
+                for (i, r) in out.iter().enumerate() {
+                    let want = (i < parts).then(|| len.min(n - i * len));
+                    assert_eq!(*r, want, "part {i} on {threads} threads");
+                }
+            });
+        }
+    }
+}

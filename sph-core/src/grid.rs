@@ -209,14 +209,13 @@ impl<const D: usize> NeighbourGrid<D> {
         let mut c = 0usize;
         for (k, &i) in sorted.iter().enumerate() {
             let ck = cell_of[i as usize] as usize;
-            while c <= ck {
-                self.cell_start[c] = k as u32;
-                c += 1;
+            if c <= ck {
+                // Most cells are empty: fill their runs in one go.
+                self.cell_start[c..=ck].fill(k as u32);
+                c = ck + 1;
             }
         }
-        for start in &mut self.cell_start[c..] {
-            *start = n as u32;
-        }
+        self.cell_start[c..].fill(n as u32);
         for (k, &i) in sorted.iter().enumerate() {
             self.rank[i as usize] = k as u32;
         }

@@ -251,3 +251,50 @@ fn a_piston_into_still_water_sets_the_acoustic_time_step() {
     let expected = s.config().cfl * h / (20.0 + reference.mu_max);
     assert!((lim.acoustic - expected).abs() <= 1e-12 * expected);
 }
+
+/// Two water blocks falling above a water layer, with empty cell layers
+/// between them: the sweep's bands after a gap start its sums afresh. The
+/// blocks' bottoms are five bands (one support radius each) apart, so one
+/// of them starts a band of each colour whatever the grid's origin.
+#[test]
+fn symmetric_sweep_matches_brute_force_pairs_across_empty_layers() {
+    use sph::core::{Material, SceneBuilder};
+    let dx = 0.005;
+    let s_r = 3.0 * dx;
+    let c0 = 10.0 * (2.0f64 * 9.81 * 0.3).sqrt();
+    let mut b = SceneBuilder::<2, Tait, Newtonian>::new(dx, [-0.03, -0.03], [0.33, 0.33]).unwrap();
+    let water = b
+        .add_material(Material::new(
+            "water",
+            Tait::new(1000.0, c0).unwrap(),
+            Newtonian::new(1e-3).unwrap(),
+        ))
+        .unwrap();
+    b.fill_box("layer", water, [0.0, 0.0], [0.3, 0.03]).unwrap();
+    let y1 = 0.12;
+    let y2 = y1 + 5.0 * s_r;
+    b.fill_box("block 1", water, [0.03, y1], [0.09, y1 + 2.0 * s_r])
+        .unwrap();
+    b.fill_box("block 2", water, [0.18, y2], [0.24, y2 + 2.0 * s_r])
+        .unwrap();
+    b.add_tank("tank", water, [0.0, 0.0], [0.3, 0.3], 3)
+        .unwrap();
+    let config = SolverConfig {
+        artificial_viscosity: 0.02,
+        density_diffusion: Some(0.1),
+        threads: Some(2),
+        ..SolverConfig::default()
+    };
+    let mut s = Solver::new(
+        b.build().unwrap(),
+        WendlandC2::new(1.5 * dx).unwrap(),
+        config,
+    )
+    .unwrap();
+    // Several evaluations: sums left over from one would show in the next.
+    for _ in 0..5 {
+        s.step().unwrap();
+    }
+    s.evaluate_rates().unwrap();
+    compare(&s);
+}

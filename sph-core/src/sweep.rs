@@ -27,6 +27,11 @@ use sph_kernels::{f64x2, Kernel};
 /// Cell layers per band (at least the two layers a forward pair can reach).
 const BAND_LAYERS: usize = 2;
 
+/// A band of the sweep: first sorted index, first layer, end layer, and
+/// the end of the sorted range it zeroes (from its first index) before its
+/// pairs.
+type Band = (usize, usize, usize, usize);
+
 /// Per-particle sums of the sweep in cell order, padded by [`LANES`].
 #[derive(Debug, Clone)]
 pub(crate) struct Sums<const D: usize> {
@@ -40,9 +45,8 @@ pub(crate) struct Sums<const D: usize> {
     pub mu: Vec<f64>,
     /// Neighbour count (as f64 lanes).
     pub nb: Vec<f64>,
-    /// Bands of the last sweep, per colour: (first sorted index, first
-    /// layer, end layer).
-    bands: [Vec<(usize, usize, usize)>; 2],
+    /// Bands of the last sweep, per colour.
+    bands: [Vec<Band>; 2],
 }
 
 impl<const D: usize> Sums<D> {
@@ -168,35 +172,32 @@ pub(crate) fn sweep<K: Kernel<D>, const D: usize>(inp: &SweepInput<'_, K, D>, su
         nb,
         bands,
     } = sums;
-    let use_xsph = inp.prm.xsph > 0.0;
-    // One task per array (a single synchronisation).
-    rayon::scope(|s| {
-        let zero = |a: &mut Vec<f64>| a[..n].iter_mut().for_each(|v| *v = 0.0);
-        for a in acc.iter_mut() {
-            s.spawn(move |_| zero(a));
-        }
-        if use_xsph {
-            for a in xs.iter_mut() {
-                s.spawn(move |_| zero(a));
-            }
-        }
-        for a in [&mut *drho, &mut *mu, &mut *nb] {
-            s.spawn(move |_| zero(a));
-        }
-    });
+    debug_assert!(drho.len() >= n + LANES);
     // One band (one task) in 1-D, where a periodic x wraps the slowest axis.
     let layers = inp.grid.layers();
     let band_layers = if D == 1 { layers } else { BAND_LAYERS };
     for b in bands.iter_mut() {
         b.clear();
     }
+    // Each band zeroes the sums it is the first to write, before its pairs
+    // (no separate pass): a band of the first colour its own layers and
+    // the next band's, into which it writes first; a band of the second
+    // colour its own only when the band before it is empty.
+    let start = |z: usize| inp.grid.layer_start(z.min(layers));
     let mut z = 0;
     let mut j = 0;
     while z < layers {
         let z1 = (z + band_layers).min(layers);
-        let k0 = inp.grid.layer_start(z);
-        if inp.grid.layer_start(z1) > k0 {
-            bands[j % 2].push((k0, z, z1));
+        let k0 = start(z);
+        if start(z1) > k0 {
+            let zero_end = if j % 2 == 0 {
+                start(z1 + band_layers)
+            } else if start(z - band_layers) == k0 {
+                start(z1)
+            } else {
+                k0
+            };
+            bands[j % 2].push((k0, z, z1, zero_end));
         }
         z += band_layers;
         j += 1;
@@ -248,12 +249,12 @@ fn sweep_bands<
     const XSPH: bool,
 >(
     inp: &SweepInput<'_, K, D>,
-    bands: &[(usize, usize, usize)],
+    bands: &[Band],
     view: View<'_, D>,
 ) {
     match bands.len() {
         0 => {}
-        1 => sweep_band::<K, D, VISC, DELTA, XSPH>(inp, bands[0].1, bands[0].2, view),
+        1 => sweep_band::<K, D, VISC, DELTA, XSPH>(inp, bands[0], view),
         len => {
             let mid = len / 2;
             let (left, right) = view.split_at(bands[mid].0);
@@ -275,8 +276,7 @@ fn sweep_band<
     const XSPH: bool,
 >(
     inp: &SweepInput<'_, K, D>,
-    z0: usize,
-    z1: usize,
+    (k0, z0, z1, zero_end): Band,
     mut view: View<'_, D>,
 ) {
     let grid = inp.grid;
@@ -286,6 +286,18 @@ fn sweep_band<
     let p = inp.pk.lanes(grid.sorted().len());
     let base = view.base;
     let mut o = view.whole();
+    if zero_end > k0 {
+        let (z0, z1) = (k0 - base, zero_end - base);
+        for d in 0..D {
+            o.acc[d][z0..z1].fill(0.0);
+            if XSPH {
+                o.xs[d][z0..z1].fill(0.0);
+            }
+        }
+        o.drho[z0..z1].fill(0.0);
+        o.mu[z0..z1].fill(0.0);
+        o.nb[z0..z1].fill(0.0);
+    }
     grid.for_each_cell_in_layers(z0, z1, |_, ca, k0, k1| {
         grid.forward_rows_into(ca, &mut rows);
         for ka in k0..k1 {

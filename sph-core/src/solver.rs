@@ -356,6 +356,21 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         };
         s.half.resize(n);
         s.next.resize(n);
+        if !R::NEEDS_STRAIN_RATE {
+            // A viscosity that does not follow the strain rate is fixed by
+            // the phase: set once here, permuted by `reorder`, packed with
+            // the neighbour arrays.
+            let p = &s.particles;
+            for (i, out) in s.viscosity.iter_mut().enumerate() {
+                *out = if p.kind[i].is_fluid() {
+                    s.materials[p.phase[i] as usize]
+                        .rheology
+                        .effective_viscosity(0.0)
+                } else {
+                    0.0
+                };
+            }
+        }
         s.update_overburden();
         // One evaluation of the initial state, so that gauges (neighbour
         // counts) and rates are defined before the first step.
@@ -1025,7 +1040,8 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         let order = self.grid.cell_order().to_vec();
         self.particles.permute(&order);
         self.grid.storage_now_in_cell_order();
-        // Derived arrays follow the particles (they are also recomputed).
+        // Derived arrays follow the particles (a fixed viscosity is not
+        // recomputed; the others are).
         let mut tmp = Vec::with_capacity(order.len());
         for arr in [
             &mut self.pressure,
@@ -1256,8 +1272,11 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
             alpha_c,
             tag,
             fluid_before,
+            viscosity: pk_viscosity,
             ..
         } = &mut *pk;
+        // A fixed viscosity (see `new`) is packed here.
+        let fixed_viscosity = (!R::NEEDS_STRAIN_RATE && ctx.any_viscosity).then_some(&*viscosity);
         // Cut in parts, one per thread (see `parts`): part t reads the
         // particles that thread t integrated, as storage is kept close to
         // cell order.
@@ -1279,6 +1298,7 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
         let mut mass_it = pk_mass[..n].chunks_mut(len);
         let mut ac_it = alpha_c[..n].chunks_mut(len);
         let mut tag_it = tag[..n].chunks_mut(len);
+        let mut visc_it = pk_viscosity[..n].chunks_mut(len);
         let parts = (0..n.div_ceil(len)).map(|c| {
             let mut next = || rho_it.next().expect("one chunk per part");
             let d = next();
@@ -1296,11 +1316,12 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
                 mass_it.next().expect("one chunk per part"),
                 ac_it.next().expect("one chunk per part"),
                 tag_it.next().expect("one chunk per part"),
+                visc_it.next().expect("one chunk per part"),
             )
         });
         run_parts(
             parts,
-            |(k0, p, v, density, inv_density, volume, pk_mass, alpha_c, tag)| {
+            |(k0, p, v, density, inv_density, volume, pk_mass, alpha_c, tag, pk_visc)| {
                 vectors(k0, pos, p);
                 vectors(k0, vel, v);
                 let len = density.len();
@@ -1316,6 +1337,11 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
                     inv_density[j] = 1.0 / r;
                     volume[j] = m / r;
                     pk_mass[j] = m;
+                }
+                if let Some(visc) = fixed_viscosity {
+                    for (j, out) in pk_visc[..len].iter_mut().enumerate() {
+                        *out = visc[at(k0 + j)];
+                    }
                 }
                 let (alpha_c, tag) = (&mut alpha_c[..len], &mut tag[..len]);
                 for j in 0..len {
@@ -1386,23 +1412,12 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
                 };
             },
         );
-    } else if ctx.any_viscosity {
-        let len = part_len(n);
-        run_parts(viscosity.chunks_mut(len).enumerate(), |(c, part)| {
-            for (j, out) in part.iter_mut().enumerate() {
-                let a = c * len + j;
-                *out = if fluid(a) {
-                    mats[phase[a] as usize].rheology.effective_viscosity(0.0)
-                } else {
-                    0.0
-                };
-            }
-        });
     }
-    // Otherwise every viscosity is 0, as both arrays were allocated: nothing
-    // to compute or gather.
+    // Otherwise the viscosity is fixed (set in `new`) and was packed with
+    // the neighbour arrays, or 0 everywhere (no viscous phase), as both
+    // arrays were allocated.
     let viscosity = &*viscosity;
-    if viscous {
+    if R::NEEDS_STRAIN_RATE {
         gather(&mut pk.viscosity, n, |k| viscosity[at(k)]);
     }
     lap(&mut prof.viscosity);

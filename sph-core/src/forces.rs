@@ -20,7 +20,7 @@
 use crate::grid::{NeighbourGrid, Runs};
 use crate::parts::{part_len, run_parts};
 use nalgebra::{SMatrix, SVector};
-use rayon::prelude::*;
+
 use sph_kernels::{f64x2, Kernel};
 
 /// SIMD width of the pair loops.
@@ -247,58 +247,81 @@ fn for_each_chunk<const D: usize, F>(
     }
 }
 
-/// The no-slip velocity of boundary particles in the viscous terms (Adami
-/// et al. 2012), `v_w = 2 v_a − ṽ`, ṽ the Shepard average of the fluid
-/// velocity around; `v_a` where no fluid is near.
-pub(crate) fn wall_velocity_pass<K: Kernel<D>, const D: usize>(
+/// The velocity of every particle in the viscous terms, in cell order, into
+/// `out` (padded like [`Packed`]): its own for fluid particles and, for
+/// boundary particles, the no-slip velocity of Adami et al. (2012),
+/// `v_w = 2 v_a − ṽ`, ṽ the Shepard average of the fluid velocity around
+/// (`v_a` where no fluid is near).
+pub(crate) fn viscous_velocity_pass<K: Kernel<D>, const D: usize>(
     kernel: &K,
     grid: &NeighbourGrid<D>,
     pk: &Packed<D>,
-    fluid: impl Fn(usize) -> bool + Sync,
-    pos: &[SVector<f64, D>],
-    vel: &[SVector<f64, D>],
-    wall_velocity: &mut [SVector<f64, D>],
+    out: &mut [Vec<f64>; D],
 ) {
-    // Boundary particles sit together in storage (the bottom wall first
-    // after a reorder): one job per chunk of 64, so that the second thread
-    // can take part of them (rayon splits a range only when it is stolen).
-    const CHUNK: usize = 64;
-    wall_velocity
-        .par_chunks_mut(CHUNK)
-        .with_max_len(1)
-        .enumerate()
-        .for_each_init(
-            || (new_runs(), pk.lanes(grid.sorted().len())),
-            |(runs, pk), (c, chunk)| {
-                for (j, vw) in chunk.iter_mut().enumerate() {
-                    let a = c * CHUNK + j;
-                    if fluid(a) {
-                        continue;
-                    }
-                    let kernel = *kernel;
-                    let va = vel[a];
-                    let mut vsum = [f64x2::ZERO; D];
-                    let mut wsum = f64x2::ZERO;
-                    for_each_chunk(grid, pk, &pos[a], runs, true, |k, _r, r2, fluid_b| {
-                        let w = fluid_b.select(kernel.w_lanes(r2.sqrt()), f64x2::ZERO);
-                        for d in 0..D {
-                            vsum[d] += load(pk.vel[d], k) * w;
-                        }
-                        wsum += w;
-                    });
-                    let wsum = hsum(wsum);
-                    *vw = if wsum > 0.0 {
-                        let mut avg = SVector::<f64, D>::zeros();
-                        for d in 0..D {
-                            avg[d] = hsum(vsum[d]) / wsum;
-                        }
-                        va * 2.0 - avg
-                    } else {
-                        va
-                    };
-                }
-            },
+    let n = grid.sorted().len();
+    let lanes = pk.lanes(n);
+    let out: [&mut [f64]; D] = out.each_mut().map(|v| &mut v[..n]);
+    viscous_velocity_range(kernel, grid, &lanes, 0, out);
+}
+
+/// [`viscous_velocity_pass`] over sorted indices `k0..k0 + out.len()`,
+/// halved in parallel down to runs of 64 (boundary particles come in
+/// clusters, the bottom wall first, so the work is uneven).
+fn viscous_velocity_range<K: Kernel<D>, const D: usize>(
+    kernel: &K,
+    grid: &NeighbourGrid<D>,
+    pk: &PackedRun<'_, D>,
+    k0: usize,
+    out: [&mut [f64]; D],
+) {
+    const RUN: usize = 64;
+    let len = out[0].len();
+    if len > RUN {
+        let mid = (len / 2).next_multiple_of(RUN).min(len);
+        let mut lo: [&mut [f64]; D] = std::array::from_fn(|_| <&mut [f64]>::default());
+        let mut hi: [&mut [f64]; D] = std::array::from_fn(|_| <&mut [f64]>::default());
+        for (d, o) in out.into_iter().enumerate() {
+            (lo[d], hi[d]) = o.split_at_mut(mid);
+        }
+        rayon::join(
+            || viscous_velocity_range(kernel, grid, pk, k0, lo),
+            || viscous_velocity_range(kernel, grid, pk, k0 + mid, hi),
         );
+        return;
+    }
+    let kernel = *kernel;
+    let mut runs = new_runs();
+    for j in 0..len {
+        let k = k0 + j;
+        let va = SVector::<f64, D>::from_fn(|d, _| pk.vel[d][k]);
+        let v = if pk.tag[k] >= 0.0 {
+            va
+        } else {
+            let pos_a = SVector::<f64, D>::from_fn(|d, _| pk.pos[d][k]);
+            let mut vsum = [f64x2::ZERO; D];
+            let mut wsum = f64x2::ZERO;
+            for_each_chunk(grid, pk, &pos_a, &mut runs, true, |kb, _r, r2, fluid_b| {
+                let w = fluid_b.select(kernel.w_lanes(r2.sqrt()), f64x2::ZERO);
+                for d in 0..D {
+                    vsum[d] += load(pk.vel[d], kb) * w;
+                }
+                wsum += w;
+            });
+            let wsum = hsum(wsum);
+            if wsum > 0.0 {
+                let mut avg = SVector::<f64, D>::zeros();
+                for d in 0..D {
+                    avg[d] = hsum(vsum[d]) / wsum;
+                }
+                va * 2.0 - avg
+            } else {
+                va
+            }
+        };
+        for d in 0..D {
+            out[d][j] = v[d];
+        }
+    }
 }
 
 /// Velocity gradient of fluid particle `a`,

@@ -38,7 +38,7 @@ use crate::config::{Integrator, SolverConfig};
 use crate::error::SolverError;
 use crate::filter::{DensityFilter, FilterOutcome, FilterSample, NoFilter};
 use crate::forces::{
-    gather, new_runs, tag_of, velocity_gradient, wall_velocity_pass, FluidParams, Packed,
+    gather, new_runs, tag_of, velocity_gradient, viscous_velocity_pass, FluidParams, Packed, LANES,
 };
 use crate::grid::NeighbourGrid;
 use crate::material::Material;
@@ -232,7 +232,9 @@ pub struct Solver<K, E, R, const D: usize> {
     pressure: Vec<f64>,
     overburden: Vec<f64>,
     viscosity: Vec<f64>,
-    wall_velocity: Vec<SVector<f64, D>>,
+    /// Scratch for the viscous-term velocities in cell order, swapped
+    /// with `packed.visc_vel` each evaluation.
+    visc_scratch: [Vec<f64>; D],
     packed: Packed<D>,
     sums: Sums<D>,
     rates: Vec<Rates<D>>,
@@ -338,7 +340,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             pressure: vec![0.0; n],
             overburden: vec![0.0; n],
             viscosity: vec![0.0; n],
-            wall_velocity: vec![SVector::zeros(); n],
+            visc_scratch: std::array::from_fn(|_| vec![0.0; n + LANES]),
             packed: Packed::new(n),
             sums: Sums::new(n),
             rates: vec![Rates::default(); n],
@@ -478,7 +480,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         let v = std::mem::size_of::<SVector<f64, D>>();
         Particles::<D>::bytes_per_particle()
             + 3 * 8 // pressure, overburden, viscosity
-            + v // wall velocity
+            + v // viscous-term velocity scratch (D arrays in cell order)
             + Packed::<D>::ARRAYS * 8 // packed neighbour arrays
             + Sums::<D>::ARRAYS * 8 // pair sums
             + 2 * std::mem::size_of::<Rates<D>>()
@@ -623,7 +625,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             overburden,
             pressure,
             viscosity,
-            wall_velocity,
+            visc_scratch,
             packed,
             sums,
             rates,
@@ -668,7 +670,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             overburden,
             pressure,
             viscosity,
-            wall_velocity,
+            visc_scratch,
             packed,
             sums,
             out,
@@ -1235,7 +1237,7 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
     chi: &[f64],
     pressure: &mut [f64],
     viscosity: &mut [f64],
-    wall_velocity: &mut [SVector<f64, D>],
+    visc_scratch: &mut [Vec<f64>; D],
     pk: &mut Packed<D>,
     sums: &mut Sums<D>,
     rates: &mut [Rates<D>],
@@ -1375,25 +1377,8 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
     let viscous = ctx.any_viscosity || R::NEEDS_STRAIN_RATE;
     // The no-slip velocity of walls in the viscous terms (Adami et al. 2012).
     if viscous {
-        wall_velocity_pass(kernel, grid, pk, fluid, pos, vel, wall_velocity);
-        let wall_velocity = &*wall_velocity;
-        let len = part_len(n);
-        let mut out_it = pk.visc_vel.each_mut().map(|v| v[..n].chunks_mut(len));
-        let parts = (0..n.div_ceil(len)).map(|c| {
-            (
-                c * len,
-                out_it.each_mut().map(|i| i.next().expect("one per part")),
-            )
-        });
-        run_parts(parts, |(k0, out)| {
-            for j in 0..out[0].len() {
-                let b = at(k0 + j);
-                let v = if fluid(b) { &vel[b] } else { &wall_velocity[b] };
-                for d in 0..D {
-                    out[d][j] = v[d];
-                }
-            }
-        });
+        viscous_velocity_pass(kernel, grid, pk, visc_scratch);
+        std::mem::swap(&mut pk.visc_vel, visc_scratch);
     }
     lap(&mut prof.boundary);
     if R::NEEDS_STRAIN_RATE {

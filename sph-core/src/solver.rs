@@ -1362,15 +1362,11 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
         fluid_before[n] = count;
     }
     lap(&mut prof.grid);
-    let len = part_len(n);
-    run_parts(pressure.chunks_mut(len).enumerate(), |(c, part)| {
-        for (j, out) in part.iter_mut().enumerate() {
-            let i = c * len + j;
-            *out = mats[phase[i] as usize].eos.pressure(rho[i], chi[i]);
-        }
+    // In cell order; the rates pass copies it back to storage order.
+    gather(&mut pk.pressure, n, |k| {
+        let b = at(k);
+        mats[phase[b] as usize].eos.pressure(rho[b], chi[b])
     });
-    let pressure = &*pressure;
-    gather(&mut pk.pressure, n, |k| pressure[at(k)]);
     lap(&mut prof.pressure);
     // Whether any pair term is viscous (a viscous phase, or a rheology whose
     // viscosity follows the strain rate).
@@ -1431,11 +1427,13 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
     let rank = grid.rank();
     let gravity = ctx.gravity;
     let len = part_len(n);
-    let stats = run_parts(rates.chunks_mut(len).enumerate(), |(c, chunk)| {
+    let parts = rates.chunks_mut(len).zip(pressure.chunks_mut(len));
+    let stats = run_parts(parts.enumerate(), |(c, (chunk, pressure))| {
         let mut st = RateStats::NONE;
-        for (j, out) in chunk.iter_mut().enumerate() {
+        for (j, (out, p)) in chunk.iter_mut().zip(pressure).enumerate() {
             let a = c * len + j;
             let k = rank[a] as usize;
+            *p = pk.pressure[k];
             let finite;
             *out = if fluid(a) {
                 let r = Rates::<D> {

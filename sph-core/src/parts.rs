@@ -7,8 +7,11 @@
 //! packing pass that took 8 ns per particle on one thread took 23 ns on
 //! one of two threads, right after a pass that had split the same arrays
 //! differently. Keeping each thread on the same part of the arrays from
-//! pass to pass keeps the data in its core's cache. Work stealing still
-//! balances: a thread that finds its own part taken runs another.
+//! pass to pass keeps more of the data in its core's cache: with the
+//! packing, pressure, rates and integration passes cut this way,
+//! `dam_break_bed` ran 5 % faster (211 against 222 ns per particle and step
+//! over its first 0.3 s, alternating runs). A thread that finds its own
+//! part taken runs another, so a part never waits for a busy thread.
 //!
 //! Results do not depend on the split: each index is computed alone, and
 //! reductions merge the parts in index order.

@@ -1263,7 +1263,6 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
     let sorted = grid.sorted();
     let at = |k: usize| sorted[k] as usize;
     {
-        // One task per array: each streams through `sorted` once.
         let Packed {
             pos: pk_pos,
             vel: pk_vel,
@@ -1279,9 +1278,9 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
         } = &mut *pk;
         // A fixed viscosity (see `new`) is packed here.
         let fixed_viscosity = (!R::NEEDS_STRAIN_RATE && ctx.any_viscosity).then_some(&*viscosity);
-        // Cut in parts, one per thread (see `parts`): part t reads the
-        // particles that thread t integrated, as storage is kept close to
-        // cell order.
+        // Cut in parts, one per thread (see `parts`): part t reads mostly
+        // the particles that thread t integrated, as storage is kept close
+        // to cell order. Within a part, one loop per source array.
         let vectors = |k0: usize, src: &[SVector<f64, D>], out: [&mut [f64]; D]| {
             for (x, k) in (0..out[0].len()).zip(k0..) {
                 let v = &src[at(k)];

@@ -7,7 +7,7 @@
 //! including those a sweep evaluates from a wall particle.
 
 use nalgebra::Vector2;
-use sph::core::{Solver, SolverConfig};
+use sph::core::{Material, PhaseId, Scene, SceneBuilder, Solver, SolverConfig};
 use sph::eos::{Eos, Tait};
 use sph::kernels::{Kernel, WendlandC2};
 use sph::rheology::Newtonian;
@@ -123,18 +123,7 @@ fn brute_force(s: &Solver<WendlandC2<2>, Tait, Newtonian, 2>) -> Reference {
 fn symmetric_sweep_matches_brute_force_pairs_on_the_wet_bed_with_its_moving_gate() {
     let mut case = DamBreakBed::study(0.018);
     case.dx = 0.009;
-    let config = SolverConfig {
-        artificial_viscosity: 0.02,
-        density_diffusion: Some(0.1),
-        threads: Some(2),
-        ..SolverConfig::default()
-    };
-    let mut s = Solver::new(
-        case.build::<Newtonian>().unwrap(),
-        WendlandC2::new(1.5 * case.dx).unwrap(),
-        config,
-    )
-    .unwrap();
+    let mut s = solver_of(case.build::<Newtonian>().unwrap(), case.dx);
     // Let the gate rise and the water start moving.
     for _ in 0..60 {
         s.step().unwrap();
@@ -210,16 +199,9 @@ fn compare(s: &Solver<WendlandC2<2>, Tait, Newtonian, 2>) -> Reference {
 /// piston's side, and their μ_ab must set the acoustic time step.
 #[test]
 fn a_piston_into_still_water_sets_the_acoustic_time_step() {
-    use sph::core::{LinearMotion, Material, SceneBuilder};
+    use sph::core::LinearMotion;
     let dx = 0.01;
-    let mut b = SceneBuilder::<2, Tait, Newtonian>::new(dx, [-0.05, -0.05], [0.65, 0.35]).unwrap();
-    let water = b
-        .add_material(Material::new(
-            "water",
-            Tait::new(1000.0, 20.0).unwrap(),
-            Newtonian::new(1e-3).unwrap(),
-        ))
-        .unwrap();
+    let (mut b, water) = water_scene(dx, [-0.05, -0.05], [0.65, 0.35], 20.0);
     b.fill_box("water", water, [0.1, 0.0], [0.5, 0.2]).unwrap();
     b.add_tank("tank", water, [0.0, 0.0], [0.6, 0.3], 3)
         .unwrap();
@@ -231,17 +213,7 @@ fn a_piston_into_still_water_sets_the_acoustic_time_step() {
         .unwrap();
     b.add_moving_box("piston", water, [0.07, 0.0], [0.1, 0.25], motion)
         .unwrap();
-    let config = SolverConfig {
-        artificial_viscosity: 0.02,
-        density_diffusion: Some(0.1),
-        ..SolverConfig::default()
-    };
-    let mut s = Solver::new(
-        b.build().unwrap(),
-        WendlandC2::new(1.5 * dx).unwrap(),
-        config,
-    )
-    .unwrap();
+    let mut s = solver_of(b.build().unwrap(), dx);
     s.evaluate_rates().unwrap();
     let reference = compare(&s);
     // The time step the solver takes uses it.
@@ -258,18 +230,10 @@ fn a_piston_into_still_water_sets_the_acoustic_time_step() {
 /// of them starts a band of each colour whatever the grid's origin.
 #[test]
 fn symmetric_sweep_matches_brute_force_pairs_across_empty_layers() {
-    use sph::core::{Material, SceneBuilder};
     let dx = 0.005;
     let s_r = 3.0 * dx;
     let c0 = 10.0 * (2.0f64 * 9.81 * 0.3).sqrt();
-    let mut b = SceneBuilder::<2, Tait, Newtonian>::new(dx, [-0.03, -0.03], [0.33, 0.33]).unwrap();
-    let water = b
-        .add_material(Material::new(
-            "water",
-            Tait::new(1000.0, c0).unwrap(),
-            Newtonian::new(1e-3).unwrap(),
-        ))
-        .unwrap();
+    let (mut b, water) = water_scene(dx, [-0.03, -0.03], [0.33, 0.33], c0);
     b.fill_box("layer", water, [0.0, 0.0], [0.3, 0.03]).unwrap();
     let y1 = 0.12;
     let y2 = y1 + 5.0 * s_r;
@@ -279,22 +243,45 @@ fn symmetric_sweep_matches_brute_force_pairs_across_empty_layers() {
         .unwrap();
     b.add_tank("tank", water, [0.0, 0.0], [0.3, 0.3], 3)
         .unwrap();
-    let config = SolverConfig {
-        artificial_viscosity: 0.02,
-        density_diffusion: Some(0.1),
-        threads: Some(2),
-        ..SolverConfig::default()
-    };
-    let mut s = Solver::new(
-        b.build().unwrap(),
-        WendlandC2::new(1.5 * dx).unwrap(),
-        config,
-    )
-    .unwrap();
+    let mut s = solver_of(b.build().unwrap(), dx);
     // Several evaluations: sums left over from one would show in the next.
     for _ in 0..5 {
         s.step().unwrap();
     }
     s.evaluate_rates().unwrap();
     compare(&s);
+}
+
+/// A scene builder over `[lo, hi]` with one water phase (Tait, sound speed
+/// `c0` m/s, μ = 1e-3 Pa·s).
+fn water_scene(
+    dx: f64,
+    lo: [f64; 2],
+    hi: [f64; 2],
+    c0: f64,
+) -> (SceneBuilder<2, Tait, Newtonian>, PhaseId) {
+    let mut b = SceneBuilder::<2, Tait, Newtonian>::new(dx, lo, hi).unwrap();
+    let water = b
+        .add_material(Material::new(
+            "water",
+            Tait::new(1000.0, c0).unwrap(),
+            Newtonian::new(1e-3).unwrap(),
+        ))
+        .unwrap();
+    (b, water)
+}
+
+/// The solver of the tests' numerics (Wendland h = 1.5 Δx, α = 0.02,
+/// δ-SPH 0.1) on two threads.
+fn solver_of(
+    scene: Scene<2, Tait, Newtonian>,
+    dx: f64,
+) -> Solver<WendlandC2<2>, Tait, Newtonian, 2> {
+    let config = SolverConfig {
+        artificial_viscosity: 0.02,
+        density_diffusion: Some(0.1),
+        threads: Some(2),
+        ..SolverConfig::default()
+    };
+    Solver::new(scene, WendlandC2::new(1.5 * dx).unwrap(), config).unwrap()
 }

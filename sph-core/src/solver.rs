@@ -1300,24 +1300,22 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
         let mut ac_it = alpha_c[..n].chunks_mut(len);
         let mut tag_it = tag[..n].chunks_mut(len);
         let mut visc_it = pk_viscosity[..n].chunks_mut(len);
+        // One chunk of every array per part.
+        fn one<T>(it: &mut impl Iterator<Item = T>) -> T {
+            it.next().expect("one chunk per part")
+        }
         let parts = (0..n.div_ceil(len)).map(|c| {
-            let mut next = || rho_it.next().expect("one chunk per part");
-            let d = next();
             (
                 c * len,
-                pos_it
-                    .each_mut()
-                    .map(|i| i.next().expect("one chunk per part")),
-                vel_it
-                    .each_mut()
-                    .map(|i| i.next().expect("one chunk per part")),
-                d,
-                inv_it.next().expect("one chunk per part"),
-                vol_it.next().expect("one chunk per part"),
-                mass_it.next().expect("one chunk per part"),
-                ac_it.next().expect("one chunk per part"),
-                tag_it.next().expect("one chunk per part"),
-                visc_it.next().expect("one chunk per part"),
+                pos_it.each_mut().map(one),
+                vel_it.each_mut().map(one),
+                one(&mut rho_it),
+                one(&mut inv_it),
+                one(&mut vol_it),
+                one(&mut mass_it),
+                one(&mut ac_it),
+                one(&mut tag_it),
+                one(&mut visc_it),
             )
         });
         run_parts(

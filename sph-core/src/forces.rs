@@ -213,15 +213,14 @@ pub(crate) fn new_runs() -> Runs {
 }
 
 /// Visits the candidate chunks of particle `pos_a` that hold at least one
-/// neighbour (one fluid neighbour with `fluid_only`): `body(k, r_ab, r²,
-/// inside)`, `inside` the mask of those neighbours.
+/// neighbour: `body(k, r_ab, r², inside)`, `inside` the mask of those
+/// neighbours.
 #[inline(always)]
 fn for_each_chunk<const D: usize, F>(
     grid: &NeighbourGrid<D>,
     pk: &PackedRun<'_, D>,
     pos_a: &SVector<f64, D>,
     runs: &mut Runs,
-    fluid_only: bool,
     mut body: F,
 ) where
     F: FnMut(usize, &[f64x2; D], f64x2, f64x2),
@@ -230,15 +229,9 @@ fn for_each_chunk<const D: usize, F>(
     grid.segments_into(pos_a, runs);
     for &(k0, k1, shift) in runs.as_slice() {
         let (k0, k1) = (k0 as usize, k1 as usize);
-        if fluid_only && pk.dry(k0, k1) {
-            continue;
-        }
         let mut k = k0;
         while k < k1 {
-            let (r, r2, mut inside) = separation(pk, pos_a, k, k1 - k, shift, s2);
-            if fluid_only {
-                inside &= load(pk.tag, k).simd_ge(f64x2::ZERO);
-            }
+            let (r, r2, inside) = separation(pk, pos_a, k, k1 - k, shift, s2);
             if inside.any() {
                 body(k, &r, r2, inside);
             }
@@ -290,23 +283,47 @@ fn viscous_velocity_range<K: Kernel<D>, const D: usize>(
         return;
     }
     let kernel = *kernel;
+    let s2 = grid.support_squared();
+    let (sorted, cell_of) = (grid.sorted(), grid.cell_of());
+    // The candidate runs holding fluid, found once per cell: every
+    // particle of a cell has the same.
     let mut runs = new_runs();
+    let mut runs_cell = u32::MAX;
     for j in 0..len {
         let k = k0 + j;
         let va = SVector::<f64, D>::from_fn(|d, _| pk.vel[d][k]);
         let v = if pk.tag[k] >= 0.0 {
             va
         } else {
+            let cell = cell_of[sorted[k] as usize];
+            if cell != runs_cell {
+                runs_cell = cell;
+                runs.clear();
+                grid.for_each_segment_of_cell(&grid.cell_coords(cell as usize), |k0, k1, shift| {
+                    if !pk.dry(k0, k1) {
+                        runs.push(k0, k1, shift);
+                    }
+                });
+            }
             let pos_a = SVector::<f64, D>::from_fn(|d, _| pk.pos[d][k]);
             let mut vsum = [f64x2::ZERO; D];
             let mut wsum = f64x2::ZERO;
-            for_each_chunk(grid, pk, &pos_a, &mut runs, true, |kb, _r, r2, fluid_b| {
-                let w = fluid_b.select(kernel.w_lanes(r2.sqrt()), f64x2::ZERO);
-                for d in 0..D {
-                    vsum[d] += load(pk.vel[d], kb) * w;
+            for &(kb0, kb1, shift) in runs.as_slice() {
+                let (kb0, kb1) = (kb0 as usize, kb1 as usize);
+                let mut kb = kb0;
+                while kb < kb1 {
+                    let (_, r2, inside) = separation(pk, &pos_a, kb, kb1 - kb, shift, s2);
+                    let fluid_b = inside & load(pk.tag, kb).simd_ge(f64x2::ZERO);
+                    if fluid_b.any() {
+                        let w = fluid_b.select(kernel.w_lanes(r2.sqrt()), f64x2::ZERO);
+                        for d in 0..D {
+                            vsum[d] += load(pk.vel[d], kb) * w;
+                        }
+                        wsum += w;
+                    }
+                    kb += LANES;
                 }
-                wsum += w;
-            });
+            }
             let wsum = hsum(wsum);
             if wsum > 0.0 {
                 let mut avg = SVector::<f64, D>::zeros();
@@ -338,7 +355,7 @@ pub(crate) fn velocity_gradient<K: Kernel<D>, const D: usize>(
 ) -> SMatrix<f64, D, D> {
     let kernel = *kernel;
     let mut gv = [[f64x2::ZERO; D]; D];
-    for_each_chunk(grid, pk, pos_a, runs, false, |k, r, r2, inside| {
+    for_each_chunk(grid, pk, pos_a, runs, |k, r, r2, inside| {
         let f = inside.select(kernel.f_lanes(r2.sqrt()), f64x2::ZERO);
         let volb = load(pk.volume, k);
         let mut gwv = [f64x2::ZERO; D];

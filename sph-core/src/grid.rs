@@ -26,6 +26,8 @@ pub struct NeighbourGrid<const D: usize> {
     cell_start: Vec<u32>,
     sorted: Vec<u32>,
     rank: Vec<u32>,
+    /// Scratch of the re-sort: (cell, storage index) keys in sorted order.
+    keys: Vec<u64>,
 }
 
 /// The first particle found outside the grid's domain.
@@ -62,6 +64,7 @@ impl<const D: usize> NeighbourGrid<D> {
             cell_start: Vec::new(),
             sorted: Vec::new(),
             rank: Vec::new(),
+            keys: Vec::new(),
         }
     }
 
@@ -182,42 +185,66 @@ impl<const D: usize> NeighbourGrid<D> {
             return false;
         }
         let ncell = self.cell_count();
+        // The keys in the previous order, gathered once: the sort then
+        // compares neighbours in one contiguous array.
         let cell_of = &self.cell_of;
-        let key = |i: u32| ((cell_of[i as usize] as u64) << 32) | i as u64;
-        let sorted = &mut self.sorted;
+        let keys = &mut self.keys;
+        keys.clear();
+        keys.extend(
+            self.sorted
+                .iter()
+                .map(|&i| ((cell_of[i as usize] as u64) << 32) | i as u64),
+        );
         // About four passes' worth of element moves.
         let mut budget = 4 * n + 64;
         for k in 1..n {
-            let x = sorted[k];
-            let kx = key(x);
-            let mut j = k;
-            while j > 0 && key(sorted[j - 1]) > kx {
+            let kx = keys[k];
+            if keys[k - 1] <= kx {
+                continue;
+            }
+            let mut j = k - 1;
+            while j > 0 && keys[j - 1] > kx {
                 j -= 1;
             }
-            if j < k {
-                if k - j > budget {
-                    return false;
-                }
-                budget -= k - j;
-                sorted.copy_within(j..k, j + 1);
-                sorted[j] = x;
+            if k - j > budget {
+                return false;
             }
+            budget -= k - j;
+            keys.copy_within(j..k, j + 1);
+            keys[j] = kx;
         }
-        // Cell starts from the sorted cells, in one sequential pass:
+        // Sorted order, ranks and cell starts in one sequential pass:
         // `cell_start[c]` is the first sorted index with a cell ≥ c.
         self.cell_start.resize(ncell + 2, 0);
+        let (sorted, rank, starts) = (&mut self.sorted, &mut self.rank, &mut self.cell_start);
         let mut c = 0usize;
-        for (k, &i) in sorted.iter().enumerate() {
-            let ck = cell_of[i as usize] as usize;
+        // Only the entries that changed are written: the arrays were last
+        // read by every thread, and a write would take each cache line
+        // away from the others' caches.
+        fn set(slot: &mut u32, v: u32) {
+            if *slot != v {
+                *slot = v;
+            }
+        }
+        for (k, (&key, s)) in keys.iter().zip(sorted.iter_mut()).enumerate() {
+            let i = key as u32;
+            set(s, i);
+            set(&mut rank[i as usize], k as u32);
+            let ck = (key >> 32) as usize;
             if c <= ck {
-                // Most cells are empty: fill their runs in one go.
-                self.cell_start[c..=ck].fill(k as u32);
+                // The previous starts are non-decreasing: when both ends of
+                // the cells c..=ck already hold k, all of them do.
+                let k = k as u32;
+                if starts[c] != k || starts[ck] != k {
+                    starts[c..=ck].fill(k);
+                }
                 c = ck + 1;
             }
         }
-        self.cell_start[c..].fill(n as u32);
-        for (k, &i) in sorted.iter().enumerate() {
-            self.rank[i as usize] = k as u32;
+        // Likewise every start after the last particle's cell is n once the
+        // first of them is.
+        if starts[c] != n as u32 {
+            starts[c..].fill(n as u32);
         }
         true
     }
@@ -279,10 +306,17 @@ impl<const D: usize> NeighbourGrid<D> {
     /// (at most `3·5^(D−1)` runs), with the x shift (m) to add to `r_ab` for
     /// periodic images. Hot loops iterate these runs directly.
     #[inline(always)]
-    pub fn for_each_segment<F: FnMut(usize, usize, f64)>(&self, pa: &SVector<f64, D>, mut f: F) {
-        let Some(ca) = self.coords_of(pa) else {
-            return;
-        };
+    pub fn for_each_segment<F: FnMut(usize, usize, f64)>(&self, pa: &SVector<f64, D>, f: F) {
+        if let Some(ca) = self.coords_of(pa) {
+            self.for_each_segment_of_cell(&ca, f);
+        }
+    }
+
+    /// The runs of [`for_each_segment`](Self::for_each_segment) for any
+    /// point in the cell with coordinates `ca`.
+    #[inline(always)]
+    pub fn for_each_segment_of_cell<F: FnMut(usize, usize, f64)>(&self, ca: &[usize; D], mut f: F) {
+        let ca = *ca;
         // Rows of cells over the higher dimensions (offsets −2..=2); within
         // a row, cells x−2..x+2 are contiguous in the sorted array.
         let rows = 5usize.pow(D as u32 - 1);
@@ -563,8 +597,9 @@ impl Runs {
         self.len = 0;
     }
 
+    /// Appends run `k0..k1` with x shift `shift`.
     #[inline(always)]
-    fn push(&mut self, k0: usize, k1: usize, shift: f64) {
+    pub(crate) fn push(&mut self, k0: usize, k1: usize, shift: f64) {
         self.runs[self.len] = (k0 as u32, k1 as u32, shift);
         self.len += 1;
     }

@@ -527,7 +527,10 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         result
     }
 
-    /// Runs `f` inside the solver's own thread pool, if it has one.
+    /// Runs `f` inside the solver's own thread pool, if it has one, or else
+    /// on a worker of rayon's global pool: the passes of a step then fork
+    /// from a worker, instead of each handing its work over from the
+    /// calling thread and waiting for it (2 % of `dam_break_bed`'s time).
     fn in_pool<T: Send>(&mut self, f: impl FnOnce(&mut Self) -> T + Send) -> T {
         match self.pool.take() {
             Some(pool) => {
@@ -535,7 +538,9 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
                 self.pool = Some(pool);
                 r
             }
-            None => f(self),
+            // On a worker already (a solver stepped inside a parallel
+            // loop), this runs `f` in place.
+            None => rayon::scope(|_| f(self)),
         }
     }
 

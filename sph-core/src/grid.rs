@@ -11,7 +11,7 @@
 //! threads. Along a periodic x axis the images across the boundary are
 //! visited with the shift `±L` added to `r_ab`.
 
-use crate::parts::{part_len, run_parts};
+use crate::parts::{part_len, run_parts, store_changed};
 use nalgebra::SVector;
 
 /// Neighbour grid over a fixed rectangular domain.
@@ -218,14 +218,8 @@ impl<const D: usize> NeighbourGrid<D> {
         self.cell_start.resize(ncell + 2, 0);
         let (sorted, rank, starts) = (&mut self.sorted, &mut self.rank, &mut self.cell_start);
         let mut c = 0usize;
-        // Only the entries that changed are written: the arrays were last
-        // read by every thread, and a write would take each cache line
-        // away from the others' caches.
-        fn set(slot: &mut u32, v: u32) {
-            if *slot != v {
-                *slot = v;
-            }
-        }
+        // Only the entries that changed are written (see `store_changed`).
+        let set = store_changed::<u32>;
         for (k, (&key, s)) in keys.iter().zip(sorted.iter_mut()).enumerate() {
             let i = key as u32;
             set(s, i);

@@ -73,6 +73,39 @@ pub(crate) fn run_parts<A: Send, R: Send>(
     results.map(|m| m.into_inner().unwrap_or_else(|e| e.into_inner()))
 }
 
+/// A value whose stores [`store_changed`] can skip.
+pub(crate) trait SameBits: Copy {
+    /// Whether `self` and `other` are the same bits (for `f64`, `-0.0`
+    /// and `0.0` differ and a NaN equals itself).
+    fn same_bits(self, other: Self) -> bool;
+}
+
+impl SameBits for f64 {
+    #[inline(always)]
+    fn same_bits(self, other: Self) -> bool {
+        self.to_bits() == other.to_bits()
+    }
+}
+
+impl SameBits for u32 {
+    #[inline(always)]
+    fn same_bits(self, other: Self) -> bool {
+        self == other
+    }
+}
+
+/// Stores `v` into `slot` only if it changes the bits there. For arrays
+/// that every thread reads and that change little from step to step (the
+/// grid's cell starts, the packed masses): a store takes the cache line
+/// away from the other cores' caches, a load that finds it unchanged does
+/// not.
+#[inline(always)]
+pub(crate) fn store_changed<T: SameBits>(slot: &mut T, v: T) {
+    if !slot.same_bits(v) {
+        *slot = v;
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

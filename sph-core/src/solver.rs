@@ -45,7 +45,7 @@ use crate::material::Material;
 use crate::motion::LinearMotion;
 use crate::overburden::Columns;
 use crate::particles::{ParticleKind, Particles};
-use crate::parts::{part_len, run_parts};
+use crate::parts::{part_len, run_parts, store_changed};
 use crate::scene::Scene;
 use crate::sweep::{sweep, Sums, SweepInput};
 use nalgebra::SVector;
@@ -1334,34 +1334,36 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
                     &mut volume[..len],
                     &mut pk_mass[..len],
                 );
+                // What follows the order only (not the state) is stored
+                // where the order changed (see `store_changed`).
                 for j in 0..len {
                     let b = at(k0 + j);
                     let (r, m) = (rho[b], mass[b]);
                     density[j] = r;
                     inv_density[j] = 1.0 / r;
                     volume[j] = m / r;
-                    pk_mass[j] = m;
+                    store_changed(&mut pk_mass[j], m);
                 }
                 if let Some(visc) = fixed_viscosity {
                     for (j, out) in pk_visc[..len].iter_mut().enumerate() {
-                        *out = visc[at(k0 + j)];
+                        store_changed(out, visc[at(k0 + j)]);
                     }
                 }
                 let (alpha_c, tag) = (&mut alpha_c[..len], &mut tag[..len]);
                 for j in 0..len {
                     let b = at(k0 + j);
                     let ph = phase[b];
-                    alpha_c[j] = alpha * ctx.phases.sound_speed[ph as usize];
-                    tag[j] = tag_of(fluid(b), ph);
+                    store_changed(&mut alpha_c[j], alpha * ctx.phases.sound_speed[ph as usize]);
+                    store_changed(&mut tag[j], tag_of(fluid(b), ph));
                 }
             },
         );
         let mut count = 0u32;
         for k in 0..n {
-            fluid_before[k] = count;
+            store_changed(&mut fluid_before[k], count);
             count += (tag[k] >= 0.0) as u32;
         }
-        fluid_before[n] = count;
+        store_changed(&mut fluid_before[n], count);
     }
     lap(&mut prof.grid);
     // In cell order; the rates pass copies it back to storage order.

@@ -1119,7 +1119,8 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
 /// reduced while its rates are written (no second pass over them).
 #[derive(Debug, Clone, Copy)]
 struct RateStats {
-    /// Largest |a| of a fluid particle (m/s²) and that particle.
+    /// Largest |a| of a fluid particle (m/s²; its square, m²/s⁴, until the
+    /// parts of the rates pass are merged) and that particle.
     max_acceleration: f64,
     max_acceleration_particle: usize,
     /// Largest μ_ab (m/s).
@@ -1448,9 +1449,11 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
                     neighbours: sums.nb[k] as u32,
                 };
                 finite = r.density_rate.is_finite() && r.acceleration.iter().all(|v| v.is_finite());
-                let amag = r.acceleration.norm();
-                if amag > st.max_acceleration || st.max_acceleration_particle == usize::MAX {
-                    st.max_acceleration = amag;
+                // |a|² here (no square root per particle); the root of
+                // the largest is taken once, after the merge.
+                let a2 = r.acceleration.norm_squared();
+                if a2 > st.max_acceleration || st.max_acceleration_particle == usize::MAX {
+                    st.max_acceleration = a2;
                     st.max_acceleration_particle = a;
                 }
                 st.max_mu = st.max_mu.max(r.max_mu);
@@ -1477,6 +1480,10 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
     .into_iter()
     .flatten()
     .fold(RateStats::NONE, RateStats::merge);
+    let stats = RateStats {
+        max_acceleration: stats.max_acceleration.sqrt(),
+        ..stats
+    };
     lap(&mut prof.fluid);
     Ok(stats)
 }

@@ -181,23 +181,19 @@ impl<const D: usize> NeighbourGrid<D> {
     /// not finished) when the previous order does not fit or the moves
     /// exceed the budget.
     fn resort(&mut self, n: usize) -> bool {
-        if n == 0 || self.sorted.len() != n || self.rank.len() != n {
+        if self.sorted.len() != n || self.rank.len() != n {
             return false;
         }
         let ncell = self.cell_count();
-        let len = part_len(n);
-        // The keys in the previous order, gathered once (in parts): the
-        // sort then compares neighbours in one contiguous array.
+        // The keys in the previous order, gathered once: the sort then
+        // compares neighbours in one contiguous array.
         let cell_of = &self.cell_of;
         let keys = &mut self.keys;
-        keys.resize(n, 0);
-        run_parts(
-            keys.chunks_mut(len).zip(self.sorted.chunks(len)),
-            |(keys, sorted)| {
-                for (key, &i) in keys.iter_mut().zip(sorted) {
-                    *key = ((cell_of[i as usize] as u64) << 32) | i as u64;
-                }
-            },
+        keys.clear();
+        keys.extend(
+            self.sorted
+                .iter()
+                .map(|&i| ((cell_of[i as usize] as u64) << 32) | i as u64),
         );
         // About four passes' worth of element moves.
         let mut budget = 4 * n + 64;
@@ -217,76 +213,33 @@ impl<const D: usize> NeighbourGrid<D> {
             keys.copy_within(j..k, j + 1);
             keys[j] = kx;
         }
-        // Sorted order, ranks and cell starts, in parts: part t writes the
-        // sorted indices of its range, the ranks of its storage range and
-        // the starts of the cells from that of its first sorted particle.
-        // `cell_start[c]` is the first sorted index with a cell ≥ c. Only
-        // the entries that changed are written (see `store_changed`).
+        // Sorted order, ranks and cell starts in one sequential pass:
+        // `cell_start[c]` is the first sorted index with a cell ≥ c.
         self.cell_start.resize(ncell + 2, 0);
-        let keys = &self.keys;
-        let cell = |k: usize| (keys[k] >> 32) as usize;
-        let parts = n.div_ceil(len);
-        // Part t's cells: from that of its first sorted particle (0 for the
-        // first part) to that of the next part's.
-        let mut c0 = 0;
-        let mut starts_rest = &mut self.cell_start[..];
-        let mut starts_it = (0..parts).map(|t| {
-            let c1 = if t + 1 < parts {
-                cell((t + 1) * len)
-            } else {
-                ncell + 2
-            };
-            let (mine, rest) = std::mem::take(&mut starts_rest).split_at_mut(c1 - c0);
-            starts_rest = rest;
-            let first = std::mem::replace(&mut c0, c1);
-            (first, mine)
-        });
-        let items = self
-            .sorted
-            .chunks_mut(len)
-            .zip(self.rank.chunks_mut(len))
-            .enumerate()
-            .map(|(t, (sorted, rank))| {
-                let (c0, starts) = starts_it.next().expect("one cell range per part");
-                (t, sorted, rank, c0, starts)
-            });
-        run_parts(items, |(t, sorted, rank, c0, starts)| {
-            let set = store_changed::<u32>;
-            let k0 = t * len;
-            for (s, &key) in sorted.iter_mut().zip(&keys[k0..]) {
-                set(s, key as u32);
-            }
-            let (lo, hi) = (k0 as u64, (k0 + rank.len()) as u64);
-            for (k, &key) in keys.iter().enumerate() {
-                let i = key & 0xffff_ffff;
-                if i >= lo && i < hi {
-                    set(&mut rank[(i - lo) as usize], k as u32);
+        let (sorted, rank, starts) = (&mut self.sorted, &mut self.rank, &mut self.cell_start);
+        let mut c = 0usize;
+        // Only the entries that changed are written (see `store_changed`).
+        let set = store_changed::<u32>;
+        for (k, (&key, s)) in keys.iter().zip(sorted.iter_mut()).enumerate() {
+            let i = key as u32;
+            set(s, i);
+            set(&mut rank[i as usize], k as u32);
+            let ck = (key >> 32) as usize;
+            if c <= ck {
+                // The previous starts are non-decreasing: when both ends of
+                // the cells c..=ck already hold k, all of them do.
+                let k = k as u32;
+                if starts[c] != k || starts[ck] != k {
+                    starts[c..=ck].fill(k);
                 }
+                c = ck + 1;
             }
-            // The cells c0..c0 + starts.len(): from the first particle of
-            // cell c0 on.
-            let c_end = c0 + starts.len();
-            let mut c = c0;
-            let mut k = keys.partition_point(|&key| ((key >> 32) as usize) < c0);
-            while c < c_end {
-                let (ck, kk) = if k < n {
-                    (cell(k).min(c_end - 1), k)
-                } else {
-                    (c_end - 1, n)
-                };
-                if c <= ck {
-                    // The previous starts are non-decreasing: when both
-                    // ends of the cells c..=ck already hold k, all do.
-                    let v = kk as u32;
-                    let (a, b) = (c - c0, ck - c0);
-                    if starts[a] != v || starts[b] != v {
-                        starts[a..=b].fill(v);
-                    }
-                    c = ck + 1;
-                }
-                k += 1;
-            }
-        });
+        }
+        // Likewise every start after the last particle's cell is n once the
+        // first of them is.
+        if starts[c] != n as u32 {
+            starts[c..].fill(n as u32);
+        }
         true
     }
 
@@ -787,7 +740,7 @@ mod tests {
         }
 
         /// Rebuilds after the particles moved twice (the insertion re-sort of
-        /// the previous order, in parts on 1 to 4 threads, or its
+        /// the previous order, with the cells found on 1 to 4 threads, or its
         /// counting-sort fallback when too much moved) give exactly what a
         /// fresh grid gives.
         #[test]

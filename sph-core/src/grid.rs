@@ -147,7 +147,7 @@ impl<const D: usize> NeighbourGrid<D> {
         if let Some(particle) = bad {
             return Err(OutsideGrid { particle });
         }
-        if self.resort(n) {
+        if crate::parts::keep_pool_awake(|| self.resort(n)) {
             return Ok(());
         }
         let ncell = self.cell_count();

@@ -31,7 +31,8 @@ pub(crate) fn part_len(n: usize) -> usize {
     n.div_ceil(part_count()).max(1)
 }
 
-fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
+/// Locks `m`, also after a panic elsewhere (the data are plain slots).
+pub(crate) fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
     m.lock().unwrap_or_else(|e| e.into_inner())
 }
 
@@ -71,6 +72,32 @@ pub(crate) fn run_parts<A: Send, R: Send>(
         job();
     }
     results.map(|m| m.into_inner().unwrap_or_else(|e| e.into_inner()))
+}
+
+/// Runs the serial `f` while another pool thread, if one is free, spins
+/// until it is done. A thread that finds no work sleeps after a few
+/// microseconds, and waking it for the next pass costs more on this kind
+/// of virtual machine than the pass it joins; kept spinning, it takes its
+/// part of that pass at once.
+pub(crate) fn keep_pool_awake<R: Send>(f: impl FnOnce() -> R + Send) -> R {
+    use std::sync::atomic::{AtomicBool, Ordering};
+    if rayon::current_num_threads() < 2 {
+        return f();
+    }
+    let done = AtomicBool::new(false);
+    let (r, ()) = rayon::join(
+        || {
+            let r = f();
+            done.store(true, Ordering::Release);
+            r
+        },
+        || {
+            while !done.load(Ordering::Acquire) {
+                std::hint::spin_loop();
+            }
+        },
+    );
+    r
 }
 
 /// A value whose stores [`store_changed`] can skip.

@@ -45,7 +45,7 @@ use crate::material::Material;
 use crate::motion::LinearMotion;
 use crate::overburden::Columns;
 use crate::particles::{ParticleKind, Particles};
-use crate::parts::{part_len, run_parts, store_changed};
+use crate::parts::{keep_pool_awake, part_len, run_parts, store_changed};
 use crate::scene::Scene;
 use crate::sweep::{sweep, Sums, SweepInput};
 use nalgebra::SVector;
@@ -547,9 +547,12 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
     /// Overburden, wall velocities at the current time, and the force
     /// evaluation of the current state with its finiteness check.
     fn evaluate_current(&mut self) -> Result<(), SolverError> {
-        self.update_overburden();
-        let t = self.time;
-        self.set_wall_velocities_current(t);
+        // Serial (see `keep_pool_awake`).
+        keep_pool_awake(|| {
+            self.update_overburden();
+            let t = self.time;
+            self.set_wall_velocities_current(t);
+        });
         self.evaluate_state(false)?;
         self.check_rates(false)
     }
@@ -1044,24 +1047,27 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         self.grid
             .build(&self.particles.position)
             .map_err(|e| self.left_domain(e.particle, &self.particles.position))?;
-        let order = self.grid.cell_order().to_vec();
-        self.particles.permute(&order);
-        self.grid.storage_now_in_cell_order();
-        // Derived arrays follow the particles (a fixed viscosity is not
-        // recomputed; the others are).
-        let mut tmp = Vec::with_capacity(order.len());
-        for arr in [
-            &mut self.pressure,
-            &mut self.overburden,
-            &mut self.viscosity,
-        ] {
-            tmp.clear();
-            tmp.extend(order.iter().map(|&i| arr[i as usize]));
-            std::mem::swap(arr, &mut tmp);
-        }
-        let mut rt = Vec::with_capacity(order.len());
-        rt.extend(order.iter().map(|&i| self.rates[i as usize]));
-        self.rates = rt;
+        // Serial (see `keep_pool_awake`).
+        keep_pool_awake(|| {
+            let order = self.grid.cell_order().to_vec();
+            self.particles.permute(&order);
+            self.grid.storage_now_in_cell_order();
+            // Derived arrays follow the particles (a fixed viscosity is not
+            // recomputed; the others are).
+            let mut tmp = Vec::with_capacity(order.len());
+            for arr in [
+                &mut self.pressure,
+                &mut self.overburden,
+                &mut self.viscosity,
+            ] {
+                tmp.clear();
+                tmp.extend(order.iter().map(|&i| arr[i as usize]));
+                std::mem::swap(arr, &mut tmp);
+            }
+            let mut rt = Vec::with_capacity(order.len());
+            rt.extend(order.iter().map(|&i| self.rates[i as usize]));
+            self.rates = rt;
+        });
         Ok(())
     }
 
@@ -1359,12 +1365,15 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
                 }
             },
         );
-        let mut count = 0u32;
-        for k in 0..n {
-            store_changed(&mut fluid_before[k], count);
-            count += (tag[k] >= 0.0) as u32;
-        }
-        store_changed(&mut fluid_before[n], count);
+        // A serial prefix count (see `keep_pool_awake`).
+        keep_pool_awake(|| {
+            let mut count = 0u32;
+            for k in 0..n {
+                store_changed(&mut fluid_before[k], count);
+                count += (tag[k] >= 0.0) as u32;
+            }
+            store_changed(&mut fluid_before[n], count);
+        });
     }
     lap(&mut prof.grid);
     // In cell order; the rates pass copies it back to storage order.

@@ -22,7 +22,10 @@ struct RunSums<'a, const D: usize> {
     nb: &'a mut [f64],
 }
 use crate::grid::{NeighbourGrid, Runs};
+use crate::parts::lock;
 use sph_kernels::{f64x2, Kernel};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
 
 /// Cell layers per band (at least the two layers a forward pair can reach).
 const BAND_LAYERS: usize = 2;
@@ -91,6 +94,18 @@ impl<'a, const D: usize> View<'a, D> {
             xs: std::array::from_fn(|_| &mut xs.next().expect("D arrays")[..len]),
             mu: &mut self.mu[..len],
             nb: &mut self.nb[..len],
+        }
+    }
+
+    /// A view of nothing.
+    fn empty() -> Self {
+        View {
+            base: 0,
+            acc: std::array::from_fn(|_| <&mut [f64]>::default()),
+            drho: <&mut [f64]>::default(),
+            xs: std::array::from_fn(|_| <&mut [f64]>::default()),
+            mu: <&mut [f64]>::default(),
+            nb: <&mut [f64]>::default(),
         }
     }
 
@@ -239,8 +254,14 @@ pub(crate) fn sweep<K: Kernel<D>, const D: usize>(inp: &SweepInput<'_, K, D>, su
     }
 }
 
-/// Splits the band list in halves and runs them in parallel; the halves'
-/// write ranges do not overlap.
+/// Runs the bands of one colour in parallel, largest first: each thread
+/// takes the next band left in that order (greedy longest-first list
+/// scheduling, so that the colour ends on small bands; `dam_break_bed`'s
+/// 1 s ran in 20.1–20.5 s against 20.8–21.0 s with the bands halved
+/// recursively, where a thread often waited for the other's last large
+/// band). The bands' write ranges do not overlap, and each band is
+/// computed alone, so the results do not depend on which thread runs
+/// which band.
 fn sweep_bands<
     K: Kernel<D>,
     const D: usize,
@@ -252,18 +273,59 @@ fn sweep_bands<
     bands: &[Band],
     view: View<'_, D>,
 ) {
-    match bands.len() {
-        0 => {}
-        1 => sweep_band::<K, D, VISC, DELTA, XSPH>(inp, bands[0], view),
-        len => {
-            let mid = len / 2;
-            let (left, right) = view.split_at(bands[mid].0);
-            rayon::join(
-                || sweep_bands::<K, D, VISC, DELTA, XSPH>(inp, &bands[..mid], left),
-                || sweep_bands::<K, D, VISC, DELTA, XSPH>(inp, &bands[mid..], right),
-            );
-        }
+    let len = bands.len();
+    if len == 0 {
+        return;
     }
+    // A band's cost: a fluid particle has about three times a wall's
+    // pairs (the two-layer band and the next one, its writing range).
+    let fluid_before = &inp.pk.fluid_before;
+    let cost = |k0: usize, k1: usize| {
+        let fluid = (fluid_before[k1] - fluid_before[k0]) as usize;
+        3 * fluid + (k1 - k0 - fluid)
+    };
+    // Each band's view, from its first index to the next band's, with its
+    // cost (one allocation per colour and step).
+    type Job<'v, const D: usize> = (usize, Mutex<Option<(Band, View<'v, D>)>>);
+    let mut jobs: Vec<Job<'_, D>> = Vec::with_capacity(len);
+    let mut rest = view;
+    for (j, &band) in bands.iter().enumerate() {
+        let mine = match bands.get(j + 1) {
+            Some(next) => {
+                let (mine, after) = rest.split_at(next.0);
+                rest = after;
+                mine
+            }
+            None => std::mem::replace(&mut rest, View::empty()),
+        };
+        let c = cost(band.0, inp.grid.layer_start(band.2));
+        jobs.push((c, Mutex::new(Some((band, mine)))));
+    }
+    // Largest first; equal costs in band order (the first indices differ).
+    jobs.sort_unstable_by_key(|(c, m)| {
+        let k0 = lock(m).as_ref().map_or(0, |(b, _)| b.0);
+        (std::cmp::Reverse(*c), k0)
+    });
+    let take = |i: usize| jobs.get(i).map(|(_, m)| lock(m).take());
+    let threads = rayon::current_num_threads().min(len);
+    let next = AtomicUsize::new(0);
+    let work = || {
+        while let Some(job) = take(next.fetch_add(1, Ordering::Relaxed)) {
+            if let Some((band, v)) = job {
+                sweep_band::<K, D, VISC, DELTA, XSPH>(inp, band, v);
+            }
+        }
+    };
+    if threads <= 1 {
+        work();
+        return;
+    }
+    rayon::scope(|s| {
+        for _ in 1..threads {
+            s.spawn(|_| work());
+        }
+        work();
+    });
 }
 
 /// The particles of one band (layers `z0..z1`, cell order) and their

@@ -259,7 +259,9 @@ pub(crate) fn viscous_velocity_pass<K: Kernel<D>, const D: usize>(
 
 /// [`viscous_velocity_pass`] over sorted indices `k0..k0 + out.len()`,
 /// halved in parallel down to runs of 64 (boundary particles come in
-/// clusters, the bottom wall first, so the work is uneven).
+/// clusters, the bottom wall first, so the work is uneven); a range
+/// without walls is copied whole (this pass's share of `dam_break_bed`
+/// went from 8.0 to 7.3–7.4 %).
 fn viscous_velocity_range<K: Kernel<D>, const D: usize>(
     kernel: &K,
     grid: &NeighbourGrid<D>,
@@ -269,6 +271,13 @@ fn viscous_velocity_range<K: Kernel<D>, const D: usize>(
 ) {
     const RUN: usize = 64;
     let len = out[0].len();
+    // A range without walls is a copy: no need to split it.
+    if pk.fluid_before[k0 + len] - pk.fluid_before[k0] == len as u32 {
+        for d in 0..D {
+            out[d].copy_from_slice(&pk.vel[d][k0..k0 + len]);
+        }
+        return;
+    }
     if len > RUN {
         let mid = (len / 2).next_multiple_of(RUN).min(len);
         let mut lo: [&mut [f64]; D] = std::array::from_fn(|_| <&mut [f64]>::default());

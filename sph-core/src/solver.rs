@@ -1453,7 +1453,12 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
                 let r = Rates::<D> {
                     acceleration: SVector::from_fn(|d, _| gravity[d] + sums.acc[d][k]),
                     density_rate: sums.drho[k],
-                    xsph: SVector::from_fn(|d, _| sums.xs[d][k] * prm.xsph),
+                    // Without XSPH its sums are never written (zero).
+                    xsph: if prm.xsph > 0.0 {
+                        SVector::from_fn(|d, _| sums.xs[d][k] * prm.xsph)
+                    } else {
+                        SVector::zeros()
+                    },
                     max_mu: sums.mu[k],
                     neighbours: sums.nb[k] as u32,
                 };

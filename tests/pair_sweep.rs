@@ -2,7 +2,7 @@
 //! same equations (shared/paper.md §1–2, solver docs), on the study's
 //! two-phase wet-bed scene with its moving gate: continuity of fluid and
 //! walls (dynamic boundary condition), δ-SPH, pressure, Monaghan and
-//! laminar terms with the walls' no-slip velocity, the neighbour counts and
+//! laminar terms with the walls' no-slip velocity, XSPH, the neighbour counts and
 //! the largest μ_ab that sets the acoustic time step. Every pair counts,
 //! including those a sweep evaluates from a wall particle.
 
@@ -16,6 +16,9 @@ use sph::scenes::{CostCase, DamBreakBed};
 struct Reference {
     drho: Vec<f64>,
     acc: Vec<Vector2<f64>>,
+    /// XSPH velocity correction ε Σ_b m_b 2/(ρ_a + ρ_b) (v_b − v_a) W_ab
+    /// over fluid neighbours of the same phase.
+    xsph: Vec<Vector2<f64>>,
     nb: Vec<u32>,
     mu_max: f64,
 }
@@ -30,6 +33,7 @@ fn brute_force(s: &Solver<WendlandC2<2>, Tait, Newtonian, 2>) -> Reference {
     let eta2 = 0.01 * h * h;
     let alpha = cfg.artificial_viscosity;
     let delta = cfg.density_diffusion.unwrap_or(0.0);
+    let eps = cfg.xsph.unwrap_or(0.0);
     let g = s.gravity();
     let c: Vec<f64> = s
         .materials()
@@ -65,6 +69,7 @@ fn brute_force(s: &Solver<WendlandC2<2>, Tait, Newtonian, 2>) -> Reference {
     let mut out = Reference {
         drho: vec![0.0; n],
         acc: vec![Vector2::zeros(); n],
+        xsph: vec![Vector2::zeros(); n],
         nb: vec![0; n],
         mu_max: 0.0,
     };
@@ -98,6 +103,8 @@ fn brute_force(s: &Solver<WendlandC2<2>, Tait, Newtonian, 2>) -> Reference {
                 let hydro = rho0[pa] * g[1].abs() / (ca * ca);
                 let d = (p.density[b] - p.density[a]) - hydro * r[1];
                 out.drho[a] += delta * h * ca * (-2.0 * d * f * vol(b));
+                out.xsph[a] -=
+                    vab * (eps * p.mass[b] * 2.0 / (p.density[a] + p.density[b]) * k.w(r2.sqrt()));
             }
             let cb = c[p.phase[b] as usize];
             acc -= gw * ((pr[a] + pr[b]) * vol(b) / p.density[a]);
@@ -137,6 +144,20 @@ fn symmetric_sweep_matches_brute_force_pairs_on_the_wet_bed_with_its_moving_gate
     assert!(walls_with_fluid > 50);
 }
 
+/// The same scene with XSPH on (ε = 0.5): the correction of each fluid
+/// particle sums its same-phase fluid neighbours, both sides of each pair.
+#[test]
+fn symmetric_sweep_matches_brute_force_xsph_on_the_wet_bed() {
+    let mut case = DamBreakBed::study(0.018);
+    case.dx = 0.009;
+    let mut s = solver_with(case.build::<Newtonian>().unwrap(), case.dx, Some(0.5));
+    for _ in 0..60 {
+        s.step().unwrap();
+    }
+    s.evaluate_rates().unwrap();
+    compare(&s);
+}
+
 /// The same comparison for the DualSPHysics preset's numerics (artificial
 /// viscosity only, no laminar term, no wall velocity pass) during the
 /// collapse, when the column's foot runs along the floor.
@@ -164,6 +185,9 @@ fn compare(s: &Solver<WendlandC2<2>, Tait, Newtonian, 2>) -> Reference {
     let p = s.particles();
     let scale_rho = reference.drho.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let scale_acc = reference.acc.iter().fold(0.0f64, |m, v| m.max(v.norm()));
+    let scale_xsph = reference.xsph.iter().fold(0.0f64, |m, v| m.max(v.norm()));
+    // With XSPH on, the flow must give it something to compare.
+    assert!(s.config().xsph.is_none() || scale_xsph > 0.0);
     assert!(scale_rho > 0.0 && scale_acc > 9.0 && reference.mu_max > 0.0);
     for i in 0..p.len() {
         assert_eq!(
@@ -182,6 +206,12 @@ fn compare(s: &Solver<WendlandC2<2>, Tait, Newtonian, 2>) -> Reference {
             "acceleration of particle {i}: {:?} vs {:?}",
             rates[i].acceleration,
             reference.acc[i]
+        );
+        assert!(
+            (rates[i].xsph - reference.xsph[i]).norm() <= 1e-9 * scale_xsph,
+            "XSPH correction of particle {i}: {:?} vs {:?}",
+            rates[i].xsph,
+            reference.xsph[i]
         );
     }
     // The acoustic time step sees every pair, those evaluated from walls too.
@@ -277,9 +307,19 @@ fn solver_of(
     scene: Scene<2, Tait, Newtonian>,
     dx: f64,
 ) -> Solver<WendlandC2<2>, Tait, Newtonian, 2> {
+    solver_with(scene, dx, None)
+}
+
+/// [`solver_of`] with XSPH ε `xsph`.
+fn solver_with(
+    scene: Scene<2, Tait, Newtonian>,
+    dx: f64,
+    xsph: Option<f64>,
+) -> Solver<WendlandC2<2>, Tait, Newtonian, 2> {
     let config = SolverConfig {
         artificial_viscosity: 0.02,
         density_diffusion: Some(0.1),
+        xsph,
         threads: Some(2),
         ..SolverConfig::default()
     };

@@ -24,7 +24,7 @@ struct RunSums<'a, const D: usize> {
 use crate::grid::{NeighbourGrid, Runs};
 use crate::parts::lock;
 use sph_kernels::{f64x2, Kernel};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 use std::sync::Mutex;
 
 /// Cell layers per band (at least the two layers a forward pair can reach).
@@ -36,7 +36,7 @@ const BAND_LAYERS: usize = 2;
 type Band = (usize, usize, usize, usize);
 
 /// Per-particle sums of the sweep in cell order, padded by [`LANES`].
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub(crate) struct Sums<const D: usize> {
     /// Σ of the force terms without gravity, m/s².
     pub acc: [Vec<f64>; D],
@@ -50,6 +50,9 @@ pub(crate) struct Sums<const D: usize> {
     pub nb: Vec<f64>,
     /// Bands of the last sweep, per colour.
     bands: [Vec<Band>; 2],
+    /// Wall time (ns) each band (by first layer / BAND_LAYERS) took in the
+    /// last sweep, the order of the next one.
+    band_ns: Vec<AtomicU64>,
 }
 
 impl<const D: usize> Sums<D> {
@@ -62,6 +65,7 @@ impl<const D: usize> Sums<D> {
             mu: v(),
             nb: v(),
             bands: [Vec::new(), Vec::new()],
+            band_ns: Vec::new(),
         }
     }
 
@@ -186,11 +190,20 @@ pub(crate) fn sweep<K: Kernel<D>, const D: usize>(inp: &SweepInput<'_, K, D>, su
         mu,
         nb,
         bands,
+        band_ns,
     } = sums;
     debug_assert!(drho.len() >= n + LANES);
     // One band (one task) in 1-D, where a periodic x wraps the slowest axis.
     let layers = inp.grid.layers();
     let band_layers = if D == 1 { layers } else { BAND_LAYERS };
+    let band_count = layers.div_ceil(band_layers);
+    if band_ns.len() != band_count {
+        *band_ns = (0..band_count).map(|_| AtomicU64::new(0)).collect();
+    }
+    let timing = Timing {
+        band_ns,
+        band_layers,
+    };
     for b in bands.iter_mut() {
         b.clear();
     }
@@ -243,7 +256,7 @@ pub(crate) fn sweep<K: Kernel<D>, const D: usize>(inp: &SweepInput<'_, K, D>, su
         macro_rules! run {
             ($($v:literal $d:literal $x:literal),*) => {
                 match (visc, delta, xsph) {
-                    $(($v, $d, $x) => sweep_bands::<K, D, $v, $d, $x>(inp, &bands[colour], view),)*
+                    $(($v, $d, $x) => sweep_bands::<K, D, $v, $d, $x>(inp, &bands[colour], view, &timing),)*
                 }
             };
         }
@@ -254,14 +267,37 @@ pub(crate) fn sweep<K: Kernel<D>, const D: usize>(inp: &SweepInput<'_, K, D>, su
     }
 }
 
-/// Runs the bands of one colour in parallel, largest first: each thread
-/// takes the next band left in that order (greedy longest-first list
-/// scheduling, so that the colour ends on small bands; `dam_break_bed`'s
-/// 1 s ran in 20.1–20.5 s against 20.8–21.0 s with the bands halved
-/// recursively, where a thread often waited for the other's last large
-/// band). The bands' write ranges do not overlap, and each band is
-/// computed alone, so the results do not depend on which thread runs
-/// which band.
+/// The bands' times in the last sweep (they set the order of the next;
+/// results do not depend on it).
+struct Timing<'a> {
+    band_ns: &'a [AtomicU64],
+    band_layers: usize,
+}
+
+impl Timing<'_> {
+    fn slot(&self, band: &Band) -> &AtomicU64 {
+        &self.band_ns[band.1 / self.band_layers]
+    }
+
+    fn last(&self, band: &Band) -> u64 {
+        self.slot(band).load(Ordering::Relaxed)
+    }
+
+    fn record(&self, band: &Band, t: std::time::Duration) {
+        self.slot(band)
+            .store(t.as_nanos() as u64, Ordering::Relaxed);
+    }
+}
+
+/// Runs the bands of one colour in parallel, longest first (by their time
+/// in the last sweep): each thread takes the next band left in that order
+/// (greedy longest-first list scheduling, so that the colour ends on short
+/// bands). With the bands halved recursively instead, a thread often
+/// waited for the other's last long band: 12 % of the sweep's thread time
+/// over `dam_break_bed`'s 1 s, against 5 % in this order. The bands'
+/// write ranges do not overlap, and each band is computed alone, so the
+/// results do not depend on which thread runs which band, nor on the
+/// order.
 fn sweep_bands<
     K: Kernel<D>,
     const D: usize,
@@ -272,21 +308,25 @@ fn sweep_bands<
     inp: &SweepInput<'_, K, D>,
     bands: &[Band],
     view: View<'_, D>,
+    timing: &Timing<'_>,
 ) {
     let len = bands.len();
     if len == 0 {
         return;
     }
-    // A band's cost: a fluid particle has about three times a wall's
-    // pairs (the two-layer band and the next one, its writing range).
+    // A band's cost: its time in the last sweep, else (before the first
+    // one, or when it was empty) its particles, a fluid one counting as
+    // three walls (about its share of pairs).
     let fluid_before = &inp.pk.fluid_before;
-    let cost = |k0: usize, k1: usize| {
-        let fluid = (fluid_before[k1] - fluid_before[k0]) as usize;
-        3 * fluid + (k1 - k0 - fluid)
+    let cost = |band: &Band| {
+        let (k0, k1) = (band.0, inp.grid.layer_start(band.2));
+        let fluid = (fluid_before[k1] - fluid_before[k0]) as u64;
+        let estimate = 3 * fluid + (k1 - k0) as u64 - fluid;
+        (timing.last(band), estimate)
     };
     // Each band's view, from its first index to the next band's, with its
     // cost (one allocation per colour and step).
-    type Job<'v, const D: usize> = (usize, Mutex<Option<(Band, View<'v, D>)>>);
+    type Job<'v, const D: usize> = ((u64, u64), Mutex<Option<(Band, View<'v, D>)>>);
     let mut jobs: Vec<Job<'_, D>> = Vec::with_capacity(len);
     let mut rest = view;
     for (j, &band) in bands.iter().enumerate() {
@@ -298,8 +338,7 @@ fn sweep_bands<
             }
             None => std::mem::replace(&mut rest, View::empty()),
         };
-        let c = cost(band.0, inp.grid.layer_start(band.2));
-        jobs.push((c, Mutex::new(Some((band, mine)))));
+        jobs.push((cost(&band), Mutex::new(Some((band, mine)))));
     }
     // Largest first; equal costs in band order (the first indices differ).
     jobs.sort_unstable_by_key(|(c, m)| {
@@ -312,7 +351,9 @@ fn sweep_bands<
     let work = || {
         while let Some(job) = take(next.fetch_add(1, Ordering::Relaxed)) {
             if let Some((band, v)) = job {
+                let t0 = std::time::Instant::now();
                 sweep_band::<K, D, VISC, DELTA, XSPH>(inp, band, v);
+                timing.record(&band, t0.elapsed());
             }
         }
     };

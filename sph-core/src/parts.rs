@@ -15,6 +15,11 @@
 //!
 //! Results do not depend on the split: each index is computed alone, and
 //! reductions merge the parts in index order.
+//!
+//! Two helpers serve the same cache and wake-up costs: [`keep_pool_awake`]
+//! runs a serial section while another pool thread spins, so that the pass
+//! after it does not wait for a sleeping thread, and [`store_changed`]
+//! skips the stores that would not change an array's bits.
 
 use std::sync::Mutex;
 

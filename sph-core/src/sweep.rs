@@ -326,7 +326,10 @@ fn sweep_bands<
     };
     // Each band's view, from its first index to the next band's, with its
     // cost (one allocation per colour and step).
-    type Job<'v, const D: usize> = ((u64, u64), Mutex<Option<(Band, View<'v, D>)>>);
+    type Job<'v, const D: usize> = (
+        (std::cmp::Reverse<(u64, u64)>, usize),
+        Mutex<Option<(Band, View<'v, D>)>>,
+    );
     let mut jobs: Vec<Job<'_, D>> = Vec::with_capacity(len);
     let mut rest = view;
     for (j, &band) in bands.iter().enumerate() {
@@ -338,13 +341,11 @@ fn sweep_bands<
             }
             None => std::mem::replace(&mut rest, View::empty()),
         };
-        jobs.push((cost(&band), Mutex::new(Some((band, mine)))));
+        // Largest first; equal costs in band order (first indices differ).
+        let key = (std::cmp::Reverse(cost(&band)), band.0);
+        jobs.push((key, Mutex::new(Some((band, mine)))));
     }
-    // Largest first; equal costs in band order (the first indices differ).
-    jobs.sort_unstable_by_key(|(c, m)| {
-        let k0 = lock(m).as_ref().map_or(0, |(b, _)| b.0);
-        (std::cmp::Reverse(*c), k0)
-    });
+    jobs.sort_unstable_by_key(|(key, _)| *key);
     let take = |i: usize| jobs.get(i).map(|(_, m)| lock(m).take());
     let threads = rayon::current_num_threads().min(len);
     let next = AtomicUsize::new(0);

@@ -2,9 +2,9 @@
 //! same equations (shared/paper.md §1–2, solver docs), on the study's
 //! two-phase wet-bed scene with its moving gate: continuity of fluid and
 //! walls (dynamic boundary condition), δ-SPH, pressure, Monaghan and
-//! laminar terms with the walls' no-slip velocity, XSPH, the neighbour counts and
-//! the largest μ_ab that sets the acoustic time step. Every pair counts,
-//! including those a sweep evaluates from a wall particle.
+//! laminar terms with the walls' no-slip velocity, XSPH, the neighbour
+//! counts and the largest μ_ab that sets the acoustic time step. Every pair
+//! counts, including those a sweep evaluates from a wall particle.
 
 use nalgebra::Vector2;
 use sph::core::{Material, PhaseId, Scene, SceneBuilder, Solver, SolverConfig};

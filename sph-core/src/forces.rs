@@ -221,17 +221,34 @@ fn for_each_chunk<const D: usize, F>(
     pk: &PackedRun<'_, D>,
     pos_a: &SVector<f64, D>,
     runs: &mut Runs,
+    body: F,
+) where
+    F: FnMut(usize, &[f64x2; D], f64x2, f64x2),
+{
+    grid.segments_into(pos_a, runs);
+    chunks_in_runs::<D, false, F>(pk, pos_a, runs, grid.support_squared(), body);
+}
+
+/// [`for_each_chunk`] over given candidate `runs`; with `FLUID_ONLY`, the
+/// mask holds fluid neighbours only and chunks without one are skipped.
+#[inline(always)]
+fn chunks_in_runs<const D: usize, const FLUID_ONLY: bool, F>(
+    pk: &PackedRun<'_, D>,
+    pos_a: &SVector<f64, D>,
+    runs: &Runs,
+    s2: f64,
     mut body: F,
 ) where
     F: FnMut(usize, &[f64x2; D], f64x2, f64x2),
 {
-    let s2 = grid.support_squared();
-    grid.segments_into(pos_a, runs);
     for &(k0, k1, shift) in runs.as_slice() {
         let (k0, k1) = (k0 as usize, k1 as usize);
         let mut k = k0;
         while k < k1 {
-            let (r, r2, inside) = separation(pk, pos_a, k, k1 - k, shift, s2);
+            let (r, r2, mut inside) = separation(pk, pos_a, k, k1 - k, shift, s2);
+            if FLUID_ONLY {
+                inside &= load(pk.tag, k).simd_ge(f64x2::ZERO);
+            }
             if inside.any() {
                 body(k, &r, r2, inside);
             }
@@ -317,22 +334,13 @@ fn viscous_velocity_range<K: Kernel<D>, const D: usize>(
             let pos_a = SVector::<f64, D>::from_fn(|d, _| pk.pos[d][k]);
             let mut vsum = [f64x2::ZERO; D];
             let mut wsum = f64x2::ZERO;
-            for &(kb0, kb1, shift) in runs.as_slice() {
-                let (kb0, kb1) = (kb0 as usize, kb1 as usize);
-                let mut kb = kb0;
-                while kb < kb1 {
-                    let (_, r2, inside) = separation(pk, &pos_a, kb, kb1 - kb, shift, s2);
-                    let fluid_b = inside & load(pk.tag, kb).simd_ge(f64x2::ZERO);
-                    if fluid_b.any() {
-                        let w = fluid_b.select(kernel.w_lanes(r2.sqrt()), f64x2::ZERO);
-                        for d in 0..D {
-                            vsum[d] += load(pk.vel[d], kb) * w;
-                        }
-                        wsum += w;
-                    }
-                    kb += LANES;
+            chunks_in_runs::<D, true, _>(pk, &pos_a, &runs, s2, |kb, _r, r2, fluid_b| {
+                let w = fluid_b.select(kernel.w_lanes(r2.sqrt()), f64x2::ZERO);
+                for d in 0..D {
+                    vsum[d] += load(pk.vel[d], kb) * w;
                 }
-            }
+                wsum += w;
+            });
             let wsum = hsum(wsum);
             if wsum > 0.0 {
                 let mut avg = SVector::<f64, D>::zeros();

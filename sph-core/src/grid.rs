@@ -11,7 +11,7 @@
 //! threads. Along a periodic x axis the images across the boundary are
 //! visited with the shift `±L` added to `r_ab`.
 
-use crate::parts::{part_len, run_parts, store_changed};
+use crate::parts::{keep_pool_awake, part_len, run_parts, store_changed};
 use nalgebra::SVector;
 
 /// Neighbour grid over a fixed rectangular domain.
@@ -147,7 +147,7 @@ impl<const D: usize> NeighbourGrid<D> {
         if let Some(particle) = bad {
             return Err(OutsideGrid { particle });
         }
-        if crate::parts::keep_pool_awake(|| self.resort(n)) {
+        if keep_pool_awake(|| self.resort(n)) {
             return Ok(());
         }
         let ncell = self.cell_count();

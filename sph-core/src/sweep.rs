@@ -22,9 +22,9 @@ struct RunSums<'a, const D: usize> {
     nb: &'a mut [f64],
 }
 use crate::grid::{NeighbourGrid, Runs};
-use crate::parts::lock;
+use crate::parts::{lock, part_len};
 use sph_kernels::{f64x2, Kernel};
-use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Mutex;
 
 /// Cell layers per band (at least the two layers a forward pair can reach).
@@ -290,14 +290,22 @@ impl Timing<'_> {
 }
 
 /// Runs the bands of one colour in parallel, longest first (by their time
-/// in the last sweep): each thread takes the next band left in that order
-/// (greedy longest-first list scheduling, so that the colour ends on short
-/// bands). With the bands halved recursively instead, a thread often
-/// waited for the other's last long band: 12 % of the sweep's thread time
-/// over `dam_break_bed`'s 1 s, against 5 % in this order. The bands'
-/// write ranges do not overlap, and each band is computed alone, so the
-/// results do not depend on which thread runs which band, nor on the
-/// order.
+/// in the last sweep). Each thread first takes its own bands, those whose
+/// particles its part of the packing wrote (see `parts`), then any band
+/// left, each time the longest left (greedy longest-first list
+/// scheduling, so that the colour ends on short bands).
+///
+/// - With the bands halved recursively instead, a thread often waited for
+///   the other's last long band: 12 % of the sweep's thread time over
+///   `dam_break_bed`'s 1 s, against 5 % longest first.
+/// - Own bands first keeps the packed arrays and the sums on the core that
+///   writes them: the packing, which stores into arrays the other core
+///   read in the last sweep, took 17 % less time, and `dam_break_bed`'s
+///   first 0.3 s 3 % less (5.51–5.54 against 5.65–5.73 s).
+///
+/// The bands' write ranges do not overlap, and each band is computed alone,
+/// so the results do not depend on which thread runs which band, nor on
+/// the order.
 fn sweep_bands<
     K: Kernel<D>,
     const D: usize,
@@ -328,8 +336,13 @@ fn sweep_bands<
     // cost (one allocation per colour and step).
     type Job<'v, const D: usize> = (
         (std::cmp::Reverse<(u64, u64)>, usize),
+        usize,
         Mutex<Option<(Band, View<'v, D>)>>,
     );
+    // A band's own thread: the one whose part of the packing (see `parts`)
+    // holds the band's middle, which wrote what the band reads.
+    let part = part_len(inp.grid.sorted().len());
+    let owner = |band: &Band| (band.0 + inp.grid.layer_start(band.2)) / 2 / part;
     let mut jobs: Vec<Job<'_, D>> = Vec::with_capacity(len);
     let mut rest = view;
     for (j, &band) in bands.iter().enumerate() {
@@ -343,18 +356,30 @@ fn sweep_bands<
         };
         // Largest first; equal costs in band order (first indices differ).
         let key = (std::cmp::Reverse(cost(&band)), band.0);
-        jobs.push((key, Mutex::new(Some((band, mine)))));
+        jobs.push((key, owner(&band), Mutex::new(Some((band, mine)))));
     }
-    jobs.sort_unstable_by_key(|(key, _)| *key);
-    let take = |i: usize| jobs.get(i).map(|(_, m)| lock(m).take());
+    jobs.sort_unstable_by_key(|(key, ..)| *key);
     let threads = rayon::current_num_threads().min(len);
-    let next = AtomicUsize::new(0);
+    let run = |(band, v): (Band, View<'_, D>)| {
+        let t0 = std::time::Instant::now();
+        sweep_band::<K, D, VISC, DELTA, XSPH>(inp, band, v);
+        timing.record(&band, t0.elapsed());
+    };
+    // The lock is released before the band runs.
+    let take = |m: &Mutex<Option<_>>| lock(m).take();
     let work = || {
-        while let Some(job) = take(next.fetch_add(1, Ordering::Relaxed)) {
-            if let Some((band, v)) = job {
-                let t0 = std::time::Instant::now();
-                sweep_band::<K, D, VISC, DELTA, XSPH>(inp, band, v);
-                timing.record(&band, t0.elapsed());
+        let me = rayon::current_thread_index().unwrap_or(0);
+        // Its own bands first, then any left, each longest first.
+        for (_, owner, m) in &jobs {
+            if *owner == me {
+                if let Some(job) = take(m) {
+                    run(job);
+                }
+            }
+        }
+        for (.., m) in &jobs {
+            if let Some(job) = take(m) {
+                run(job);
             }
         }
     };

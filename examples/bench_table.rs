@@ -109,6 +109,9 @@ fn main() {
 
 fn run() -> Result<(), BoxErr> {
     let args = ExampleArgs::from_env("bench_table", &[] as &[OptSpec])?;
+    // Rayon's global pool, this thread in it, one core per worker; the
+    // solvers below step on it (`threads` left unset in their config).
+    sph::threads::init_global_pool(args.threads)?;
     let out = if args.quick || args.out.as_path() != std::path::Path::new("out/bench_table") {
         args.out.clone()
     } else {

@@ -88,6 +88,9 @@ fn main() {
 
 fn run() -> Result<(), Box<dyn std::error::Error>> {
     let args = ExampleArgs::from_env("bingham_dam_break", OPTS)?;
+    // Rayon's global pool, this thread in it, one core per worker; the
+    // solvers below step on it (`threads` left unset in their config).
+    sph::threads::init_global_pool(args.threads)?;
     let height = args.positive_or("column-height", 0.1)?;
     let width = args.positive_or("column-width", 0.1)?;
     let mut case = BinghamColumn::study(height, width);
@@ -109,7 +112,6 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         integrator: Integrator::Symplectic,
         artificial_viscosity: 0.01,
         density_diffusion: Some(0.1),
-        threads: args.threads,
         ..SolverConfig::default()
     };
     println!(

@@ -87,6 +87,9 @@ fn main() {
 
 fn run() -> Result<(), Box<dyn std::error::Error>> {
     let args = ExampleArgs::from_env("dam_break", OPTS)?;
+    // Rayon's global pool, this thread in it, one core per worker; the
+    // solvers below step on it (`threads` left unset in their config).
+    sph::threads::init_global_pool(args.threads)?;
     let preset = args.str_or("preset", "");
     let dsph = match preset {
         "" => false,
@@ -131,7 +134,6 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         cfl: 0.2,
         artificial_viscosity: args.f64_or("alpha", 0.02)?,
         density_diffusion: (density == "delta").then_some(0.1),
-        threads: args.threads,
         ..SolverConfig::default()
     };
     let tank_height = if dsph { 3.0 } else { 2.0 * height };

@@ -85,6 +85,9 @@ fn main() {
 
 fn run() -> Result<(), Box<dyn std::error::Error>> {
     let args = ExampleArgs::from_env("dam_break_bed", OPTS)?;
+    // Rayon's global pool, this thread in it, one core per worker; the
+    // solvers below step on it (`threads` left unset in their config).
+    sph::threads::init_global_pool(args.threads)?;
     let bed_depth = args.positive_or("bed-depth", 0.015)?;
     let mut case = DamBreakBed::study(bed_depth);
     if let Some(dx) = args.dx {
@@ -117,7 +120,6 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         integrator,
         artificial_viscosity: 0.02,
         density_diffusion: Some(0.1),
-        threads: args.threads,
         ..SolverConfig::default()
     };
     println!("dam_break_bed: {case:?}, t_end {t_end} s, {integrator:?}");

@@ -99,6 +99,9 @@ fn main() {
 
 fn run() -> Result<(), Box<dyn std::error::Error>> {
     let args = ExampleArgs::from_env("two_fluids_wall", OPTS)?;
+    // Rayon's global pool, this thread in it, one core per worker; the
+    // solvers below step on it (`threads` left unset in their config).
+    sph::threads::init_global_pool(args.threads)?;
     let mut case = TwoFluidsWall::study();
     if let Some(dx) = args.dx {
         case.dx = dx;
@@ -125,7 +128,6 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         artificial_viscosity: args.f64_or("artificial-viscosity", 0.02)?,
         density_diffusion: Some(0.1),
         fixed_dt: common_dt,
-        threads: args.threads,
         ..SolverConfig::default()
     };
     let s = 2.0 * h;

@@ -576,6 +576,9 @@ fn run() -> Result<(), BoxErr> {
         help: "comma-separated case names to run",
     }];
     let args = ExampleArgs::from_env("validate", &opts)?;
+    // Rayon's global pool, this thread in it, one core per worker; the
+    // solvers below step on it (`threads` left unset in their config).
+    sph::threads::init_global_pool(args.threads)?;
     let out = if args.quick || args.out.as_path() != std::path::Path::new("out/validate") {
         args.out.clone()
     } else {

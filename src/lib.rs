@@ -3,8 +3,9 @@
 //! fluids standing for sediment and mud.
 //!
 //! This facade re-exports the member crates and adds what the shipped
-//! scenes share: command-line options ([`cli`]), output ([`output`]) and
-//! reference solutions ([`reference`](mod@reference)).
+//! scenes share: command-line options ([`cli`]), output ([`output`]),
+//! reference solutions ([`reference`](mod@reference)) and the thread set-up
+//! ([`threads`]).
 //!
 //! | crate | holds |
 //! |---|---|
@@ -42,3 +43,4 @@ pub mod output;
 pub mod reference;
 pub mod runner;
 pub mod scenes;
+pub mod threads;

@@ -1,29 +1,10 @@
 //! Martin & Moyce (1952) dam-break front, and determinism across threads.
 
-use sph::core::{Integrator, Solver, SolverConfig};
-use sph::eos::Tait;
-use sph::kernels::WendlandC2;
+use crate::common::{assert_same_state, dam_break, A};
+use sph::core::Integrator;
 use sph::reference::martin_moyce_error;
 use sph::rheology::Newtonian;
-use sph::scenes::{CostCase, MartinMoyce};
-
-const A: f64 = 0.05715;
-
-fn dam_break(
-    dx: f64,
-    threads: Option<usize>,
-    integrator: Integrator,
-) -> Solver<WendlandC2<2>, Tait, Newtonian, 2> {
-    let scene = MartinMoyce { dx, a: A }.build::<Newtonian>().unwrap();
-    let config = SolverConfig {
-        integrator,
-        artificial_viscosity: 0.02,
-        density_diffusion: Some(0.1),
-        threads,
-        ..SolverConfig::default()
-    };
-    Solver::new(scene, WendlandC2::<2>::new(1.5 * dx).unwrap(), config).unwrap()
-}
+use sph::scenes::CostCase;
 
 #[test]
 fn dam_break_front_follows_martin_and_moyce() {
@@ -68,20 +49,7 @@ fn results_are_bitwise_identical_on_one_and_two_threads() {
             one.step().unwrap();
             two.step().unwrap();
         }
-        let (p1, p2) = (one.particles(), two.particles());
-        assert_eq!(one.time().to_bits(), two.time().to_bits());
-        assert_eq!(p1.id, p2.id);
-        for i in 0..p1.len() {
-            for d in 0..2 {
-                assert_eq!(
-                    p1.position[i][d].to_bits(),
-                    p2.position[i][d].to_bits(),
-                    "{integrator:?} particle {i}"
-                );
-                assert_eq!(p1.velocity[i][d].to_bits(), p2.velocity[i][d].to_bits());
-            }
-            assert_eq!(p1.density[i].to_bits(), p2.density[i].to_bits());
-        }
+        assert_same_state(&one, &two, &format!("{integrator:?}"));
     }
 }
 

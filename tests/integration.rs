@@ -2,6 +2,8 @@
 //! `cargo test --workspace --release`).
 
 mod bingham;
+#[path = "support/common.rs"]
+mod common;
 mod dam_break;
 mod dam_break_bed;
 mod failure;

@@ -1,0 +1,97 @@
+//! Thread set-up for a simulation program: rayon's global pool with the
+//! calling thread as worker 0 and, when there are enough cores, each
+//! worker pinned to a core of its own. The shipped examples call
+//! [`init_global_pool`] first and leave [`SolverConfig::threads`] unset,
+//! so that their solvers step on this pool.
+//!
+//! Why: a solver stepped from a thread outside its pool hands each step
+//! over to a worker and sleeps until it is done, and the worker wakes it
+//! again (a futex round trip per step, and a third thread on the cores).
+//! With the caller in the pool the step runs in place. Pinning keeps the
+//! operating system from moving two busy threads onto one core for a
+//! while: with the caller in the pool but no pinning, 2 of 9 runs of
+//! `dam_break_bed` took 8–11 % longer than the others.
+//!
+//! Measured, alternating with the solver's own pool (2 cores):
+//! `dam_break_bed` 1 s in 19.40–19.55 s against 19.50–19.67 s (4 runs
+//! each); the DualSPHysics preset on one thread 212–213 against
+//! 223–226 ns per particle and step (its first 0.02 s; unchanged on two).
+//!
+//! Results do not depend on it: every pass of the solver gives the same
+//! bits on any number of threads and whichever thread runs which part.
+//!
+//! [`SolverConfig::threads`]: crate::core::SolverConfig::threads
+
+use std::fmt;
+
+/// Why the global pool could not be set up.
+#[derive(Debug)]
+pub struct ThreadSetupError {
+    threads: usize,
+    reason: String,
+}
+
+impl fmt::Display for ThreadSetupError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "cannot set up the global thread pool with {} threads: {}",
+            self.threads, self.reason
+        )
+    }
+}
+
+impl std::error::Error for ThreadSetupError {}
+
+/// How the pool was set up.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PoolSetup {
+    /// Worker threads, the caller included.
+    pub threads: usize,
+    /// Whether each worker is pinned to a core of its own.
+    pub pinned: bool,
+}
+
+/// Builds rayon's global pool with `threads` workers (default: one per core
+/// this process may run on), the calling thread being worker 0. Each worker
+/// is pinned to its own core when there are at least as many cores as
+/// workers; with more workers than cores none is pinned.
+///
+/// Call it once, before anything uses rayon; a second call, or one after
+/// the global pool started, is an error (the pool keeps its first set-up).
+pub fn init_global_pool(threads: Option<usize>) -> Result<PoolSetup, ThreadSetupError> {
+    let cores = core_affinity::get_core_ids().unwrap_or_default();
+    let available = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let n = threads.unwrap_or(if cores.is_empty() {
+        available
+    } else {
+        cores.len()
+    });
+    if n == 0 {
+        return Err(ThreadSetupError {
+            threads: n,
+            reason: "at least one thread is needed".into(),
+        });
+    }
+    let pinned = cores.len() >= n;
+    let worker_cores = cores.clone();
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(n)
+        .use_current_thread()
+        .start_handler(move |i| {
+            if pinned {
+                core_affinity::set_for_current(worker_cores[i]);
+            }
+        })
+        .build_global()
+        .map_err(|e| ThreadSetupError {
+            threads: n,
+            reason: e.to_string(),
+        })?;
+    // The caller is worker 0; rayon runs no start handler for it. Pinned
+    // last, so that the workers above were not started inside its mask.
+    if pinned {
+        core_affinity::set_for_current(cores[0]);
+    }
+    Ok(PoolSetup { threads: n, pinned })
+}

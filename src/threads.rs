@@ -12,10 +12,12 @@
 //! while: with the caller in the pool but no pinning, 2 of 9 runs of
 //! `dam_break_bed` took 8–11 % longer than the others.
 //!
-//! Measured, alternating with the solver's own pool (2 cores):
-//! `dam_break_bed` 1 s in 19.40–19.55 s against 19.50–19.67 s (4 runs
-//! each); the DualSPHysics preset on one thread 212–213 against
-//! 223–226 ns per particle and step (its first 0.02 s; unchanged on two).
+//! Measured on 2 cores, alternating with the same build whose caller stays
+//! outside the pool (rayon's default global pool, or the solver's own with
+//! `--threads`): `dam_break_bed` 1 s in 19.40–19.55 s against
+//! 19.50–19.67 s (4 runs each); the DualSPHysics preset on one thread
+//! 212–213 against 223–226 ns per particle and step (its first 0.02 s;
+//! unchanged on two).
 //!
 //! Results do not depend on it: every pass of the solver gives the same
 //! bits on any number of threads and whichever thread runs which part.

@@ -300,8 +300,12 @@ impl Timing<'_> {
 ///   `dam_break_bed`'s 1 s, against 5 % longest first.
 /// - Own bands first keeps the packed arrays and the sums on the core that
 ///   writes them: the packing, which stores into arrays the other core
-///   read in the last sweep, took 17 % less time, and `dam_break_bed`'s
-///   first 0.3 s 3 % less (5.51–5.54 against 5.65–5.73 s).
+///   read in the last sweep, took 17 % less time; the DualSPHysics preset
+///   132 against 146 ns per particle and step, `dam_break_bed`'s first
+///   0.3 s 3 % less (5.51–5.54 against 5.65–5.73 s) and its 1 s about 1 %
+///   less (its few heavy bands leave less choice). The idle share is 4 %.
+/// - The lock of a band is released before the band runs: held, it made
+///   the other thread wait there in its pass over the list.
 ///
 /// The bands' write ranges do not overlap, and each band is computed alone,
 /// so the results do not depend on which thread runs which band, nor on

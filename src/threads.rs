@@ -54,8 +54,9 @@ pub struct PoolSetup {
     pub pinned: bool,
 }
 
-/// Builds rayon's global pool with `threads` workers (default: one per core
-/// this process may run on), the calling thread being worker 0. Each worker
+/// Builds rayon's global pool with `threads` workers (default: the
+/// parallelism the standard library reports for this process, which
+/// honours its CPU quota and affinity), the calling thread being worker 0. Each worker
 /// is pinned to its own core when there are at least as many cores as
 /// workers; with more workers than cores none is pinned.
 ///
@@ -63,12 +64,9 @@ pub struct PoolSetup {
 /// the global pool started, is an error (the pool keeps its first set-up).
 pub fn init_global_pool(threads: Option<usize>) -> Result<PoolSetup, ThreadSetupError> {
     let cores = core_affinity::get_core_ids().unwrap_or_default();
-    let available = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let n = threads.unwrap_or(if cores.is_empty() {
-        available
-    } else {
-        cores.len()
-    });
+    // The default honours a CPU quota (cgroups) as well as the affinity
+    // mask, which the list of cores alone does not.
+    let n = threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     if n == 0 {
         return Err(ThreadSetupError {
             threads: n,

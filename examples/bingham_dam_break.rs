@@ -112,6 +112,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         integrator: Integrator::Symplectic,
         artificial_viscosity: 0.01,
         density_diffusion: Some(0.1),
+        boundary: args.boundary_or(sph::core::BoundaryModel::Dbc)?,
         ..SolverConfig::default()
     };
     println!(

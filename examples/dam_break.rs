@@ -134,6 +134,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         cfl: 0.2,
         artificial_viscosity: args.f64_or("alpha", 0.02)?,
         density_diffusion: (density == "delta").then_some(0.1),
+        boundary: args.boundary_or(sph::core::BoundaryModel::Dbc)?,
         ..SolverConfig::default()
     };
     let tank_height = if dsph { 3.0 } else { 2.0 * height };

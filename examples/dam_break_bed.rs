@@ -120,6 +120,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         integrator,
         artificial_viscosity: 0.02,
         density_diffusion: Some(0.1),
+        boundary: args.boundary_or(sph::core::BoundaryModel::Dbc)?,
         ..SolverConfig::default()
     };
     println!("dam_break_bed: {case:?}, t_end {t_end} s, {integrator:?}");

@@ -128,6 +128,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         artificial_viscosity: args.f64_or("artificial-viscosity", 0.02)?,
         density_diffusion: Some(0.1),
         fixed_dt: common_dt,
+        boundary: args.boundary_or(sph::core::BoundaryModel::Dbc)?,
         ..SolverConfig::default()
     };
     let s = 2.0 * h;

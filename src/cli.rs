@@ -100,6 +100,11 @@ const COMMON: &[OptSpec] = &[
         help: "do not write VTK frames",
     },
     OptSpec {
+        name: "boundary",
+        takes_value: true,
+        help: "wall model: dbc | mdbc (no-slip) | mdbc-freeslip",
+    },
+    OptSpec {
         name: "frames",
         takes_value: true,
         help: "number of VTK frames (default 50)",
@@ -233,6 +238,21 @@ impl ExampleArgs {
             Ok(x)
         } else {
             Err(CliError(format!("--{name} must be > 0, got {x}")))
+        }
+    }
+
+    /// The wall model of `--boundary`, or `default`.
+    pub fn boundary_or(
+        &self,
+        default: sph_core::BoundaryModel,
+    ) -> Result<sph_core::BoundaryModel, CliError> {
+        match self.values.get("boundary") {
+            None => Ok(default),
+            Some(v) => sph_core::BoundaryModel::parse(v).ok_or_else(|| {
+                CliError(format!(
+                    "--boundary: expected dbc, mdbc, mdbc-noslip or mdbc-freeslip, got {v:?}"
+                ))
+            }),
         }
     }
 

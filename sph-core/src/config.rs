@@ -17,6 +17,78 @@ pub enum Integrator {
     },
 }
 
+/// How the tangential velocity of the fluid is mirrored into a boundary
+/// particle for the viscous terms under modified dynamic boundaries.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Slip {
+    /// No tangential stress: the boundary takes the ghost-node velocity
+    /// mirrored across the wall, `v_b = v_g + 2((v_w − v_g)·n) n`
+    /// (tangential part of `v_g` kept, normal part reflected about the
+    /// wall's).
+    FreeSlip,
+    /// No slip at the wall face: `v_b = 2 v_w − v_g`, so that the velocity
+    /// interpolated between the ghost node and the boundary particle is the
+    /// wall's at the face (English et al. 2022, §2.4).
+    NoSlip,
+}
+
+/// Boundary model of the walls (fixed and moving boundary particles).
+///
+/// * [`Dbc`](BoundaryModel::Dbc): dynamic boundary particles (Crespo et al.
+///   2007): a wall particle evolves its density by the continuity equation
+///   with its fluid neighbours and pushes back through the pressure term;
+///   in the viscous terms it takes the no-slip velocity of Adami et al.
+///   (2012). Fluid rests 1.5–2 Δx above the wall face (the DBC gap).
+/// * [`Mdbc`](BoundaryModel::Mdbc): modified dynamic boundaries (English et
+///   al. 2022, Comput. Part. Mech. 9:1–15): each wall particle `b` has a
+///   ghost node `r_g` mirrored across the wall face into the fluid (through
+///   the corner point at corners; set by the scene builder). Density and
+///   its gradient at the ghost come from a first-order consistent
+///   (linear MLS) fit over the fluid particles around it, with the moment
+///   matrix of the MLS filter, and the wall takes
+///   `ρ_b = ρ_g + (r_b − r_g)·∇ρ_g` (Shepard `ρ_g` where the matrix is
+///   singular, the rest density where no fluid is near), never below its
+///   rest density (no suction, as for DBC). The fluid then rests at about
+///   Δx/2 from the face.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum BoundaryModel {
+    /// Dynamic boundary particles (the default; results bit-identical to
+    /// releases before the boundary model became an option).
+    #[default]
+    Dbc,
+    /// Modified dynamic boundary particles with the given slip condition in
+    /// the viscous terms.
+    Mdbc {
+        /// Tangential condition in the viscous terms.
+        slip: Slip,
+    },
+}
+
+impl BoundaryModel {
+    /// Parses `dbc`, `mdbc` (no-slip), `mdbc-noslip` or `mdbc-freeslip`.
+    pub fn parse(s: &str) -> Option<Self> {
+        match s {
+            "dbc" => Some(Self::Dbc),
+            "mdbc" | "mdbc-noslip" => Some(Self::Mdbc { slip: Slip::NoSlip }),
+            "mdbc-freeslip" => Some(Self::Mdbc {
+                slip: Slip::FreeSlip,
+            }),
+            _ => None,
+        }
+    }
+
+    /// The name [`parse`](Self::parse) reads.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Dbc => "dbc",
+            Self::Mdbc { slip: Slip::NoSlip } => "mdbc-noslip",
+            Self::Mdbc {
+                slip: Slip::FreeSlip,
+            } => "mdbc-freeslip",
+        }
+    }
+}
+
 /// Numerical options of the solver. Physical parameters live in the
 /// materials; this holds what is numerics.
 #[derive(Debug, Clone, PartialEq)]
@@ -49,6 +121,8 @@ pub struct SolverConfig {
     /// A particle counts for the front and height gauges only with at least
     /// this many neighbours (itself excluded), so lone spray is ignored.
     pub gauge_min_neighbours: usize,
+    /// Boundary model of the walls.
+    pub boundary: BoundaryModel,
 }
 
 impl Default for SolverConfig {
@@ -66,6 +140,7 @@ impl Default for SolverConfig {
             threads: None,
             density_limits: (0.5, 2.0),
             gauge_min_neighbours: 4,
+            boundary: BoundaryModel::Dbc,
         }
     }
 }

@@ -6,6 +6,7 @@ use crate::material::{Material, PhaseId};
 use crate::motion::LinearMotion;
 use crate::overburden::Columns;
 use crate::particles::{ParticleKind, Particles, NO_MOTION};
+use crate::wall_geometry::{ghost_offsets, SolidBox};
 use nalgebra::SVector;
 use sph_eos::Eos;
 use sph_kernels::{Kernel, WendlandC2};
@@ -33,6 +34,11 @@ pub struct Scene<const D: usize, E, R> {
     pub particle_spacing: f64,
     /// Gravity (m/s²); the vertical axis is the last one.
     pub gravity: SVector<f64, D>,
+    /// Ghost-node offset `r_g − r_b` (m) of each particle, by creation
+    /// index ([`Particles::id`]): the mirror image of a boundary particle
+    /// through its wall face, for modified dynamic boundaries (zero for
+    /// fluid particles; see `wall_geometry`).
+    pub wall_ghost: Vec<SVector<f64, D>>,
 }
 
 #[derive(Debug, Clone)]
@@ -67,6 +73,8 @@ pub struct SceneBuilder<const D: usize, E, R> {
     motion_names: Vec<String>,
     particles: Particles<D>,
     regions: Vec<Region<D>>,
+    /// The wall boxes and the particles each made (creation indices).
+    solids: Vec<(SolidBox<D>, std::ops::Range<usize>)>,
 }
 
 fn vec_of<const D: usize>(v: &SVector<f64, D>) -> Vec<f64> {
@@ -111,6 +119,7 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
             motion_names: Vec::new(),
             particles: Particles::default(),
             regions: Vec::new(),
+            solids: Vec::new(),
         })
     }
 
@@ -252,6 +261,17 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
         let pts = self.lattice(item, lo, hi)?;
         let rho0 = self.materials[phase].rest_density();
         let mass = rho0 * self.spacing.powi(D as i32);
+        if !kind.is_fluid() {
+            let first = self.particles.len();
+            self.solids.push((
+                SolidBox::new(
+                    SVector::from(lo),
+                    SVector::from(hi),
+                    kind == ParticleKind::MovingWall,
+                ),
+                first..first + pts.len(),
+            ));
+        }
         for p in &pts {
             self.particles.push(*p, rho0, mass, ph, kind, motion);
         }
@@ -339,6 +359,11 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
         fhi[z] = lo[z];
         flo[z] = lo[z] - t;
         count += self.add_wall_box(&format!("{name} floor"), phase, flo, fhi)?;
+        // Only the inner faces (and the tops of the side walls) may hold
+        // fluid: the outside of a tank is dry.
+        let mut wet = [[false; 2]; D];
+        wet[z][1] = true;
+        self.last_solid_wet(wet);
         // Side walls: for each horizontal axis, two slabs; later axes span
         // the earlier axes' walls so corners are filled exactly once.
         for d in 0..z {
@@ -357,9 +382,19 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
                     whi[d] = hi[d] + t;
                 }
                 count += self.add_wall_box(&format!("{name} wall {d}{side}"), phase, wlo, whi)?;
+                let mut wet = [[false; 2]; D];
+                wet[z][1] = true;
+                wet[d][1 - side] = true;
+                self.last_solid_wet(wet);
             }
         }
         Ok(count)
+    }
+
+    fn last_solid_wet(&mut self, wet: [[bool; 2]; D]) {
+        if let Some((b, _)) = self.solids.last_mut() {
+            b.wet = wet;
+        }
     }
 
     /// Validates everything and sets the hydrostatic initial state:
@@ -486,7 +521,43 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
                     })?;
         }
         particles.density_prev.clone_from(&particles.density);
+        // Wall-face geometry (see `wall_geometry`): the ghost of each
+        // boundary particle; ties between opposite faces go to the side with
+        // more fluid within the support of the builder's kernel.
+        let boxes: Vec<SolidBox<D>> = self.solids.iter().map(|(b, _)| *b).collect();
+        let walls: Vec<(SVector<f64, D>, usize)> = self
+            .solids
+            .iter()
+            .enumerate()
+            .flat_map(|(j, (_, range))| range.clone().map(move |i| (i, j)))
+            .map(|(i, j)| (particles.position[i], j))
+            .collect();
+        let fluid_near = |point: &SVector<f64, D>| {
+            let mut count = 0;
+            grid.for_each_near(&particles.position, point, &mut |b, _, _| {
+                count += particles.kind[b].is_fluid() as usize;
+            });
+            count
+        };
+        let offsets = ghost_offsets(
+            &walls,
+            &boxes,
+            (self.domain_min, self.domain_max),
+            dx,
+            self.periodic_x,
+            fluid_near,
+        );
+        let mut wall_ghost = vec![SVector::zeros(); n];
+        for (i, off) in self
+            .solids
+            .iter()
+            .flat_map(|(_, range)| range.clone())
+            .zip(offsets)
+        {
+            wall_ghost[i] = off;
+        }
         Ok(Scene {
+            wall_ghost,
             particles,
             materials: self.materials,
             motions: self.motions,

@@ -34,7 +34,7 @@
 //! wall no-slip velocities, needed before the sweep, are per-particle SIMD
 //! passes over the same arrays.
 
-use crate::config::{Integrator, SolverConfig};
+use crate::config::{BoundaryModel, Integrator, SolverConfig};
 use crate::error::SolverError;
 use crate::filter::{DensityFilter, FilterOutcome, FilterSample, NoFilter};
 use crate::forces::{
@@ -42,6 +42,7 @@ use crate::forces::{
 };
 use crate::grid::NeighbourGrid;
 use crate::material::Material;
+use crate::mdbc::{mdbc_pass, MdbcStats};
 use crate::motion::LinearMotion;
 use crate::overburden::Columns;
 use crate::particles::{ParticleKind, Particles};
@@ -190,8 +191,25 @@ struct Ctx<'a, K, E, R, const D: usize> {
     mass: &'a [f64],
     phase: &'a [u8],
     kind: &'a [ParticleKind],
+    id: &'a [u32],
+    /// Ghost offsets by particle id (empty without mDBC).
+    wall_ghost: &'a [SVector<f64, D>],
     gravity: SVector<f64, D>,
     any_viscosity: bool,
+}
+
+/// Scratch and counters of the modified dynamic boundaries (empty arrays
+/// under DBC).
+#[derive(Debug, Clone, Default)]
+struct MdbcState<const D: usize> {
+    /// Ghost-node offset `r_g − r_b` by particle id (m).
+    ghost: Vec<SVector<f64, D>>,
+    /// Boundary densities in cell order (kg/m³).
+    cell_density: Vec<f64>,
+    /// Boundary densities in storage order (kg/m³).
+    density: Vec<f64>,
+    /// Counters summed over every evaluation.
+    stats: MdbcStats,
 }
 
 /// A multiphase weakly-compressible SPH solver, generic over the kernel `K`,
@@ -249,6 +267,7 @@ pub struct Solver<K, E, R, const D: usize> {
     pool: Option<rayon::ThreadPool>,
     wall_time: f64,
     profile: StepProfile,
+    mdbc: MdbcState<D>,
 }
 
 impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
@@ -355,7 +374,23 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             pool,
             wall_time: 0.0,
             profile: StepProfile::default(),
+            mdbc: MdbcState::default(),
         };
+        if matches!(s.config.boundary, BoundaryModel::Mdbc { .. }) {
+            if scene.wall_ghost.len() != n {
+                return Err(SolverError::InvalidConfig {
+                    name: "scene.wall_ghost",
+                    requirement: "one ghost offset per particle (as the scene builder makes)",
+                    value: scene.wall_ghost.len() as f64,
+                });
+            }
+            s.mdbc = MdbcState {
+                ghost: scene.wall_ghost,
+                cell_density: vec![0.0; n],
+                density: vec![0.0; n],
+                stats: MdbcStats::default(),
+            };
+        }
         s.half.resize(n);
         s.next.resize(n);
         if !R::NEEDS_STRAIN_RATE {
@@ -432,6 +467,16 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
     pub fn filter_stats(&self) -> FilterStats {
         self.filter_stats
     }
+    /// Counters of the modified dynamic boundaries, summed over every
+    /// evaluation (all zero under DBC).
+    pub fn mdbc_stats(&self) -> MdbcStats {
+        self.mdbc.stats
+    }
+    /// Ghost-node offset `r_g − r_b` (m) of the particle with stable id
+    /// `id` under mDBC (`None` under DBC or for an unknown id).
+    pub fn ghost_offset(&self, id: u32) -> Option<SVector<f64, D>> {
+        self.mdbc.ghost.get(id as usize).copied()
+    }
     /// Simulated time (s).
     pub fn time(&self) -> f64 {
         self.time
@@ -486,6 +531,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             + 2 * std::mem::size_of::<Rates<D>>()
             + 2 * (2 * v + 8) // half and next states
             + 3 * 4 // grid: cell of, sorted, cursor share
+            + if self.mdbc.ghost.is_empty() { 0 } else { v + 2 * 8 } // mDBC ghosts, densities
     }
 
     /// Force evaluations per step of the configured integrator.
@@ -641,6 +687,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             profile,
             gravity,
             any_viscosity,
+            mdbc,
             ..
         } = self;
         let ctx = Ctx {
@@ -651,6 +698,8 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             mass: &particles.mass,
             phase: &particles.phase,
             kind: &particles.kind,
+            id: &particles.id,
+            wall_ghost: &mdbc.ghost,
             gravity: *gravity,
             any_viscosity: *any_viscosity,
         };
@@ -683,10 +732,30 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             sums,
             out,
             profile,
+            (&mut mdbc.cell_density, &mut mdbc.density, &mut mdbc.stats),
         );
         match result {
             Ok(stats) => {
                 self.stats = stats;
+                if !self.mdbc.ghost.is_empty() {
+                    // The boundary densities of this evaluation become the
+                    // state's (its density rate is zero, so the step keeps
+                    // them).
+                    let p = &mut self.particles;
+                    let dst = if half {
+                        &mut self.half.density
+                    } else {
+                        &mut p.density
+                    };
+                    for (i, r) in self.mdbc.density.iter().enumerate() {
+                        if !p.kind[i].is_fluid() {
+                            dst[i] = *r;
+                            if !half {
+                                p.density_prev[i] = *r;
+                            }
+                        }
+                    }
+                }
                 Ok(())
             }
             Err(particle) => {
@@ -1254,6 +1323,7 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
     sums: &mut Sums<D>,
     rates: &mut [Rates<D>],
     prof: &mut StepProfile,
+    (mdbc_cell, mdbc_storage, mdbc_stats): (&mut [f64], &mut [f64], &mut MdbcStats),
 ) -> Result<RateStats, usize> {
     let mut clock = Instant::now();
     let mut lap = |slot: &mut f64| {
@@ -1376,18 +1446,65 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
         });
     }
     lap(&mut prof.grid);
-    // In cell order; the rates pass copies it back to storage order.
-    gather(&mut pk.pressure, n, |k| {
-        let b = at(k);
-        mats[phase[b] as usize].eos.pressure(rho[b], chi[b])
-    });
-    lap(&mut prof.pressure);
     // Whether any pair term is viscous (a viscous phase, or a rheology whose
     // viscosity follows the strain rate).
     let viscous = ctx.any_viscosity || R::NEEDS_STRAIN_RATE;
-    // The no-slip velocity of walls in the viscous terms (Adami et al. 2012).
+    let mdbc_slip = match ctx.config.boundary {
+        BoundaryModel::Mdbc { slip } => Some(slip),
+        BoundaryModel::Dbc => None,
+    };
+    if let Some(slip) = mdbc_slip {
+        // Boundary densities (and viscous-term velocities) from the fluid
+        // around each ghost node (`mdbc.rs`), into the packed arrays.
+        let (ids, ghost, rest) = (ctx.id, ctx.wall_ghost, &ctx.phases.rest_density);
+        let st = mdbc_pass(
+            kernel,
+            grid,
+            pk,
+            |k| ghost[ids[at(k)] as usize],
+            |k| rest[phase[at(k)] as usize],
+            rest,
+            viscous.then_some(slip),
+            mdbc_cell,
+            visc_scratch,
+        );
+        *mdbc_stats = mdbc_stats.merge(st);
+        for k in 0..n {
+            if pk.tag[k] < 0.0 {
+                let r = mdbc_cell[k];
+                pk.density[k] = r;
+                pk.inv_density[k] = 1.0 / r;
+                pk.volume[k] = pk.mass[k] / r;
+            }
+        }
+        let rank = grid.rank();
+        for (a, out) in mdbc_storage.iter_mut().enumerate() {
+            if !fluid(a) {
+                *out = mdbc_cell[rank[a] as usize];
+            }
+        }
+        lap(&mut prof.boundary);
+        let Packed {
+            pressure, density, ..
+        } = &mut *pk;
+        gather(pressure, n, |k| {
+            let b = at(k);
+            mats[phase[b] as usize].eos.pressure(density[k], chi[b])
+        });
+    } else {
+        // In cell order; the rates pass copies it back to storage order.
+        gather(&mut pk.pressure, n, |k| {
+            let b = at(k);
+            mats[phase[b] as usize].eos.pressure(rho[b], chi[b])
+        });
+    }
+    lap(&mut prof.pressure);
     if viscous {
-        viscous_velocity_pass(kernel, grid, pk, visc_scratch);
+        // Under mDBC the pass above wrote the viscous-term velocities;
+        // under DBC the no-slip velocity of Adami et al. (2012).
+        if mdbc_slip.is_none() {
+            viscous_velocity_pass(kernel, grid, pk, visc_scratch);
+        }
         std::mem::swap(&mut pk.visc_vel, visc_scratch);
     }
     lap(&mut prof.boundary);
@@ -1479,7 +1596,13 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
                 // the acoustic time step too.
                 st.max_mu = st.max_mu.max(sums.mu[k]);
                 Rates {
-                    density_rate: sums.drho[k],
+                    // Under mDBC the density comes from the ghost node,
+                    // not from the continuity equation.
+                    density_rate: if mdbc_slip.is_some() {
+                        0.0
+                    } else {
+                        sums.drho[k]
+                    },
                     max_mu: sums.mu[k],
                     neighbours: sums.nb[k] as u32,
                     ..Rates::default()

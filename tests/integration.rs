@@ -12,3 +12,4 @@ mod poiseuille;
 mod stability;
 mod three_d;
 mod two_fluids;
+mod walls;

@@ -232,7 +232,7 @@ fn for_each_chunk<const D: usize, F>(
 /// [`for_each_chunk`] over given candidate `runs`; with `FLUID_ONLY`, the
 /// mask holds fluid neighbours only and chunks without one are skipped.
 #[inline(always)]
-fn chunks_in_runs<const D: usize, const FLUID_ONLY: bool, F>(
+pub(crate) fn chunks_in_runs<const D: usize, const FLUID_ONLY: bool, F>(
     pk: &PackedRun<'_, D>,
     pos_a: &SVector<f64, D>,
     runs: &Runs,

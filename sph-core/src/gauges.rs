@@ -1,7 +1,7 @@
 //! Observables: per-phase front, height, energy and mass; level and
 //! pressure probes; CSV gauge files; the one-line run summary.
 
-use crate::config::Integrator;
+use crate::config::{BoundaryModel, Integrator};
 use crate::solver::Solver;
 use nalgebra::SVector;
 use sph_eos::Eos;
@@ -71,10 +71,126 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         out
     }
 
-    /// Free-surface level at horizontal position `x` (m, first axis): the
-    /// highest fluid particle (any phase, with enough neighbours) within
-    /// Δx of `x`, plus Δx/2. NaN where there is no fluid.
+    /// Water level at horizontal position `x` (m, first axis; in 3-D on the
+    /// line through the middle of the domain's other horizontal axis), as a
+    /// wave probe reads it: see [`level_at_point`](Self::level_at_point).
     pub fn level_at(&self, x: f64) -> f64 {
+        let (lo, hi) = self.domain();
+        let mut p = (lo + hi) * 0.5;
+        p[0] = x;
+        self.level_at_point(&p)
+    }
+
+    /// Water level (m) on the vertical line through `point` (its vertical
+    /// coordinate ignored): the height of the wetted column above the floor.
+    ///
+    /// With the fluid fraction `φ(z) = Σ_b V_b W(|r − r_b|)` over fluid
+    /// particles of every phase (1 inside the fluid, ½ at a free surface,
+    /// 0 in air), sampled every Δx/4 upwards from the floor, the level is
+    /// the first height where `φ` falls below ½ above the water that
+    /// touches the floor (linearly interpolated between samples). The water
+    /// touches the floor when `φ ≥ ½` somewhere within two kernel supports
+    /// above it (the DBC gap is 1.5–2 Δx). So a splash blob flying over the
+    /// probe does not count, and a dry probe reads the floor height. The
+    /// floor is the top face of the stack of boundary particles under the
+    /// line (within Δx/2 of it, contiguous from the lowest one), or the
+    /// bottom of the domain where there is none.
+    pub fn level_at_point(&self, point: &SVector<f64, D>) -> f64 {
+        let p = self.particles();
+        let k = self.kernel();
+        let dx = self.particle_spacing();
+        let support = k.support_radius();
+        let z = D - 1;
+        let (lo, hi) = self.domain();
+        let horizontal = |x: &SVector<f64, D>| -> f64 {
+            (0..z)
+                .map(|d| (x[d] - point[d]).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        };
+        // The floor: boundary particles under the line, contiguous upwards
+        // from the lowest.
+        let mut walls: Vec<f64> = (0..p.len())
+            .filter(|&i| {
+                !p.kind[i].is_fluid() && horizontal(&p.position[i]) <= 0.5 * dx + 1e-9 * dx
+            })
+            .map(|i| p.position[i][z])
+            .collect();
+        walls.sort_by(f64::total_cmp);
+        let floor = match walls.first() {
+            None => lo[z],
+            Some(&first) => {
+                let mut top = first;
+                for &y in &walls[1..] {
+                    if y - top > 1.5 * dx {
+                        break;
+                    }
+                    top = y;
+                }
+                top + 0.5 * dx
+            }
+        };
+        // Fluid within one support of the line, by height.
+        let mut strip: Vec<(f64, f64, SVector<f64, D>)> = (0..p.len())
+            .filter(|&i| p.kind[i].is_fluid() && horizontal(&p.position[i]) < support)
+            .map(|i| (p.position[i][z], p.mass[i] / p.density[i], p.position[i]))
+            .collect();
+        strip.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let Some(&(top, ..)) = strip.last() else {
+            return floor;
+        };
+        let step = 0.25 * dx;
+        let mut first = 0;
+        let mut phi = |y: f64| -> f64 {
+            while first < strip.len() && strip[first].0 <= y - support {
+                first += 1;
+            }
+            let mut q = *point;
+            q[z] = y;
+            let mut sum = 0.0;
+            for (yb, vol, x) in &strip[first..] {
+                if *yb >= y + support {
+                    break;
+                }
+                let r = (q - x).norm();
+                if r < support {
+                    sum += vol * k.w(r);
+                }
+            }
+            sum
+        };
+        let end = (top + support).min(hi[z]);
+        let mut y = floor;
+        let mut wet = false;
+        let mut prev = (floor, 0.0);
+        while y <= end {
+            let f = phi(y);
+            if !wet {
+                if f >= 0.5 {
+                    wet = true;
+                } else if y > floor + 2.0 * support {
+                    return floor;
+                }
+            } else if f < 0.5 {
+                // Linear interpolation of the crossing of ½.
+                let (y0, f0) = prev;
+                return y0 + (y - y0) * (f0 - 0.5) / (f0 - f);
+            }
+            prev = (y, f);
+            y += step;
+        }
+        if wet {
+            end
+        } else {
+            floor
+        }
+    }
+
+    /// Highest fluid particle (any phase, with at least
+    /// `gauge_min_neighbours` neighbours) within Δx of `x`, plus Δx/2; NaN
+    /// where there is none. (The level gauge of earlier releases: a splash
+    /// blob over the probe reads as the level.)
+    pub fn highest_particle_at(&self, x: f64) -> f64 {
         let p = self.particles();
         let rates = self.rates();
         let dx = self.particle_spacing();
@@ -117,6 +233,19 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             }
         }
         (den > 0.0).then(|| num / den)
+    }
+
+    /// Pressure (Pa) read by a flush-mounted sensor at `point` on a wall
+    /// face: under mDBC the linear fit of the fluid pressures around the
+    /// point (the ghost-node fit, [`fitted_pressure_at`](Self::fitted_pressure_at)),
+    /// under DBC the Shepard mean of the nearest fluid
+    /// ([`pressure_at`](Self::pressure_at); DBC's gap keeps the fluid
+    /// 1.5–2 Δx off the face, so a fit would extrapolate across it).
+    pub fn wall_pressure_at(&self, point: &SVector<f64, D>) -> Option<f64> {
+        match self.config().boundary {
+            BoundaryModel::Dbc => self.pressure_at(point),
+            BoundaryModel::Mdbc { .. } => self.fitted_pressure_at(point),
+        }
     }
 
     /// The one-line run summary so far.
@@ -187,7 +316,10 @@ impl fmt::Display for RunSummary {
 ///
 /// Columns: `time_s,front_x_m,max_height_m,kinetic_energy_j,mass_kg` (each
 /// suffixed `_p<N>` when there is more than one phase), then
-/// `level_<x>_m` for every level probe.
+/// `level_<x>_m` for every level probe ([`Solver::level_at`]), then
+/// `pressure_<x>_<y>_pa` for every wall pressure sensor
+/// ([`Solver::wall_pressure_at`]); each name is followed by the gauge's
+/// definition in parentheses.
 pub struct GaugeWriter {
     out: BufWriter<File>,
     phases: usize,
@@ -202,8 +334,8 @@ impl GaugeWriter {
     }
 
     /// As [`create`](Self::create), adding one `pressure_<x>_<y>[_<z>]_pa`
-    /// column per point (Shepard-interpolated fluid pressure, Pa; empty
-    /// where no fluid is within the kernel support).
+    /// column per point (the wall sensor of [`Solver::wall_pressure_at`],
+    /// Pa; empty where no fluid is within the kernel support).
     pub fn with_pressure_probes(
         path: &Path,
         phases: usize,
@@ -225,12 +357,18 @@ impl GaugeWriter {
                 header.push(format!("{c}{sfx}"));
             }
         }
+        // Each gauge's definition in its column name.
         for x in level_probes {
-            header.push(format!("level_{x}_m"));
+            header.push(format!(
+                "level_{x}_m (wetted height: first phi < 1/2 above the water on the floor)"
+            ));
         }
         for p in pressure_probes {
             let coords: Vec<String> = p.iter().map(|c| c.to_string()).collect();
-            header.push(format!("pressure_{}_pa", coords.join("_")));
+            header.push(format!(
+                "pressure_{}_pa (wall sensor: mDBC linear fit at the point or DBC Shepard mean of the fluid)",
+                coords.join("_")
+            ));
         }
         writeln!(out, "{}", header.join(","))?;
         Ok(Self {
@@ -264,7 +402,7 @@ impl GaugeWriter {
             }
             row.push(
                 solver
-                    .pressure_at(&point)
+                    .wall_pressure_at(&point)
                     .map_or(String::new(), |v| format!("{v:.6e}")),
             );
         }

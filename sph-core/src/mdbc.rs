@@ -37,13 +37,11 @@
 //! the artificial viscosity stays the wall's own.
 
 use crate::config::Slip;
-use crate::forces::Packed;
+use crate::forces::{chunks_in_runs, hsum, load, Packed, PackedRun};
 use crate::grid::{NeighbourGrid, Runs};
-use nalgebra::{SMatrix, SVector};
+use nalgebra::SVector;
 use rayon::prelude::*;
-use sph_kernels::Kernel;
-
-type M4 = SMatrix<f64, 4, 4>;
+use sph_kernels::{f64x2, Kernel};
 
 /// Smallest kernel sum `Σ V W` at the ghost node for the linear fit; below
 /// it (a ghost near the free surface or under a thin front) the Shepard
@@ -58,11 +56,59 @@ pub const MAX_CONDITION: f64 = 1e3;
 /// Particles per task of the pass (boundary particles come in clusters).
 const CHUNK: usize = 256;
 
-/// 1-norm of a 4×4 matrix.
-fn norm1(m: &M4) -> f64 {
-    (0..4)
-        .map(|j| (0..4).map(|i| m[(i, j)].abs()).sum::<f64>())
+/// 1-norm of the leading `n × n` block.
+fn norm1(m: &[[f64; 4]; 4], n: usize) -> f64 {
+    (0..n)
+        .map(|j| (0..n).map(|i| m[i][j].abs()).sum::<f64>())
         .fold(0.0, f64::max)
+}
+
+/// Inverse of the leading `n × n` block (n ≤ 4) by Gauss–Jordan elimination
+/// with partial pivoting; `None` when a pivot vanishes. (A 3 × 3 or 4 × 4
+/// system per boundary particle and evaluation: written out here, as the
+/// general inverse of nalgebra's 4 × 4 storage cost about as much as the
+/// sums.)
+fn inverse(a: &[[f64; 4]; 4], n: usize) -> Option<[[f64; 4]; 4]> {
+    let mut m = *a;
+    let mut inv = [[0.0; 4]; 4];
+    for (i, row) in inv.iter_mut().enumerate().take(n) {
+        row[i] = 1.0;
+    }
+    for c in 0..n {
+        let mut p = c;
+        for r in c + 1..n {
+            if m[r][c].abs() > m[p][c].abs() {
+                p = r;
+            }
+        }
+        if !(m[p][c].abs() > 0.0) {
+            return None;
+        }
+        m.swap(c, p);
+        inv.swap(c, p);
+        let d = 1.0 / m[c][c];
+        for j in 0..n {
+            m[c][j] *= d;
+            inv[c][j] *= d;
+        }
+        for r in 0..n {
+            if r != c {
+                let f = m[r][c];
+                if f != 0.0 {
+                    for j in 0..n {
+                        m[r][j] -= f * m[c][j];
+                        inv[r][j] -= f * inv[c][j];
+                    }
+                }
+            }
+        }
+    }
+    Some(inv)
+}
+
+/// `(M b)_0`, the first entry of a product with the leading block.
+fn first_of(m: &[[f64; 4]; 4], b: &[f64; 4], n: usize) -> f64 {
+    (0..n).map(|j| m[0][j] * b[j]).sum()
 }
 
 /// Counters of one mDBC pass.
@@ -99,61 +145,83 @@ pub(crate) struct GhostFit<const D: usize> {
     pub order: u8,
 }
 
-/// Linear fit of `field(k)` (and, with `with_velocity`, of the fluid
-/// velocity) over the fluid particles in the support of `point`, from the
-/// packed arrays in cell order.
+/// Linear fit of `field` (per lane, from the sorted index of its first
+/// lane) and, with `with_velocity`, of the fluid velocity, over the fluid
+/// particles in the support of `point`, from the packed arrays in cell
+/// order, two candidates at a time.
 #[inline]
 pub(crate) fn fit_at<K: Kernel<D>, const D: usize>(
     kernel: &K,
     grid: &NeighbourGrid<D>,
-    pk: &Packed<D>,
+    pk: &PackedRun<'_, D>,
     point: &SVector<f64, D>,
     runs: &mut Runs,
-    field: impl Fn(usize) -> f64,
+    field: impl Fn(usize) -> f64x2,
     with_velocity: bool,
 ) -> GhostFit<D> {
-    let inv_h = 1.0 / kernel.smoothing_length();
-    let s2 = grid.support_squared();
-    let mut a = M4::zeros();
-    let mut rhs = SVector::<f64, 4>::zeros();
-    let mut vrhs = [SVector::<f64, 4>::zeros(); D];
-    grid.segments_into(point, runs);
-    for &(k0, k1, shift) in runs.as_slice() {
-        let (k0, k1) = (k0 as usize, k1 as usize);
-        if pk.fluid_before[k1] == pk.fluid_before[k0] {
-            continue;
+    let kernel = *kernel;
+    let h = kernel.smoothing_length();
+    let inv_h = f64x2::splat(1.0 / h);
+    // Upper triangle of A over the D + 1 basis functions, the fitted
+    // field's and the velocity's right-hand sides.
+    let mut am = [[f64x2::ZERO; 4]; 4];
+    let mut rhs = [f64x2::ZERO; 4];
+    let mut vrhs = [[f64x2::ZERO; 4]; D];
+    runs.clear();
+    grid.for_each_segment(point, |k0, k1, shift| {
+        if !pk.dry(k0, k1) {
+            runs.push(k0, k1, shift);
         }
-        for k in k0..k1 {
-            if pk.tag[k] < 0.0 {
-                continue;
-            }
-            // r = r_k − r_g (the periodic shift is added to r_g − r_k).
-            let mut r = SVector::<f64, D>::zeros();
-            for d in 0..D {
-                r[d] = pk.pos[d][k] - point[d];
-            }
-            r[0] -= shift;
-            let r2 = r.norm_squared();
-            if r2 >= s2 {
-                continue;
-            }
-            let w = kernel.w(r2.sqrt()) * pk.volume[k];
-            let mut p = SVector::<f64, 4>::zeros();
-            p[0] = 1.0;
+    });
+    chunks_in_runs::<D, true, _>(
+        pk,
+        point,
+        runs,
+        grid.support_squared(),
+        |k, r, r2, fluid| {
+            let w = fluid.select(kernel.w_lanes(r2.sqrt()), f64x2::ZERO) * load(pk.volume, k);
+            // Basis (1, (r_g − r_f)/h): r is r_g − r_f here.
+            let mut p = [f64x2::ONE; 4];
             for d in 0..D {
                 p[d + 1] = r[d] * inv_h;
             }
-            let wp = p * w;
-            a += wp * p.transpose();
-            rhs += wp * field(k);
-            if with_velocity {
-                for d in 0..D {
-                    vrhs[d] += wp * pk.vel[d][k];
+            let mut wp = [f64x2::ZERO; 4];
+            for i in 0..=D {
+                wp[i] = p[i] * w;
+            }
+            for i in 0..=D {
+                for j in i..=D {
+                    am[i][j] += wp[i] * p[j];
                 }
             }
+            let f = field(k);
+            for i in 0..=D {
+                rhs[i] += wp[i] * f;
+            }
+            if with_velocity {
+                for d in 0..D {
+                    let v = load(pk.vel[d], k);
+                    for i in 0..=D {
+                        vrhs[d][i] += wp[i] * v;
+                    }
+                }
+            }
+        },
+    );
+    let n = D + 1;
+    let mut a = [[0.0; 4]; 4];
+    for i in 0..n {
+        for j in i..n {
+            let v = hsum(am[i][j]);
+            a[i][j] = v;
+            a[j][i] = v;
         }
     }
-    let wsum = a[(0, 0)];
+    let b: [f64; 4] = std::array::from_fn(|i| if i < n { hsum(rhs[i]) } else { 0.0 });
+    let vb: [[f64; 4]; D] = std::array::from_fn(|d| {
+        std::array::from_fn(|i| if i < n { hsum(vrhs[d][i]) } else { 0.0 })
+    });
+    let wsum = a[0][0];
     if wsum <= 0.0 {
         return GhostFit {
             value: f64::NAN,
@@ -162,34 +230,31 @@ pub(crate) fn fit_at<K: Kernel<D>, const D: usize>(
             order: 2,
         };
     }
-    for d in (D + 1)..4 {
-        a[(d, d)] = 1.0;
-    }
-    let inverse = if wsum >= MIN_KERNEL_SUM {
-        a.try_inverse()
-            .filter(|inv| (norm1(&a) * norm1(inv)) <= MAX_CONDITION)
+    let inv = if wsum >= MIN_KERNEL_SUM {
+        inverse(&a, n).filter(|inv| norm1(&a, n) * norm1(inv, n) <= MAX_CONDITION)
     } else {
         None
     };
-    match inverse {
+    match inv {
         Some(inv) => {
-            let beta = inv * rhs;
+            let beta: [f64; 4] = std::array::from_fn(|i| (0..n).map(|j| inv[i][j] * b[j]).sum());
             let velocity = if with_velocity {
-                SVector::from_fn(|d, _| (inv * vrhs[d])[0])
+                SVector::from_fn(|d, _| first_of(&inv, &vb[d], n))
             } else {
                 SVector::zeros()
             };
+            // The basis holds r_g − r_f, so the gradient is −β/h.
             GhostFit {
                 value: beta[0],
-                gradient: SVector::from_fn(|d, _| beta[d + 1] * inv_h),
+                gradient: SVector::from_fn(|d, _| -beta[d + 1] / h),
                 velocity,
                 order: 0,
             }
         }
         None => GhostFit {
-            value: rhs[0] / wsum,
+            value: b[0] / wsum,
             gradient: SVector::zeros(),
-            velocity: SVector::from_fn(|d, _| vrhs[d][0] / wsum),
+            velocity: SVector::from_fn(|d, _| vb[d][0] / wsum),
             order: 1,
         },
     }
@@ -217,7 +282,31 @@ pub(crate) fn mdbc_pass<K: Kernel<D>, const D: usize>(
     vel_out: &mut [Vec<f64>; D],
 ) -> MdbcStats {
     let n = grid.sorted().len();
-    let rel = |k: usize| pk.density[k] / fluid_rest[pk.tag[k] as usize];
+    let lanes = pk.lanes(n);
+    let pk = &lanes;
+    // ρ/ρ0 of the fluid lanes (walls are masked out); one rest density for
+    // every fluid needs no per-lane lookup.
+    let uniform = fluid_rest
+        .iter()
+        .all(|r| *r == fluid_rest[0])
+        .then(|| f64x2::splat(1.0 / fluid_rest[0]));
+    let rel = |k: usize| {
+        let rho = load(pk.density, k);
+        match uniform {
+            Some(inv) => rho * inv,
+            None => {
+                let t = load(pk.tag, k).to_array();
+                let r0 = t.map(|t| {
+                    if t >= 0.0 {
+                        fluid_rest[t as usize]
+                    } else {
+                        1.0
+                    }
+                });
+                rho / f64x2::new(r0)
+            }
+        }
+    };
     let with_velocity = slip.is_some();
     // The velocity arrays are split into the same chunks as the densities.
     let mut vel_chunks: Vec<[&mut [f64]; D]> = Vec::with_capacity(n.div_ceil(CHUNK));

@@ -472,6 +472,26 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
     pub fn mdbc_stats(&self) -> MdbcStats {
         self.mdbc.stats
     }
+    /// Pressure (Pa) at `point` from the linear (first-order consistent)
+    /// fit of the fluid pressures around it at the last evaluation, the
+    /// ghost-node fit of mDBC (`mdbc.rs`; Shepard where the support is too
+    /// empty for the fit). `None` where no fluid is within the support.
+    pub fn fitted_pressure_at(&self, point: &SVector<f64, D>) -> Option<f64> {
+        let n = self.particles.len();
+        let pk = self.packed.lanes(n);
+        let mut runs = crate::grid::Runs::default();
+        let fit = crate::mdbc::fit_at(
+            &self.kernel,
+            &self.grid,
+            &pk,
+            point,
+            &mut runs,
+            |k| crate::forces::load(pk.pressure, k),
+            false,
+        );
+        (fit.order < 2).then_some(fit.value)
+    }
+
     /// Ghost-node offset `r_g − r_b` (m) of the particle with stable id
     /// `id` under mDBC (`None` under DBC or for an unknown id).
     pub fn ghost_offset(&self, id: u32) -> Option<SVector<f64, D>> {

@@ -7,8 +7,9 @@
 //! the tops of a tank's walls, not its outside) is a candidate: the point `q` of the face nearest to `r_b` (its projection,
 //! clamped to the face, so a face's edge or corner point where the
 //! projection falls outside). A candidate counts when the face is *exposed*
-//! there: just outside it, `q + ε n`, is neither inside another solid box
-//! nor outside the domain. The nearest exposed candidate is the wall face of
+//! there: just outside it, `q + ε n` (moved by ε past the edge too where the
+//! projection was clamped), is neither inside another solid box nor outside
+//! the domain. The nearest exposed candidate is the wall face of
 //! the particle, and its ghost node is the mirror image through it,
 //! `r_g = 2 q − r_b`: across the face where `q` is a projection, through
 //! the corner point where it is clamped (the inner corners of a tank), and
@@ -95,8 +96,17 @@ pub(crate) fn ghost_offsets<const D: usize>(
                             q[d] = q[d].clamp(bx.lo[d], bx.hi[d]);
                         }
                         q[axis] = if side == 0 { bx.lo[axis] } else { bx.hi[axis] };
+                        // Just outside the face, and past the edge where
+                        // the projection was clamped (so that a point on a
+                        // seam between two boxes counts as covered).
                         let mut out = q;
                         out[axis] += if side == 0 { -eps } else { eps };
+                        for d in (0..D).filter(|&d| d != axis) {
+                            let off = q[d] - rb[d];
+                            if off.abs() > eps {
+                                out[d] += eps * off.signum();
+                            }
+                        }
                         let in_domain = (0..D).all(|d| {
                             (d == 0 && periodic_x) || (out[d] > dlo[d] && out[d] < dhi[d])
                         });

@@ -1,0 +1,243 @@
+//! Wall models and gauges: the ghost-node geometry the scene builder makes
+//! for modified dynamic boundaries (mDBC), a tank at rest on mDBC walls,
+//! and a level gauge that reads the water under a splash.
+
+use nalgebra::{Vector2, Vector3};
+use sph::core::{BoundaryModel, LinearMotion, Material, SceneBuilder, Slip, Solver, SolverConfig};
+use sph::eos::Tait;
+use sph::kernels::WendlandC2;
+use sph::rheology::Newtonian;
+use sph::scenes::{HydrostaticTank, G};
+
+fn mdbc() -> BoundaryModel {
+    BoundaryModel::Mdbc { slip: Slip::NoSlip }
+}
+
+/// The ghost of the particle nearest to `p` (m) of the built scene.
+fn ghost_of(scene: &sph::core::Scene<2, Tait, Newtonian>, p: [f64; 2]) -> Vector2<f64> {
+    let ps = &scene.particles;
+    let target = Vector2::from(p);
+    let i = (0..ps.len())
+        .min_by(|&a, &b| {
+            (ps.position[a] - target)
+                .norm()
+                .total_cmp(&(ps.position[b] - target).norm())
+        })
+        .unwrap();
+    assert!(
+        (ps.position[i] - target).norm() < 1e-9,
+        "no particle at {p:?}"
+    );
+    ps.position[i] + scene.wall_ghost[ps.id[i] as usize]
+}
+
+fn near(a: Vector2<f64>, b: [f64; 2]) -> bool {
+    (a - Vector2::from(b)).norm() < 1e-9
+}
+
+#[test]
+fn ghost_nodes_of_a_tank_with_a_gate() {
+    // Tank [0, 1] × [0, 1] with 3 layers (Δx = 0.1), water left of a gate
+    // [0.4, 0.6] × [0, 0.6] that rises at 1 m/s.
+    let dx = 0.1;
+    let mut b = SceneBuilder::<2, Tait, Newtonian>::new(dx, [-0.4, -0.4], [1.4, 1.8]).unwrap();
+    let w = b
+        .add_material(Material::new(
+            "water",
+            Tait::new(1000.0, 10.0).unwrap(),
+            Newtonian::inviscid(),
+        ))
+        .unwrap();
+    b.fill_box("water", w, [0.0, 0.0], [0.4, 0.5]).unwrap();
+    b.add_tank("tank", w, [0.0, 0.0], [1.0, 1.0], 3).unwrap();
+    let m = b
+        .add_motion(
+            "gate",
+            LinearMotion {
+                velocity: Vector2::new(0.0, 1.0),
+                start_time: 0.0,
+                end_time: None,
+            },
+        )
+        .unwrap();
+    b.add_moving_box("gate", w, [0.4, 0.0], [0.6, 0.6], m)
+        .unwrap();
+    let scene = b.build().unwrap();
+    // Floor, side walls: mirrored across the face.
+    assert!(near(ghost_of(&scene, [0.25, -0.05]), [0.25, 0.05]));
+    assert!(near(ghost_of(&scene, [0.25, -0.25]), [0.25, 0.25]));
+    assert!(near(ghost_of(&scene, [-0.15, 0.35]), [0.15, 0.35]));
+    assert!(near(ghost_of(&scene, [1.05, 0.35]), [0.95, 0.35]));
+    // The tank's corner blocks: through the inner corner point.
+    assert!(near(ghost_of(&scene, [-0.05, -0.05]), [0.05, 0.05]));
+    assert!(near(ghost_of(&scene, [-0.25, -0.15]), [0.25, 0.15]));
+    assert!(near(ghost_of(&scene, [1.15, -0.25]), [0.85, 0.25]));
+    // Tops of the side walls: through their inner top corner.
+    assert!(near(ghost_of(&scene, [-0.05, 0.95]), [0.05, 1.05]));
+    // The gate: each half towards its own side, its top corners through
+    // the corner point, its bottom row sideways (the floor covers it).
+    assert!(near(ghost_of(&scene, [0.45, 0.25]), [0.35, 0.25]));
+    assert!(near(ghost_of(&scene, [0.55, 0.25]), [0.65, 0.25]));
+    assert!(near(ghost_of(&scene, [0.45, 0.55]), [0.35, 0.65]));
+    assert!(near(ghost_of(&scene, [0.55, 0.55]), [0.65, 0.65]));
+    assert!(near(ghost_of(&scene, [0.45, 0.05]), [0.35, 0.05]));
+    // The floor under the gate faces up: the gate leaves.
+    assert!(near(ghost_of(&scene, [0.45, -0.05]), [0.45, 0.05]));
+
+    // The ghost moves with the gate: after the gate has risen, the ghost of
+    // its top-left particle is still the mirror image through its corner.
+    let config = SolverConfig {
+        boundary: mdbc(),
+        ..SolverConfig::default()
+    };
+    let mut s = Solver::new(scene, WendlandC2::<2>::new(1.3 * dx).unwrap(), config).unwrap();
+    s.run_until(0.05, |_| {}).unwrap();
+    let rise = s.time();
+    let p = s.particles();
+    let i = (0..p.len())
+        .find(|&i| (p.position[i] - Vector2::new(0.45, 0.55 + rise)).norm() < 1e-9)
+        .expect("gate corner particle moved with the gate");
+    let g = p.position[i] + s.ghost_offset(p.id[i]).unwrap();
+    assert!(near(g, [0.35, 0.65 + rise]), "ghost {g:?}");
+}
+
+#[test]
+fn ghost_nodes_of_a_3d_tank_corner() {
+    // A 3-D tank corner: mirrored through the inner corner point; a floor
+    // edge through the inner edge.
+    let dx = 0.1;
+    let mut b = SceneBuilder::<3, Tait, Newtonian>::new(dx, [-0.4; 3], [1.4; 3]).unwrap();
+    let w = b
+        .add_material(Material::new(
+            "water",
+            Tait::new(1000.0, 10.0).unwrap(),
+            Newtonian::inviscid(),
+        ))
+        .unwrap();
+    b.fill_box("water", w, [0.0; 3], [0.5, 0.5, 0.3]).unwrap();
+    b.add_tank("tank", w, [0.0; 3], [1.0, 1.0, 1.0], 2).unwrap();
+    let scene = b.build().unwrap();
+    let ps = &scene.particles;
+    let ghost = |p: [f64; 3]| {
+        let t = Vector3::from(p);
+        let i = (0..ps.len())
+            .find(|&i| (ps.position[i] - t).norm() < 1e-9)
+            .unwrap();
+        ps.position[i] + scene.wall_ghost[ps.id[i] as usize]
+    };
+    let close = |a: Vector3<f64>, b: [f64; 3]| (a - Vector3::from(b)).norm() < 1e-9;
+    assert!(close(ghost([-0.05, -0.05, -0.05]), [0.05, 0.05, 0.05]));
+    assert!(close(ghost([-0.15, -0.05, -0.05]), [0.15, 0.05, 0.05]));
+    assert!(close(ghost([0.35, -0.05, -0.15]), [0.35, 0.05, 0.15]));
+    assert!(close(ghost([0.35, 0.45, -0.05]), [0.35, 0.45, 0.05]));
+}
+
+#[test]
+fn tank_at_rest_on_mdbc_walls_is_hydrostatic() {
+    // Water 0.2 m deep, 20 particles over the depth, 0.1 m wide, 1 s.
+    let tank = HydrostaticTank {
+        dx: 0.01,
+        depth: 0.2,
+        width: 0.1,
+    };
+    let dx = tank.dx;
+    let config = SolverConfig {
+        artificial_viscosity: 0.02,
+        density_diffusion: Some(0.1),
+        boundary: mdbc(),
+        ..SolverConfig::default()
+    };
+    let mut s = Solver::new(
+        tank.build::<Newtonian>().unwrap(),
+        WendlandC2::<2>::new(1.5 * dx).unwrap(),
+        config,
+    )
+    .unwrap();
+    let rho_g = 1000.0 * G;
+    let (mut floor_sum, mut n_floor) = (0.0, 0);
+    s.run_until(1.0, |s| {
+        if s.time() >= 0.8 {
+            floor_sum += s
+                .wall_pressure_at(&Vector2::new(0.5 * tank.width, 0.0))
+                .unwrap();
+            n_floor += 1;
+        }
+    })
+    .unwrap();
+    let p = s.particles();
+    let pr = s.pressure();
+    let (mut dev, mut n, mut lowest, mut vmax) = (0.0, 0, f64::INFINITY, 0.0f64);
+    for i in 0..p.len() {
+        if p.kind[i].is_fluid() {
+            let y = p.position[i][1];
+            dev += (pr[i] - rho_g * (tank.depth - y)).abs();
+            n += 1;
+            lowest = lowest.min(y);
+            vmax = vmax.max(p.velocity[i].norm());
+        }
+    }
+    let profile = dev / n as f64 / (rho_g * tank.depth);
+    let gap = lowest - 0.5 * dx;
+    let floor = floor_sum / n_floor as f64 / (rho_g * tank.depth) - 1.0;
+    let speed = vmax / (G * tank.depth).sqrt();
+    println!(
+        "mDBC tank at rest: mean |p − ρ0 g (H − y)| = {:.2} % of ρ0 g H, floor sensor {:+.2} %, gap {:.3} Δx, max speed {:.3} % of sqrt(gH); {:?}",
+        100.0 * profile,
+        100.0 * floor,
+        gap / dx,
+        100.0 * speed,
+        s.mdbc_stats()
+    );
+    // The pressure follows the hydrostatic line within 2 % of the bottom
+    // pressure on average; walls at rest density (no mDBC) let the water
+    // sink into the floor and fail the gap, walls with a wrong gradient the
+    // profile.
+    assert!(profile < 0.02, "profile deviation {profile}");
+    // The floor sensor reads ρ0 g H within 3 %.
+    assert!(floor.abs() < 0.03, "floor pressure error {floor}");
+    // The lowest row rests at Δx/2 above the face (its lattice position)
+    // within 0.6 Δx: no DBC gap, no penetration.
+    assert!(gap.abs() < 0.6 * dx, "gap {}", gap / dx);
+    // At rest to 1 % of sqrt(gH).
+    assert!(speed < 0.01, "max speed {speed}");
+}
+
+#[test]
+fn level_gauge_reads_the_water_under_a_splash_and_the_floor_when_dry() {
+    // Water 0.2 m deep over [0, 0.3]; a 3 × 3 blob of spray 0.15 m above
+    // it at x = 0.15; x = 0.45 is dry.
+    let dx = 0.01;
+    let mut b = SceneBuilder::<2, Tait, Newtonian>::new(dx, [-0.05, -0.05], [0.65, 0.6]).unwrap();
+    let w = b
+        .add_material(Material::new(
+            "water",
+            Tait::new(1000.0, 14.0).unwrap(),
+            Newtonian::inviscid(),
+        ))
+        .unwrap();
+    b.fill_box("water", w, [0.0, 0.0], [0.3, 0.2]).unwrap();
+    b.fill_box("spray", w, [0.135, 0.35], [0.165, 0.38])
+        .unwrap();
+    b.add_tank("tank", w, [0.0, 0.0], [0.6, 0.5], 3).unwrap();
+    let s = Solver::new(
+        b.build().unwrap(),
+        WendlandC2::<2>::new(1.5 * dx).unwrap(),
+        SolverConfig::default(),
+    )
+    .unwrap();
+    let under = s.level_at(0.15);
+    let beside = s.level_at(0.05);
+    let dry = s.level_at(0.45);
+    let old = s.highest_particle_at(0.15);
+    println!(
+        "level under the splash {under:.4} m, beside it {beside:.4} m, dry {dry:.4} m (highest-particle gauge under the splash {old:.4} m)"
+    );
+    // The wetted height of the column is the water depth within Δx/2,
+    // under the splash as beside it.
+    assert!((under - 0.2).abs() < 0.5 * dx, "under the splash {under}");
+    assert!((beside - 0.2).abs() < 0.5 * dx, "beside {beside}");
+    // A dry probe reads the floor (its face at 0).
+    assert!(dry.abs() < 1e-12, "dry probe {dry}");
+    // The highest-particle gauge takes the blob for the water level.
+    assert!(old > 0.37, "old gauge {old}");
+}

@@ -10,7 +10,7 @@
 
 use nalgebra::Vector2;
 use sph::cli::{ExampleArgs, OptSpec};
-use sph::core::{Integrator, Mls, Scene, Solver, SolverConfig};
+use sph::core::{BoundaryModel, Integrator, Mls, Scene, Slip, Solver, SolverConfig};
 use sph::eos::Tait;
 use sph::io::image::{line_plot, PlotOptions, Series, SeriesStyle};
 use sph::kernels::{CubicSpline, Kernel, WendlandC2};
@@ -68,6 +68,10 @@ fn row<K: Kernel<2>, R: Rheology>(
     }
 }
 
+fn mdbc() -> BoundaryModel {
+    BoundaryModel::Mdbc { slip: Slip::NoSlip }
+}
+
 fn config() -> SolverConfig {
     SolverConfig {
         artificial_viscosity: 0.02,
@@ -76,40 +80,69 @@ fn config() -> SolverConfig {
     }
 }
 
-fn hydrostatic(quick: bool) -> Result<Case, BoxErr> {
+fn hydrostatic(quick: bool, notes: &mut String) -> Result<Case, BoxErr> {
     let mut rows = Vec::new();
     let t_end = if quick { 0.2 } else { 0.5 };
-    for n in if quick {
-        vec![10, 20]
-    } else {
-        vec![20, 40, 80]
-    } {
-        let tank = HydrostaticTank {
-            dx: 0.2 / n as f64,
-            depth: 0.2,
-            width: 0.1,
-        };
-        let mut s = Solver::new(
-            tank.build::<Newtonian>()?,
-            WendlandC2::new(1.5 * tank.dx)?,
-            config(),
-        )?;
-        let probe = Vector2::new(0.05, 0.5 * tank.dx);
-        let (mut sum, mut k) = (0.0, 0);
-        s.run_until(t_end, |s| {
-            if s.time() >= 0.8 * t_end {
-                sum += s.pressure_at(&probe).unwrap_or(f64::NAN);
-                k += 1;
-            }
-        })?;
-        let exact = 1000.0 * G * (tank.depth - 0.5 * tank.dx);
-        rows.push(row(
-            "hydrostatic",
-            "wendland, δ-SPH, symplectic",
-            format!("{n} over depth"),
-            &s,
-            (sum / k as f64 / exact - 1.0).abs(),
-        ));
+    for (boundary, variant) in [
+        (BoundaryModel::Dbc, "wendland, δ-SPH, symplectic"),
+        (mdbc(), "wendland, δ-SPH, symplectic, mDBC"),
+    ] {
+        for n in if quick {
+            vec![10, 20]
+        } else {
+            vec![20, 40, 80]
+        } {
+            let tank = HydrostaticTank {
+                dx: 0.2 / n as f64,
+                depth: 0.2,
+                width: 0.1,
+            };
+            let mut s = Solver::new(
+                tank.build::<Newtonian>()?,
+                WendlandC2::new(1.5 * tank.dx)?,
+                SolverConfig {
+                    boundary,
+                    ..config()
+                },
+            )?;
+            let probe = Vector2::new(0.05, 0.5 * tank.dx);
+            let floor = Vector2::new(0.05, 0.0);
+            let (mut sum, mut fsum, mut gap, mut k) = (0.0, 0.0, 0.0, 0);
+            let mut vmax = 0.0f64;
+            s.run_until(t_end, |s| {
+                if s.time() >= 0.8 * t_end {
+                    sum += s.pressure_at(&probe).unwrap_or(f64::NAN);
+                    fsum += s.wall_pressure_at(&floor).unwrap_or(f64::NAN);
+                    let p = s.particles();
+                    let (mut low, mut v) = (f64::INFINITY, 0.0f64);
+                    for i in 0..p.len() {
+                        if p.kind[i].is_fluid() {
+                            low = low.min(p.position[i][1]);
+                            v = v.max(p.velocity[i].norm());
+                        }
+                    }
+                    gap += low;
+                    vmax = vmax.max(v);
+                    k += 1;
+                }
+            })?;
+            let exact = 1000.0 * G * (tank.depth - 0.5 * tank.dx);
+            let floor_exact = 1000.0 * G * tank.depth;
+            let _ = writeln!(
+                notes,
+                "- Hydrostatic tank, {n} over depth, {variant}: gap (lowest fluid particle above the floor face, mean over the last 20 %) {:.2} Δx; floor sensor {:+.2} % of ρ0 g H; largest speed over the last 20 % {:.2} % of sqrt(gH).",
+                gap / k as f64 / tank.dx,
+                100.0 * (fsum / k as f64 / floor_exact - 1.0),
+                100.0 * vmax / (G * tank.depth).sqrt()
+            );
+            rows.push(row(
+                "hydrostatic",
+                variant,
+                format!("{n} over depth"),
+                &s,
+                (sum / k as f64 / exact - 1.0).abs(),
+            ));
+        }
     }
     Ok(Case {
         name: "hydrostatic",
@@ -163,20 +196,28 @@ fn poiseuille(quick: bool) -> Result<Case, BoxErr> {
         u
     };
     let mut rows = Vec::new();
-    for n in if quick {
-        vec![10, 20]
-    } else {
-        vec![10, 20, 30]
-    } {
-        let ch = Channel::morris_poiseuille(n);
-        let mut s = Solver::new(
-            ch.build::<Newtonian>()?,
-            WendlandC2::new(1.5 * ch.dx())?,
-            channel_config(),
-        )?;
-        s.run_until(1.0, |_| {})?;
-        let e = channel_error(&s, &ch, |y| exact(y, 1.0), exact(0.5 * l, 1.0));
-        rows.push(row("poiseuille", "newtonian", format!("{n} across"), &s, e));
+    for (boundary, variant) in [
+        (BoundaryModel::Dbc, "newtonian"),
+        (mdbc(), "newtonian, mDBC no-slip"),
+    ] {
+        for n in if quick {
+            vec![10, 20]
+        } else {
+            vec![10, 20, 30]
+        } {
+            let ch = Channel::morris_poiseuille(n);
+            let mut s = Solver::new(
+                ch.build::<Newtonian>()?,
+                WendlandC2::new(1.5 * ch.dx())?,
+                SolverConfig {
+                    boundary,
+                    ..channel_config()
+                },
+            )?;
+            s.run_until(1.0, |_| {})?;
+            let e = channel_error(&s, &ch, |y| exact(y, 1.0), exact(0.5 * l, 1.0));
+            rows.push(row("poiseuille", variant, format!("{n} across"), &s, e));
+        }
     }
     Ok(Case { name: "poiseuille", definition: "L2 of the row-averaged u(y) against the Morris et al. (1997) series at t = 1 s (steady), relative to the centreline velocity", rows })
 }
@@ -312,6 +353,51 @@ fn martin_moyce(quick: bool, notes: &mut String) -> Result<Case, BoxErr> {
         );
         rows.push(r);
     }
+    if !quick {
+        let mm = MartinMoyce { dx: a / 80.0, a };
+        let (r, un) = martin_moyce_run(
+            "wendland, δ-SPH, symplectic",
+            "a/80".into(),
+            mm.build()?,
+            WendlandC2::new(1.5 * mm.dx)?,
+            base.clone(),
+            false,
+        )?;
+        let _ = writeln!(
+            notes,
+            "- Martin & Moyce a/80: {:.3} a shifted, {un:.3} a unshifted.",
+            r.error
+        );
+        rows.push(r);
+    }
+    for n in if quick {
+        vec![10, 20]
+    } else {
+        vec![10, 20, 40, 80]
+    } {
+        let mm = MartinMoyce {
+            dx: a / n as f64,
+            a,
+        };
+        let variant = "wendland, δ-SPH, symplectic, mDBC";
+        let (r, un) = martin_moyce_run(
+            variant,
+            format!("a/{n}"),
+            mm.build()?,
+            WendlandC2::new(1.5 * mm.dx)?,
+            SolverConfig {
+                boundary: mdbc(),
+                ..base.clone()
+            },
+            false,
+        )?;
+        let _ = writeln!(
+            notes,
+            "- Martin & Moyce a/{n}, {variant}: {:.3} a shifted, {un:.3} a unshifted.",
+            r.error
+        );
+        rows.push(r);
+    }
     let n = 20;
     let mm = MartinMoyce {
         dx: a / n as f64,
@@ -387,17 +473,26 @@ fn martin_moyce(quick: bool, notes: &mut String) -> Result<Case, BoxErr> {
 fn stoker(quick: bool, notes: &mut String) -> Result<Case, BoxErr> {
     let mut rows = Vec::new();
     let instants = [0.3, 0.4, 0.5, 0.6];
-    let runs: Vec<(usize, bool)> = if quick {
-        vec![(2, false)]
+    let runs: Vec<(usize, bool, bool)> = if quick {
+        vec![(2, false, false), (2, false, true)]
     } else {
-        vec![(2, false), (3, false), (5, false), (5, true)]
+        vec![
+            (2, false, false),
+            (3, false, false),
+            (5, false, false),
+            (5, true, false),
+            (2, false, true),
+            (3, false, true),
+            (5, false, true),
+            (5, true, true),
+        ]
     };
-    for (layers, verlet) in runs {
+    for (layers, verlet, with_mdbc) in runs {
         let mut case = DamBreakBed::study(0.018);
         case.dx = 0.018 / layers as f64;
         let st = Stoker::new(case.water_depth, case.bed_depth, G)?;
         let thr = 0.5 * (case.bed_depth + st.hm);
-        let cfg = if verlet {
+        let mut cfg = if verlet {
             SolverConfig {
                 integrator: Integrator::Verlet { euler_interval: 40 },
                 ..config()
@@ -405,10 +500,14 @@ fn stoker(quick: bool, notes: &mut String) -> Result<Case, BoxErr> {
         } else {
             config()
         };
-        let variant = if verlet {
-            "PEO layer 0.018 m, verlet"
-        } else {
-            "PEO layer 0.018 m, symplectic"
+        if with_mdbc {
+            cfg.boundary = mdbc();
+        }
+        let variant = match (verlet, with_mdbc) {
+            (true, false) => "PEO layer 0.018 m, verlet",
+            (false, false) => "PEO layer 0.018 m, symplectic",
+            (true, true) => "PEO layer 0.018 m, verlet, mDBC",
+            (false, true) => "PEO layer 0.018 m, symplectic, mDBC",
         };
         let mut s = Solver::new(
             case.build::<Newtonian>()?,
@@ -597,7 +696,7 @@ fn run() -> Result<(), BoxErr> {
     let mut cases = Vec::new();
     let started = std::time::Instant::now();
     if want("hydrostatic") {
-        cases.push(hydrostatic(q)?);
+        cases.push(hydrostatic(q, &mut notes)?);
     }
     if want("poiseuille") {
         cases.push(poiseuille(q)?);
@@ -662,6 +761,23 @@ fn run() -> Result<(), BoxErr> {
             "Observed order over the resolution series: {}.\n",
             ord.map_or("n/a".into(), |o| format!("{o:.2}"))
         );
+        // Every other variant with a resolution series of its own.
+        let mut seen: Vec<&str> = vec![c.rows[0].variant.as_str()];
+        for r in &c.rows {
+            if seen.contains(&r.variant.as_str()) {
+                continue;
+            }
+            seen.push(&r.variant);
+            let same: Vec<&Row> = c.rows.iter().filter(|x| x.variant == r.variant).collect();
+            if same.len() >= 2 {
+                let _ = writeln!(
+                    md,
+                    "Observed order, {}: {}.\n",
+                    r.variant,
+                    order(&same).map_or("n/a".into(), |o| format!("{o:.2}"))
+                );
+            }
+        }
         let pts: Vec<(f64, f64)> = series_rows.iter().map(|r| (r.wall, r.error)).collect();
         let others: Vec<(String, Vec<(f64, f64)>)> = c
             .rows

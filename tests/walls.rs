@@ -177,7 +177,8 @@ fn tank_at_rest_on_mdbc_walls_is_hydrostatic() {
         }
     }
     let profile = dev / n as f64 / (rho_g * tank.depth);
-    let gap = lowest - 0.5 * dx;
+    // The gap: height of the lowest fluid particle above the floor face.
+    let gap = lowest;
     let floor = floor_sum / n_floor as f64 / (rho_g * tank.depth) - 1.0;
     let speed = vmax / (G * tank.depth).sqrt();
     println!(
@@ -195,9 +196,10 @@ fn tank_at_rest_on_mdbc_walls_is_hydrostatic() {
     assert!(profile < 0.02, "profile deviation {profile}");
     // The floor sensor reads ρ0 g H within 3 %.
     assert!(floor.abs() < 0.03, "floor pressure error {floor}");
-    // The lowest row rests at Δx/2 above the face (its lattice position)
-    // within 0.6 Δx: no DBC gap, no penetration.
-    assert!(gap.abs() < 0.6 * dx, "gap {}", gap / dx);
+    // The lowest row rests at about Δx/2 above the face (its lattice
+    // position), at most 0.6 Δx (DBC's gap is 1.5–2 Δx in a dam break),
+    // and does not sink towards the wall particles (0.3 Δx).
+    assert!(gap < 0.6 * dx && gap > 0.3 * dx, "gap {}", gap / dx);
     // At rest to 1 % of sqrt(gH).
     assert!(speed < 0.01, "max speed {speed}");
 }

@@ -96,6 +96,14 @@ pub(crate) fn ghost_offsets<const D: usize>(
                             q[d] = q[d].clamp(bx.lo[d], bx.hi[d]);
                         }
                         q[axis] = if side == 0 { bx.lo[axis] } else { bx.hi[axis] };
+                        // Along a periodic x the domain's ends are no faces:
+                        // the box goes on past them.
+                        if axis == 0
+                            && periodic_x
+                            && ((q[0] - dlo[0]).abs() < eps || (q[0] - dhi[0]).abs() < eps)
+                        {
+                            continue;
+                        }
                         // Just outside the face, and past the edge where
                         // the projection was clamped (so that a point on a
                         // seam between two boxes counts as covered).

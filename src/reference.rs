@@ -302,3 +302,96 @@ mod tests {
         assert!((area - 0.01).abs() < 1e-5, "{area}");
     }
 }
+
+/// A pressure series of Lobovsky et al. (2014), H = 0.3 m: `(t*, p*)` with
+/// `t* = t sqrt(g/H)` and `p* = p/(ρ g H)`, from
+/// `lobovsky_2014_H0.3_pressure_sensor<name>.csv` (`name` 1, 2, 2L, 3, 4).
+pub fn lobovsky_pressure(name: &str) -> Result<Vec<(f64, f64)>, String> {
+    let t = Table::read(
+        &validation_dir().join(format!("lobovsky_2014_H0.3_pressure_sensor{name}.csv")),
+    )?;
+    let ts = t.column("t_nondim")?;
+    let ps = t.column("p_over_rhogH")?;
+    Ok(ts.into_iter().zip(ps).collect())
+}
+
+/// The first impact of a wall-pressure series `(t*, p*)` (dimensionless as
+/// in [`lobovsky_pressure`]), measured the same way on a simulation and on
+/// the experiment.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Impact {
+    /// Arrival: the first `t*` with `p* ≥ 0.1`.
+    pub arrival: f64,
+    /// Largest `p*` within 0.5 of the arrival.
+    pub peak: f64,
+    /// Its `t*`.
+    pub peak_time: f64,
+    /// Largest `p*` of the series averaged over a sliding window (see
+    /// [`Impact::of`]) within 0.5 of the arrival: the weakly compressible
+    /// fluid rings at its acoustic period at impact, a sensor of finite size
+    /// and bandwidth does not.
+    pub averaged_peak: f64,
+    /// Its `t*` (the window's centre).
+    pub averaged_peak_time: f64,
+    /// Pressure impulse `∫ p* dt*` over `[arrival, arrival + 1]`
+    /// (trapezoidal; in SI multiply by `ρ g H sqrt(H/g)`, Pa·s).
+    pub impulse: f64,
+}
+
+impl Impact {
+    /// The impact of `series` (sorted by time), with the averaged peak over
+    /// windows of `window` in `t*`; `None` when `p*` never reaches 0.1 or
+    /// the series ends before `arrival + 1`.
+    pub fn of(series: &[(f64, f64)], window: f64) -> Option<Self> {
+        let k = series.iter().position(|&(_, p)| p >= 0.1)?;
+        let arrival = series[k].0;
+        if series.last()?.0 < arrival + 1.0 {
+            return None;
+        }
+        let (mut peak, mut peak_time) = (f64::NEG_INFINITY, arrival);
+        let mut impulse = 0.0;
+        // Cumulative trapezoidal integral from the arrival, for the
+        // sliding averages.
+        let mut cum = vec![0.0];
+        for w in series[k..].windows(2) {
+            let ((t0, p0), (t1, p1)) = (w[0], w[1]);
+            if t0 <= arrival + 0.5 && p0 > peak {
+                (peak, peak_time) = (p0, t0);
+            }
+            if t1 <= arrival + 1.0 {
+                impulse += 0.5 * (p0 + p1) * (t1 - t0);
+            }
+            cum.push(cum[cum.len() - 1] + 0.5 * (p0 + p1) * (t1 - t0));
+        }
+        let ts: Vec<f64> = series[k..].iter().map(|s| s.0).collect();
+        let (mut averaged_peak, mut averaged_peak_time) = (f64::NEG_INFINITY, arrival);
+        let mut j = 0;
+        for i in 0..ts.len() {
+            if ts[i] > arrival + 0.5 {
+                break;
+            }
+            while j < ts.len() && ts[j] < ts[i] + window {
+                j += 1;
+            }
+            if j >= ts.len() {
+                break;
+            }
+            let span = ts[j] - ts[i];
+            if span > 0.0 {
+                let avg = (cum[j] - cum[i]) / span;
+                if avg > averaged_peak {
+                    averaged_peak = avg;
+                    averaged_peak_time = 0.5 * (ts[i] + ts[j]);
+                }
+            }
+        }
+        Some(Self {
+            arrival,
+            peak,
+            peak_time,
+            averaged_peak,
+            averaged_peak_time,
+            impulse,
+        })
+    }
+}

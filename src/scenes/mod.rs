@@ -5,12 +5,14 @@ mod benchmarks;
 mod bingham_column;
 mod cost_case;
 mod dam_break_bed;
+mod lobovsky;
 mod two_fluids;
 
 pub use benchmarks::{Channel, ChannelDrive, HydrostaticTank, MartinMoyce, TwoLayerTank, G};
 pub use bingham_column::BinghamColumn;
 pub use cost_case::CostCase;
 pub use dam_break_bed::{BedKind, DamBreakBed};
+pub use lobovsky::Lobovsky;
 pub use two_fluids::{Contents, Difference, FluidGauges, GaugeTrace, Separation, TwoFluidsWall};
 
 use crate::rheology::{Bingham, Newtonian, Rheology, RheologyError};

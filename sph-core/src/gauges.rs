@@ -93,8 +93,10 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
     /// above it (the DBC gap is 1.5–2 Δx). So a splash blob flying over the
     /// probe does not count, and a dry probe reads the floor height. The
     /// floor is the top face of the stack of boundary particles under the
-    /// line (within Δx/2 of it, contiguous from the lowest one), or the
-    /// bottom of the domain where there is none.
+    /// line (within Δx/2 of it, contiguous from the lowest one; the lowest
+    /// of the columns it touches, so that a line along a side wall's face
+    /// does not take the wall for the floor), or the bottom of the domain
+    /// where there is none.
     pub fn level_at_point(&self, point: &SVector<f64, D>) -> f64 {
         let p = self.particles();
         let k = self.kernel();
@@ -108,28 +110,43 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
                 .sum::<f64>()
                 .sqrt()
         };
-        // The floor: boundary particles under the line, contiguous upwards
-        // from the lowest.
-        let mut walls: Vec<f64> = (0..p.len())
-            .filter(|&i| {
-                !p.kind[i].is_fluid() && horizontal(&p.position[i]) <= 0.5 * dx + 1e-9 * dx
+        // The floor: for each column of boundary particles within Δx/2 of
+        // the line, the top of its stack contiguous upwards from its lowest
+        // particle; the lowest such top (a line along a side wall's face
+        // touches the wall's column and the floor's: the floor counts).
+        let mut walls: Vec<(i64, f64)> = (0..p.len())
+            .filter(|&i| !p.kind[i].is_fluid() && horizontal(&p.position[i]) <= (0.5 + 1e-9) * dx)
+            .map(|i| {
+                let x = &p.position[i];
+                // Column key: the horizontal coordinates in units of Δx/4.
+                let key = (0..z).fold(0i64, |acc, d| {
+                    acc.wrapping_mul(1_000_003)
+                        .wrapping_add((x[d] / (0.25 * dx)).round() as i64)
+                });
+                (key, x[z])
             })
-            .map(|i| p.position[i][z])
             .collect();
-        walls.sort_by(f64::total_cmp);
-        let floor = match walls.first() {
-            None => lo[z],
-            Some(&first) => {
-                let mut top = first;
-                for &y in &walls[1..] {
-                    if y - top > 1.5 * dx {
-                        break;
-                    }
-                    top = y;
+        walls.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
+        let mut floor = f64::INFINITY;
+        let mut j = 0;
+        while j < walls.len() {
+            let key = walls[j].0;
+            let mut top = walls[j].1;
+            let mut stacked = true;
+            j += 1;
+            while j < walls.len() && walls[j].0 == key {
+                if stacked && walls[j].1 - top <= 1.5 * dx {
+                    top = walls[j].1;
+                } else {
+                    stacked = false;
                 }
-                top + 0.5 * dx
+                j += 1;
             }
-        };
+            floor = floor.min(top + 0.5 * dx);
+        }
+        if !floor.is_finite() {
+            floor = lo[z];
+        }
         // Fluid within one support of the line, by height.
         let mut strip: Vec<(f64, f64, SVector<f64, D>)> = (0..p.len())
             .filter(|&i| p.kind[i].is_fluid() && horizontal(&p.position[i]) < support)

@@ -164,9 +164,26 @@ pub(crate) fn fit_at<K: Kernel<D>, const D: usize>(
     let inv_h = f64x2::splat(1.0 / h);
     // Upper triangle of A over the D + 1 basis functions, the fitted
     // field's and the velocity's right-hand sides.
-    let mut am = [[f64x2::ZERO; 4]; 4];
+    let mut am = [f64x2::ZERO; 10];
     let mut rhs = [f64x2::ZERO; 4];
     let mut vrhs = [[f64x2::ZERO; 4]; D];
+    // The upper triangle of the (D + 1) × (D + 1) moment matrix, flat.
+    let tri: &[(usize, usize)] = match D {
+        1 => &[(0, 0), (0, 1), (1, 1)],
+        2 => &[(0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)],
+        _ => &[
+            (0, 0),
+            (0, 1),
+            (0, 2),
+            (0, 3),
+            (1, 1),
+            (1, 2),
+            (1, 3),
+            (2, 2),
+            (2, 3),
+            (3, 3),
+        ],
+    };
     runs.clear();
     grid.for_each_segment(point, |k0, k1, shift| {
         if !pk.dry(k0, k1) {
@@ -189,10 +206,8 @@ pub(crate) fn fit_at<K: Kernel<D>, const D: usize>(
             for i in 0..=D {
                 wp[i] = p[i] * w;
             }
-            for i in 0..=D {
-                for j in i..=D {
-                    am[i][j] += wp[i] * p[j];
-                }
+            for (m, &(i, j)) in am.iter_mut().zip(tri) {
+                *m += wp[i] * p[j];
             }
             let f = field(k);
             for i in 0..=D {
@@ -210,12 +225,10 @@ pub(crate) fn fit_at<K: Kernel<D>, const D: usize>(
     );
     let n = D + 1;
     let mut a = [[0.0; 4]; 4];
-    for i in 0..n {
-        for j in i..n {
-            let v = hsum(am[i][j]);
-            a[i][j] = v;
-            a[j][i] = v;
-        }
+    for (m, &(i, j)) in am.iter().zip(tri) {
+        let v = hsum(*m);
+        a[i][j] = v;
+        a[j][i] = v;
     }
     let b: [f64; 4] = std::array::from_fn(|i| if i < n { hsum(rhs[i]) } else { 0.0 });
     let vb: [[f64; 4]; D] = std::array::from_fn(|d| {
@@ -265,6 +278,11 @@ pub(crate) fn fit_at<K: Kernel<D>, const D: usize>(
 /// the velocity in the viscous terms into `vel_out` (fluid particles: their
 /// own velocity; their `rho_out` entries are left as they are).
 ///
+/// A boundary particle whose wall face is farther than `support − Δx/2`
+/// (`spacing` = Δx) has no fluid within its support while the fluid stays
+/// outside the walls (the outer layer of a 3-layer wall with h ≥ 1.25 Δx):
+/// it is left at rest density without a fit, counted as dry.
+///
 /// `ghost(k)` is the ghost offset `r_g − r_b` of sorted index `k`,
 /// `wall_rest(k)` the rest density of its phase, `fluid_rest[phase]` the
 /// fluids'. Each particle is computed alone, so the result does not depend
@@ -280,32 +298,40 @@ pub(crate) fn mdbc_pass<K: Kernel<D>, const D: usize>(
     slip: Option<Slip>,
     rho_out: &mut [f64],
     vel_out: &mut [Vec<f64>; D],
+    rel_scratch: &mut Vec<f64>,
+    spacing: f64,
 ) -> MdbcStats {
     let n = grid.sorted().len();
+    let support = kernel.support_radius();
     let lanes = pk.lanes(n);
     let pk = &lanes;
-    // ρ/ρ0 of the fluid lanes (walls are masked out); one rest density for
-    // every fluid needs no per-lane lookup.
+    // ρ/ρ0 of the fluid lanes (walls are masked out); with one rest density
+    // for every fluid no per-lane lookup, else a pass that writes it.
     let uniform = fluid_rest
         .iter()
         .all(|r| *r == fluid_rest[0])
         .then(|| f64x2::splat(1.0 / fluid_rest[0]));
-    let rel = |k: usize| {
-        let rho = load(pk.density, k);
-        match uniform {
-            Some(inv) => rho * inv,
-            None => {
-                let t = load(pk.tag, k).to_array();
-                let r0 = t.map(|t| {
-                    if t >= 0.0 {
-                        fluid_rest[t as usize]
+    if uniform.is_none() {
+        rel_scratch.resize(n + crate::forces::LANES, 0.0);
+        rel_scratch[..n]
+            .par_chunks_mut(4 * CHUNK)
+            .enumerate()
+            .for_each(|(c, out)| {
+                for (j, o) in out.iter_mut().enumerate() {
+                    let k = c * 4 * CHUNK + j;
+                    let t = pk.tag[k];
+                    *o = if t >= 0.0 {
+                        pk.density[k] / fluid_rest[t as usize]
                     } else {
-                        1.0
-                    }
-                });
-                rho / f64x2::new(r0)
-            }
-        }
+                        0.0
+                    };
+                }
+            });
+    }
+    let rel_arr = &*rel_scratch;
+    let rel = |k: usize| match uniform {
+        Some(inv) => load(pk.density, k) * inv,
+        None => load(rel_arr, k),
     };
     let with_velocity = slip.is_some();
     // The velocity arrays are split into the same chunks as the densities.
@@ -343,8 +369,19 @@ pub(crate) fn mdbc_pass<K: Kernel<D>, const D: usize>(
                 }
                 let rb = SVector::<f64, D>::from_fn(|d, _| pk.pos[d][k]);
                 let off = ghost(k);
-                let rg = rb + off;
-                let fit = fit_at(kernel, grid, pk, &rg, &mut runs, rel, with_velocity);
+                // A boundary particle a support radius from the fluid
+                // region (the fluid's particles rest Δx/2 inside it; the
+                // wall face is |off|/2 away) has no fluid neighbour: no fit.
+                let fit = if 0.5 * off.norm() + 0.5 * spacing >= support {
+                    GhostFit {
+                        value: f64::NAN,
+                        gradient: SVector::zeros(),
+                        velocity: SVector::zeros(),
+                        order: 2,
+                    }
+                } else {
+                    fit_at(kernel, grid, pk, &(rb + off), &mut runs, rel, with_velocity)
+                };
                 let rho0 = wall_rest(k);
                 let (value, vg) = match fit.order {
                     2 => {

@@ -192,6 +192,8 @@ struct Ctx<'a, K, E, R, const D: usize> {
     phase: &'a [u8],
     kind: &'a [ParticleKind],
     id: &'a [u32],
+    /// Lattice spacing Δx (m).
+    spacing: f64,
     /// Ghost offsets by particle id (empty without mDBC).
     wall_ghost: &'a [SVector<f64, D>],
     gravity: SVector<f64, D>,
@@ -208,6 +210,9 @@ struct MdbcState<const D: usize> {
     cell_density: Vec<f64>,
     /// Boundary densities in storage order (kg/m³).
     density: Vec<f64>,
+    /// ρ/ρ0 of the fluid in cell order, for scenes whose fluids differ in
+    /// rest density.
+    relative: Vec<f64>,
     /// Counters summed over every evaluation.
     stats: MdbcStats,
 }
@@ -388,6 +393,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
                 ghost: scene.wall_ghost,
                 cell_density: vec![0.0; n],
                 density: vec![0.0; n],
+                relative: Vec::new(),
                 stats: MdbcStats::default(),
             };
         }
@@ -708,6 +714,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             gravity,
             any_viscosity,
             mdbc,
+            spacing,
             ..
         } = self;
         let ctx = Ctx {
@@ -719,6 +726,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             phase: &particles.phase,
             kind: &particles.kind,
             id: &particles.id,
+            spacing: *spacing,
             wall_ghost: &mdbc.ghost,
             gravity: *gravity,
             any_viscosity: *any_viscosity,
@@ -752,7 +760,12 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             sums,
             out,
             profile,
-            (&mut mdbc.cell_density, &mut mdbc.density, &mut mdbc.stats),
+            (
+                &mut mdbc.cell_density,
+                &mut mdbc.density,
+                &mut mdbc.relative,
+                &mut mdbc.stats,
+            ),
         );
         match result {
             Ok(stats) => {
@@ -1343,7 +1356,12 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
     sums: &mut Sums<D>,
     rates: &mut [Rates<D>],
     prof: &mut StepProfile,
-    (mdbc_cell, mdbc_storage, mdbc_stats): (&mut [f64], &mut [f64], &mut MdbcStats),
+    (mdbc_cell, mdbc_storage, mdbc_rel, mdbc_stats): (
+        &mut [f64],
+        &mut [f64],
+        &mut Vec<f64>,
+        &mut MdbcStats,
+    ),
 ) -> Result<RateStats, usize> {
     let mut clock = Instant::now();
     let mut lap = |slot: &mut f64| {
@@ -1487,22 +1505,47 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
             viscous.then_some(slip),
             mdbc_cell,
             visc_scratch,
+            mdbc_rel,
+            ctx.spacing,
         );
         *mdbc_stats = mdbc_stats.merge(st);
-        for k in 0..n {
-            if pk.tag[k] < 0.0 {
-                let r = mdbc_cell[k];
-                pk.density[k] = r;
-                pk.inv_density[k] = 1.0 / r;
-                pk.volume[k] = pk.mass[k] / r;
+        // Into the packed arrays, and back to storage order, in parts.
+        let len = part_len(n);
+        let mdbc_cell = &*mdbc_cell;
+        let Packed {
+            density,
+            inv_density,
+            volume,
+            mass: pk_mass,
+            tag,
+            ..
+        } = &mut *pk;
+        let parts = density[..n]
+            .chunks_mut(len)
+            .zip(inv_density[..n].chunks_mut(len))
+            .zip(volume[..n].chunks_mut(len))
+            .enumerate();
+        let (pk_mass, tag) = (&*pk_mass, &*tag);
+        run_parts(parts, |(c, ((rho, inv), vol))| {
+            for (j, ((rho, inv), vol)) in rho.iter_mut().zip(inv).zip(vol).enumerate() {
+                let k = c * len + j;
+                if tag[k] < 0.0 {
+                    let r = mdbc_cell[k];
+                    *rho = r;
+                    *inv = 1.0 / r;
+                    *vol = pk_mass[k] / r;
+                }
             }
-        }
+        });
         let rank = grid.rank();
-        for (a, out) in mdbc_storage.iter_mut().enumerate() {
-            if !fluid(a) {
-                *out = mdbc_cell[rank[a] as usize];
+        run_parts(mdbc_storage.chunks_mut(len).enumerate(), |(c, out)| {
+            for (j, o) in out.iter_mut().enumerate() {
+                let a = c * len + j;
+                if !fluid(a) {
+                    *o = mdbc_cell[rank[a] as usize];
+                }
             }
-        }
+        });
         lap(&mut prof.boundary);
         let Packed {
             pressure, density, ..

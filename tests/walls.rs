@@ -75,12 +75,12 @@ fn ghost_nodes_of_a_tank_with_a_gate() {
     // Tops of the side walls: through their inner top corner.
     assert!(near(ghost_of(&scene, [-0.05, 0.95]), [0.05, 1.05]));
     // The gate: each half towards its own side, its top corners through
-    // the corner point, its bottom row sideways (the floor covers it).
+    // the corner point, its bottom corners too (it leaves the floor).
     assert!(near(ghost_of(&scene, [0.45, 0.25]), [0.35, 0.25]));
     assert!(near(ghost_of(&scene, [0.55, 0.25]), [0.65, 0.25]));
     assert!(near(ghost_of(&scene, [0.45, 0.55]), [0.35, 0.65]));
     assert!(near(ghost_of(&scene, [0.55, 0.55]), [0.65, 0.65]));
-    assert!(near(ghost_of(&scene, [0.45, 0.05]), [0.35, 0.05]));
+    assert!(near(ghost_of(&scene, [0.45, 0.05]), [0.35, -0.05]));
     // The floor under the gate faces up: the gate leaves.
     assert!(near(ghost_of(&scene, [0.45, -0.05]), [0.45, 0.05]));
 

@@ -267,7 +267,7 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
                 SolidBox::new(
                     SVector::from(lo),
                     SVector::from(hi),
-                    kind == ParticleKind::MovingWall,
+                    (kind == ParticleKind::MovingWall).then_some(motion),
                 ),
                 first..first + pts.len(),
             ));

@@ -18,10 +18,11 @@
 //! near (the middle layer of a wall with fluid on either side), the one with
 //! more fluid particles near its ghost in the initial state wins.
 //!
-//! Fixed walls are exposed where a moving box covers them at the start (the
-//! floor under a gate): the gate leaves, the floor stays. A moving box's
-//! faces are covered by every box. The ghost offset `r_g − r_b` is stored, so
-//! it moves with a moving wall.
+//! A face counts as covered only by a box that moves with it (fixed walls by
+//! fixed walls, a moving box by boxes of the same motion): the floor under a
+//! gate faces up, and so does the gate's bottom face down, since the gate
+//! leaves the floor. The ghost offset `r_g − r_b` is stored, so it moves with
+//! a moving wall.
 
 use nalgebra::SVector;
 
@@ -30,8 +31,8 @@ use nalgebra::SVector;
 pub(crate) struct SolidBox<const D: usize> {
     pub lo: SVector<f64, D>,
     pub hi: SVector<f64, D>,
-    /// Whether the box follows a prescribed motion.
-    pub moving: bool,
+    /// The prescribed motion the box follows (`None` for a fixed wall).
+    pub motion: Option<u16>,
     /// Which faces may hold fluid, `[axis][side]` (side 0 the lower): all of
     /// a wall box's; the inner ones (and the tops of side walls) of a tank's.
     pub wet: [[bool; 2]; D],
@@ -39,11 +40,11 @@ pub(crate) struct SolidBox<const D: usize> {
 
 impl<const D: usize> SolidBox<D> {
     /// A box all of whose faces may hold fluid.
-    pub fn new(lo: SVector<f64, D>, hi: SVector<f64, D>, moving: bool) -> Self {
+    pub fn new(lo: SVector<f64, D>, hi: SVector<f64, D>, motion: Option<u16>) -> Self {
         Self {
             lo,
             hi,
-            moving,
+            motion,
             wet: [[true; 2]; D],
         }
     }
@@ -84,7 +85,7 @@ pub(crate) fn ghost_offsets<const D: usize>(
         .iter()
         .map(|&(rb, own)| {
             cands.clear();
-            let own_moving = boxes[own].moving;
+            let own_motion = boxes[own].motion;
             for bx in boxes {
                 for axis in 0..D {
                     for side in 0..2 {
@@ -121,11 +122,12 @@ pub(crate) fn ghost_offsets<const D: usize>(
                         if !in_domain {
                             continue;
                         }
-                        // Covered by a solid box (a fixed wall is not
-                        // covered by a moving one).
+                        // Covered by a solid box that moves with this one
+                        // (a gate leaves the floor it stands on, and the
+                        // floor the gate).
                         let covered = boxes
                             .iter()
-                            .any(|o| (own_moving || !o.moving) && o.contains(&out, 0.5 * eps));
+                            .any(|o| o.motion == own_motion && o.contains(&out, 0.5 * eps));
                         if covered {
                             continue;
                         }
@@ -198,7 +200,7 @@ mod tests {
     use nalgebra::Vector2;
 
     fn bx(lo: [f64; 2], hi: [f64; 2], moving: bool) -> SolidBox<2> {
-        SolidBox::new(Vector2::from(lo), Vector2::from(hi), moving)
+        SolidBox::new(Vector2::from(lo), Vector2::from(hi), moving.then_some(0))
     }
 
     fn only(mut b: SolidBox<2>, wet: &[(usize, usize)]) -> SolidBox<2> {
@@ -259,8 +261,11 @@ mod tests {
         // Top corners: through the corner point.
         assert!(close(ghost([0.55, 0.55], 3, &b), [0.45, 0.65]));
         assert!(close(ghost([0.75, 0.55], 3, &b), [0.85, 0.65]));
-        // Bottom row: the floor covers the gate's lower face.
-        assert!(close(ghost([0.55, 0.05], 3, &b), [0.45, 0.05]));
+        // Bottom row: the gate leaves the floor, so its lower face is a face
+        // (the corner particle through the corner point, the middle one
+        // downwards).
+        assert!(close(ghost([0.55, 0.05], 3, &b), [0.45, -0.05]));
+        assert!(close(ghost([0.65, 0.05], 3, &b), [0.65, -0.05]));
         // The floor under the gate is mirrored upwards (the gate leaves).
         assert!(close(ghost([0.65, -0.05], 0, &b), [0.65, 0.05]));
     }

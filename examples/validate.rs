@@ -38,6 +38,10 @@ struct Row {
     wall: f64,
     ns: f64,
     error: f64,
+    /// The Martin & Moyce front `(t, x)` (empty for other cases).
+    front: Vec<(f64, f64)>,
+    /// The Martin & Moyce floor gap at the end, in Δx (NaN for others).
+    gap: f64,
 }
 
 struct Case {
@@ -65,6 +69,8 @@ fn row<K: Kernel<2>, R: Rheology>(
         wall: m.wall_time,
         ns: m.ns_per_particle_step(),
         error,
+        front: Vec::new(),
+        gap: f64::NAN,
     }
 }
 
@@ -322,7 +328,48 @@ fn martin_moyce_run<K: Kernel<2>>(
     })?;
     let (shifted, _) = martin_moyce_error(&front, MartinMoyce::A, G, 0.175)?;
     let (unshifted, _) = martin_moyce_error(&front, MartinMoyce::A, G, 0.0)?;
-    Ok((row("martin_moyce", variant, res, &s, shifted), unshifted))
+    let mut r = row("martin_moyce", variant, res, &s, shifted);
+    r.front = front;
+    r.gap = floor_gap(&s, 0.0, 3.0 * MartinMoyce::A);
+    Ok((r, unshifted))
+}
+
+/// The gap of a flow over the floor (face at y = 0): the height of the
+/// lowest fluid particle in each Δx-wide column over `[x0, x1]`, averaged
+/// over the columns that hold fluid, in Δx.
+fn floor_gap<K: Kernel<2>, R: Rheology>(s: &Solver<K, Tait, R, 2>, x0: f64, x1: f64) -> f64 {
+    let dx = s.particle_spacing();
+    let n = ((x1 - x0) / dx).ceil() as usize;
+    let mut low = vec![f64::INFINITY; n];
+    let p = s.particles();
+    for i in 0..p.len() {
+        let x = p.position[i];
+        if p.kind[i].is_fluid() && x[0] >= x0 && x[0] < x1 {
+            let c = (((x[0] - x0) / dx) as usize).min(n - 1);
+            low[c] = low[c].min(x[1]);
+        }
+    }
+    let wet: Vec<f64> = low.into_iter().filter(|v| v.is_finite()).collect();
+    wet.iter().sum::<f64>() / wet.len().max(1) as f64 / dx
+}
+
+/// Self-convergence of the Martin & Moyce front: the mean |Z_coarse −
+/// Z_fine| between two successive resolutions of one variant at the times
+/// of the table's points, in a.
+fn front_difference(coarse: &Row, fine: &Row) -> Option<f64> {
+    let a = MartinMoyce::A;
+    let scale = (2.0 * G / a).sqrt();
+    let table = sph::reference::martin_moyce_surge().ok()?;
+    let at = |r: &Row, t: f64| {
+        let ts: Vec<f64> = r.front.iter().map(|p| p.0 * scale + 0.175).collect();
+        let zs: Vec<f64> = r.front.iter().map(|p| p.1 / a).collect();
+        sph::reference::interpolate(&ts, &zs, t)
+    };
+    let d: Vec<f64> = table
+        .iter()
+        .filter_map(|&(t, _)| Some((at(coarse, t)? - at(fine, t)?).abs()))
+        .collect();
+    (!d.is_empty()).then(|| d.iter().sum::<f64>() / d.len() as f64)
 }
 
 fn martin_moyce(quick: bool, notes: &mut String) -> Result<Case, BoxErr> {
@@ -348,8 +395,8 @@ fn martin_moyce(quick: bool, notes: &mut String) -> Result<Case, BoxErr> {
         )?;
         let _ = writeln!(
             notes,
-            "- Martin & Moyce a/{n}: {:.3} a shifted, {un:.3} a unshifted.",
-            r.error
+            "- Martin & Moyce a/{n}: {:.3} a shifted, {un:.3} a unshifted; floor gap at 0.19 s {:.2} Δx.",
+            r.error, r.gap
         );
         rows.push(r);
     }
@@ -365,8 +412,8 @@ fn martin_moyce(quick: bool, notes: &mut String) -> Result<Case, BoxErr> {
         )?;
         let _ = writeln!(
             notes,
-            "- Martin & Moyce a/80: {:.3} a shifted, {un:.3} a unshifted.",
-            r.error
+            "- Martin & Moyce a/80: {:.3} a shifted, {un:.3} a unshifted; floor gap at 0.19 s {:.2} Δx.",
+            r.error, r.gap
         );
         rows.push(r);
     }
@@ -393,10 +440,29 @@ fn martin_moyce(quick: bool, notes: &mut String) -> Result<Case, BoxErr> {
         )?;
         let _ = writeln!(
             notes,
-            "- Martin & Moyce a/{n}, {variant}: {:.3} a shifted, {un:.3} a unshifted.",
-            r.error
+            "- Martin & Moyce a/{n}, {variant}: {:.3} a shifted, {un:.3} a unshifted; floor gap at 0.19 s {:.2} Δx.",
+            r.error, r.gap
         );
         rows.push(r);
+    }
+    // Self-convergence: successive resolutions of each series.
+    for variant in [
+        "wendland, δ-SPH, symplectic",
+        "wendland, δ-SPH, symplectic, mDBC",
+    ] {
+        let series: Vec<&Row> = rows.iter().filter(|r| r.variant == variant).collect();
+        let diffs: Vec<String> = series
+            .windows(2)
+            .filter_map(|w| {
+                front_difference(w[0], w[1])
+                    .map(|d| format!("{}–{}: {d:.3} a", w[0].resolution, w[1].resolution))
+            })
+            .collect();
+        let _ = writeln!(
+            notes,
+            "- Martin & Moyce self-convergence, {variant} (mean |Z_coarse − Z_fine| at the table's times): {}.",
+            diffs.join(", ")
+        );
     }
     let n = 20;
     let mm = MartinMoyce {

@@ -81,7 +81,8 @@ fn inverse(a: &[[f64; 4]; 4], n: usize) -> Option<[[f64; 4]; 4]> {
                 p = r;
             }
         }
-        if !(m[p][c].abs() > 0.0) {
+        // A zero (or NaN) pivot: singular.
+        if m[p][c].abs().partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
             return None;
         }
         m.swap(c, p);

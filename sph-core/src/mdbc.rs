@@ -279,10 +279,14 @@ pub(crate) fn fit_at<K: Kernel<D>, const D: usize>(
 /// the velocity in the viscous terms into `vel_out` (fluid particles: their
 /// own velocity; their `rho_out` entries are left as they are).
 ///
-/// A boundary particle whose wall face is farther than `support − Δx/2`
-/// (`spacing` = Δx) has no fluid within its support while the fluid stays
-/// outside the walls (the outer layer of a 3-layer wall with h ≥ 1.25 Δx):
-/// it is left at rest density without a fit, counted as dry.
+/// A boundary particle is fitted where `wanted(k)`: the solver asks for
+/// those that had a fluid neighbour in the last evaluation (all of them in
+/// the first). The others have no fluid within their support, so their
+/// density acts on nothing; they are left at rest density and counted as
+/// dry. A particle the fluid reaches is fitted from the next evaluation on,
+/// a time step later. (Leaving the outer layer of a 3-layer wall at rest
+/// density for good, on geometry alone, moved the Lobovsky impulse at H/60
+/// from −4 % to −10 %: in an impact the fluid comes within its reach.)
 ///
 /// `ghost(k)` is the ghost offset `r_g − r_b` of sorted index `k`,
 /// `wall_rest(k)` the rest density of its phase, `fluid_rest[phase]` the
@@ -294,16 +298,15 @@ pub(crate) fn mdbc_pass<K: Kernel<D>, const D: usize>(
     grid: &NeighbourGrid<D>,
     pk: &Packed<D>,
     ghost: impl Fn(usize) -> SVector<f64, D> + Sync,
+    wanted: impl Fn(usize) -> bool + Sync,
     wall_rest: impl Fn(usize) -> f64 + Sync,
     fluid_rest: &[f64],
     slip: Option<Slip>,
     rho_out: &mut [f64],
     vel_out: &mut [Vec<f64>; D],
     rel_scratch: &mut Vec<f64>,
-    spacing: f64,
 ) -> MdbcStats {
     let n = grid.sorted().len();
-    let support = kernel.support_radius();
     let lanes = pk.lanes(n);
     let pk = &lanes;
     // ρ/ρ0 of the fluid lanes (walls are masked out); with one rest density
@@ -370,18 +373,15 @@ pub(crate) fn mdbc_pass<K: Kernel<D>, const D: usize>(
                 }
                 let rb = SVector::<f64, D>::from_fn(|d, _| pk.pos[d][k]);
                 let off = ghost(k);
-                // A boundary particle a support radius from the fluid
-                // region (the fluid's particles rest Δx/2 inside it; the
-                // wall face is |off|/2 away) has no fluid neighbour: no fit.
-                let fit = if 0.5 * off.norm() + 0.5 * spacing >= support {
+                let fit = if wanted(k) {
+                    fit_at(kernel, grid, pk, &(rb + off), &mut runs, rel, with_velocity)
+                } else {
                     GhostFit {
                         value: f64::NAN,
                         gradient: SVector::zeros(),
                         velocity: SVector::zeros(),
                         order: 2,
                     }
-                } else {
-                    fit_at(kernel, grid, pk, &(rb + off), &mut runs, rel, with_velocity)
                 };
                 let rho0 = wall_rest(k);
                 let (value, vg) = match fit.order {

@@ -192,8 +192,6 @@ struct Ctx<'a, K, E, R, const D: usize> {
     phase: &'a [u8],
     kind: &'a [ParticleKind],
     id: &'a [u32],
-    /// Lattice spacing Δx (m).
-    spacing: f64,
     /// Ghost offsets by particle id (empty without mDBC).
     wall_ghost: &'a [SVector<f64, D>],
     gravity: SVector<f64, D>,
@@ -215,6 +213,9 @@ struct MdbcState<const D: usize> {
     relative: Vec<f64>,
     /// Counters summed over every evaluation.
     stats: MdbcStats,
+    /// Whether the rates hold an evaluation's neighbour counts (false
+    /// before the first).
+    counts_valid: bool,
 }
 
 /// A multiphase weakly-compressible SPH solver, generic over the kernel `K`,
@@ -395,6 +396,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
                 density: vec![0.0; n],
                 relative: Vec::new(),
                 stats: MdbcStats::default(),
+                counts_valid: false,
             };
         }
         s.half.resize(n);
@@ -714,7 +716,6 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             gravity,
             any_viscosity,
             mdbc,
-            spacing,
             ..
         } = self;
         let ctx = Ctx {
@@ -726,17 +727,21 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             phase: &particles.phase,
             kind: &particles.kind,
             id: &particles.id,
-            spacing: *spacing,
             wall_ghost: &mdbc.ghost,
             gravity: *gravity,
             any_viscosity: *any_viscosity,
         };
-        let (pos, vel, rho, out) = if half {
+        // The neighbour counts of the last evaluation for mDBC: the rates
+        // of the current state for the half step (the half-step rates are
+        // not kept in storage order across a reorder), else those this
+        // evaluation overwrites.
+        let (pos, vel, rho, out, previous) = if half {
             (
                 &half_state.position,
                 &half_state.velocity,
                 &half_state.density,
                 rates_half,
+                Some(&rates[..]),
             )
         } else {
             (
@@ -744,6 +749,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
                 &particles.velocity,
                 &particles.density,
                 rates,
+                None,
             )
         };
         let result = evaluate(
@@ -765,7 +771,9 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
                 &mut mdbc.density,
                 &mut mdbc.relative,
                 &mut mdbc.stats,
+                &mut mdbc.counts_valid,
             ),
+            previous,
         );
         match result {
             Ok(stats) => {
@@ -1356,12 +1364,14 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
     sums: &mut Sums<D>,
     rates: &mut [Rates<D>],
     prof: &mut StepProfile,
-    (mdbc_cell, mdbc_storage, mdbc_rel, mdbc_stats): (
+    (mdbc_cell, mdbc_storage, mdbc_rel, mdbc_stats, mdbc_counts_valid): (
         &mut [f64],
         &mut [f64],
         &mut Vec<f64>,
         &mut MdbcStats,
+        &mut bool,
     ),
+    previous: Option<&[Rates<D>]>,
 ) -> Result<RateStats, usize> {
     let mut clock = Instant::now();
     let mut lap = |slot: &mut f64| {
@@ -1493,22 +1503,28 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
     };
     if let Some(slip) = mdbc_slip {
         // Boundary densities (and viscous-term velocities) from the fluid
-        // around each ghost node (`mdbc.rs`), into the packed arrays.
+        // around each ghost node (`mdbc.rs`), into the packed arrays; for
+        // the boundary particles with a fluid neighbour in the last
+        // evaluation (its neighbour counts, `previous` or the rates this
+        // evaluation overwrites).
         let (ids, ghost, rest) = (ctx.id, ctx.wall_ghost, &ctx.phases.rest_density);
+        let previous: &[Rates<D>] = previous.unwrap_or(&*rates);
+        let counts_valid = *mdbc_counts_valid;
         let st = mdbc_pass(
             kernel,
             grid,
             pk,
             |k| ghost[ids[at(k)] as usize],
+            |k| !counts_valid || previous[at(k)].neighbours > 0,
             |k| rest[phase[at(k)] as usize],
             rest,
             viscous.then_some(slip),
             mdbc_cell,
             visc_scratch,
             mdbc_rel,
-            ctx.spacing,
         );
         *mdbc_stats = mdbc_stats.merge(st);
+        *mdbc_counts_valid = true;
         // Into the packed arrays, and back to storage order, in parts.
         let len = part_len(n);
         let mdbc_cell = &*mdbc_cell;

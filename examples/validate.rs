@@ -727,14 +727,13 @@ fn lobovsky(quick: bool, notes: &mut String, out: &std::path::Path) -> Result<Ca
     let popts = PlotOptions {
         width_px: 900,
         height_px: 600,
-        title: "Lobovsky et al. (2014) H = 0.3 m, sensor 1 (3 mm): p/(rho g H) against t sqrt(g/H)"
-            .into(),
+        title: "Lobovsky et al. (2014), sensor 1 (3 mm; y clipped to -3..8)".into(),
         x_label: "t sqrt(g/H)".into(),
         y_label: "p/(rho g H)".into(),
         log_x: false,
         log_y: false,
-        x_range: None,
-        y_range: None,
+        x_range: Some((1.5, 4.0)),
+        y_range: Some((-3.0, 8.0)),
     };
     let png = "validation_lobovsky_sensor1_series.png";
     match line_plot(&out.join(png), &popts, &series) {

@@ -9,6 +9,25 @@ use sph::kernels::WendlandC2;
 use sph::rheology::Newtonian;
 use sph::scenes::{HydrostaticTank, G};
 
+/// A builder of spacing `dx` over `[lo, hi]` with inviscid water of sound
+/// speed `c0` (m/s), and the water's phase.
+fn water_builder(
+    dx: f64,
+    lo: [f64; 2],
+    hi: [f64; 2],
+    c0: f64,
+) -> (SceneBuilder<2, Tait, Newtonian>, usize) {
+    let mut b = SceneBuilder::<2, Tait, Newtonian>::new(dx, lo, hi).unwrap();
+    let w = b
+        .add_material(Material::new(
+            "water",
+            Tait::new(1000.0, c0).unwrap(),
+            Newtonian::inviscid(),
+        ))
+        .unwrap();
+    (b, w)
+}
+
 fn mdbc() -> BoundaryModel {
     BoundaryModel::Mdbc { slip: Slip::NoSlip }
 }
@@ -40,14 +59,7 @@ fn ghost_nodes_of_a_tank_with_a_gate() {
     // Tank [0, 1] × [0, 1] with 3 layers (Δx = 0.1), water left of a gate
     // [0.4, 0.6] × [0, 0.6] that rises at 1 m/s.
     let dx = 0.1;
-    let mut b = SceneBuilder::<2, Tait, Newtonian>::new(dx, [-0.4, -0.4], [1.4, 1.8]).unwrap();
-    let w = b
-        .add_material(Material::new(
-            "water",
-            Tait::new(1000.0, 10.0).unwrap(),
-            Newtonian::inviscid(),
-        ))
-        .unwrap();
+    let (mut b, w) = water_builder(dx, [-0.4, -0.4], [1.4, 1.8], 10.0);
     b.fill_box("water", w, [0.0, 0.0], [0.4, 0.5]).unwrap();
     b.add_tank("tank", w, [0.0, 0.0], [1.0, 1.0], 3).unwrap();
     let m = b
@@ -209,14 +221,7 @@ fn level_gauge_reads_the_water_under_a_splash_and_the_floor_when_dry() {
     // Water 0.2 m deep over [0, 0.3]; a 3 × 3 blob of spray 0.15 m above
     // it at x = 0.15; x = 0.45 is dry.
     let dx = 0.01;
-    let mut b = SceneBuilder::<2, Tait, Newtonian>::new(dx, [-0.05, -0.05], [0.65, 0.6]).unwrap();
-    let w = b
-        .add_material(Material::new(
-            "water",
-            Tait::new(1000.0, 14.0).unwrap(),
-            Newtonian::inviscid(),
-        ))
-        .unwrap();
+    let (mut b, w) = water_builder(dx, [-0.05, -0.05], [0.65, 0.6], 14.0);
     b.fill_box("water", w, [0.0, 0.0], [0.3, 0.2]).unwrap();
     b.fill_box("spray", w, [0.135, 0.35], [0.165, 0.38])
         .unwrap();

@@ -9,7 +9,7 @@
 //! column's length; the flow never reaches its top in the first impact).
 
 use super::{SceneRheology, G};
-use crate::core::{Material, Scene, SceneBuilder, SceneError};
+use crate::core::{Material, Scene, SceneBuilder};
 use crate::eos::Tait;
 
 /// The Lobovsky et al. (2014) H = 0.3 m dam break in 2-D.
@@ -43,31 +43,19 @@ impl Lobovsky {
     }
 
     /// Builds the scene (water, μ = 1e-3 Pa·s, 3 wall layers).
-    pub fn build<R: SceneRheology>(&self) -> Result<Scene<2, Tait, R>, SceneError> {
+    pub fn build<R: SceneRheology>(&self) -> Result<Scene<2, Tait, R>, Box<dyn std::error::Error>> {
         let dx = self.dx;
         let m = 4.0 * dx;
         let mut b =
             SceneBuilder::<2, Tait, R>::new(dx, [-m, -m], [Self::TANK + m, Self::TANK_HEIGHT + m])?;
-        let eos =
-            Tait::new(1000.0, self.sound_speed()).map_err(|_| SceneError::InvalidParameter {
-                name: "sound speed",
-                requirement: "finite and > 0 m/s",
-                value: self.sound_speed(),
-            })?;
-        let mu = R::newtonian(1e-3).map_err(|_| SceneError::InvalidParameter {
-            name: "viscosity",
-            requirement: ">= 0",
-            value: 1e-3,
-        })?;
-        let water = b.add_material(Material::new("water", eos, mu))?;
+        let water = b.add_material(Material::new(
+            "water",
+            Tait::new(1000.0, self.sound_speed())?,
+            R::newtonian(1e-3)?,
+        ))?;
         b.fill_box("column", water, [0.0, 0.0], [Self::COLUMN, Self::H])?;
-        b.add_tank(
-            "tank",
-            water,
-            [0.0, 0.0],
-            [Self::TANK, Self::TANK_HEIGHT],
-            3,
-        )?;
-        b.build()
+        let (tank, height) = (Self::TANK, Self::TANK_HEIGHT);
+        b.add_tank("tank", water, [0.0, 0.0], [tank, height], 3)?;
+        Ok(b.build()?)
     }
 }

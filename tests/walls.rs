@@ -248,3 +248,65 @@ fn level_gauge_reads_the_water_under_a_splash_and_the_floor_when_dry() {
     // The highest-particle gauge takes the blob for the water level.
     assert!(old > 0.37, "old gauge {old}");
 }
+
+/// Row-averaged u of the channel's fluid (rows of Δx from y = 0).
+fn row_speeds(s: &Solver<WendlandC2<2>, Tait, Newtonian, 2>, rows: usize, dx: f64) -> Vec<f64> {
+    let p = s.particles();
+    let (mut sum, mut cnt) = (vec![0.0; rows], vec![0usize; rows]);
+    for i in 0..p.len() {
+        if p.kind[i].is_fluid() {
+            let r = ((p.position[i][1] / dx).floor() as isize).clamp(0, rows as isize - 1) as usize;
+            sum[r] += p.velocity[i][0];
+            cnt[r] += 1;
+        }
+    }
+    sum.iter().zip(&cnt).map(|(s, c)| s / *c as f64).collect()
+}
+
+#[test]
+fn free_slip_walls_let_a_driven_channel_slide_and_no_slip_walls_hold_it() {
+    // Morris et al.'s channel (gap 1 mm, ν = 1e-6 m²/s, body force
+    // 2e-4 m/s²) at 10 rows, started from rest, after 0.05 s: the viscous
+    // layer sqrt(ν t) = 0.22 mm. Free slip: no shear at the walls, the
+    // whole gap accelerates as a plug, u = F t everywhere. No slip: the
+    // rows at the walls lag the middle.
+    let rows = 10;
+    let ch = sph::scenes::Channel::morris_poiseuille(rows);
+    let dx = ch.dx();
+    let (f, t) = (2e-4, 0.05);
+    let mut speeds = Vec::new();
+    for slip in [Slip::FreeSlip, Slip::NoSlip] {
+        let config = SolverConfig {
+            artificial_viscosity: 0.0,
+            boundary: BoundaryModel::Mdbc { slip },
+            ..SolverConfig::default()
+        };
+        let mut s = Solver::new(
+            ch.build::<Newtonian>().unwrap(),
+            WendlandC2::<2>::new(1.5 * dx).unwrap(),
+            config,
+        )
+        .unwrap();
+        s.run_until(t, |_| {}).unwrap();
+        speeds.push(row_speeds(&s, rows, dx));
+    }
+    let plug = f * t;
+    let (free, held) = (&speeds[0], &speeds[1]);
+    println!(
+        "channel after {t} s: free slip rows {:.3}..{:.3} of F t, no slip wall row {:.3}, middle {:.3}",
+        free.iter().copied().fold(f64::INFINITY, f64::min) / plug,
+        free.iter().copied().fold(0.0, f64::max) / plug,
+        held[0] / plug,
+        held[rows / 2] / plug
+    );
+    // Free slip: every row within 3 % of F t.
+    for (r, u) in free.iter().enumerate() {
+        assert!(
+            (u / plug - 1.0).abs() < 0.03,
+            "free slip row {r}: {u} vs {plug}"
+        );
+    }
+    // No slip: the wall rows lag the middle by more than 30 %.
+    assert!(held[0] < 0.7 * held[rows / 2], "no slip {held:?}");
+    assert!(held[rows - 1] < 0.7 * held[rows / 2], "no slip {held:?}");
+}

@@ -37,10 +37,10 @@
 //! the artificial viscosity stays the wall's own.
 
 use crate::config::Slip;
-use crate::forces::{chunks_in_runs, hsum, load, Packed, PackedRun};
+use crate::forces::{chunks_in_runs, hsum, load, Packed, PackedRun, LANES};
 use crate::grid::{NeighbourGrid, Runs};
+use crate::parts::{part_count, run_parts};
 use nalgebra::SVector;
-use rayon::prelude::*;
 use sph_kernels::{f64x2, Kernel};
 
 /// Smallest kernel sum `Σ V W` at the ghost node for the linear fit; below
@@ -52,9 +52,6 @@ pub const MIN_KERNEL_SUM: f64 = 0.4;
 /// Largest 1-norm condition number of the (scaled) moment matrix for the
 /// linear fit; a full support gives about 10, a half-filled one about 100.
 pub const MAX_CONDITION: f64 = 1e3;
-
-/// Particles per task of the pass (boundary particles come in clusters).
-const CHUNK: usize = 256;
 
 /// 1-norm of the leading `n × n` block.
 fn norm1(m: &[[f64; 4]; 4], n: usize) -> f64 {
@@ -146,30 +143,9 @@ pub(crate) struct GhostFit<const D: usize> {
     pub order: u8,
 }
 
-/// Linear fit of `field` (per lane, from the sorted index of its first
-/// lane) and, with `with_velocity`, of the fluid velocity, over the fluid
-/// particles in the support of `point`, from the packed arrays in cell
-/// order, two candidates at a time.
-#[inline]
-pub(crate) fn fit_at<K: Kernel<D>, const D: usize>(
-    kernel: &K,
-    grid: &NeighbourGrid<D>,
-    pk: &PackedRun<'_, D>,
-    point: &SVector<f64, D>,
-    runs: &mut Runs,
-    field: impl Fn(usize) -> f64x2,
-    with_velocity: bool,
-) -> GhostFit<D> {
-    let kernel = *kernel;
-    let h = kernel.smoothing_length();
-    let inv_h = f64x2::splat(1.0 / h);
-    // Upper triangle of A over the D + 1 basis functions, the fitted
-    // field's and the velocity's right-hand sides.
-    let mut am = [f64x2::ZERO; 10];
-    let mut rhs = [f64x2::ZERO; 4];
-    let mut vrhs = [[f64x2::ZERO; 4]; D];
-    // The upper triangle of the (D + 1) × (D + 1) moment matrix, flat.
-    let tri: &[(usize, usize)] = match D {
+/// The upper triangle of the (D + 1) × (D + 1) moment matrix, flat.
+const fn triangle(d: usize) -> &'static [(usize, usize)] {
+    match d {
         1 => &[(0, 0), (0, 1), (1, 1)],
         2 => &[(0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)],
         _ => &[
@@ -184,7 +160,126 @@ pub(crate) fn fit_at<K: Kernel<D>, const D: usize>(
             (2, 3),
             (3, 3),
         ],
-    };
+    }
+}
+
+/// The sums of a linear fit, two lanes at a time: the upper triangle of
+/// `A`, the fitted field's and the velocity's right-hand sides.
+struct FitSums<const D: usize> {
+    am: [f64x2; 10],
+    rhs: [f64x2; 4],
+    vrhs: [[f64x2; 4]; D],
+    inv_h: f64x2,
+}
+
+impl<const D: usize> FitSums<D> {
+    fn new(h: f64) -> Self {
+        Self {
+            am: [f64x2::ZERO; 10],
+            rhs: [f64x2::ZERO; 4],
+            vrhs: [[f64x2::ZERO; 4]; D],
+            inv_h: f64x2::splat(1.0 / h),
+        }
+    }
+
+    /// Adds two samples at offsets `r = r_g − r_f` with weights `w = V W`
+    /// (zero in masked lanes), field values `f` and velocities `v`.
+    #[inline(always)]
+    fn add(&mut self, r: &[f64x2; D], w: f64x2, f: f64x2, v: Option<[f64x2; D]>) {
+        // Basis (1, (r_g − r_f)/h).
+        let mut p = [f64x2::ONE; 4];
+        for d in 0..D {
+            p[d + 1] = r[d] * self.inv_h;
+        }
+        let mut wp = [f64x2::ZERO; 4];
+        for i in 0..=D {
+            wp[i] = p[i] * w;
+        }
+        for (m, &(i, j)) in self.am.iter_mut().zip(triangle(D)) {
+            *m += wp[i] * p[j];
+        }
+        for i in 0..=D {
+            self.rhs[i] += wp[i] * f;
+        }
+        if let Some(v) = v {
+            for d in 0..D {
+                for i in 0..=D {
+                    self.vrhs[d][i] += wp[i] * v[d];
+                }
+            }
+        }
+    }
+
+    /// The fit at the point (see the module doc for the fallbacks).
+    fn solve(&self, h: f64, with_velocity: bool) -> GhostFit<D> {
+        let n = D + 1;
+        let mut a = [[0.0; 4]; 4];
+        for (m, &(i, j)) in self.am.iter().zip(triangle(D)) {
+            let v = hsum(*m);
+            a[i][j] = v;
+            a[j][i] = v;
+        }
+        let b: [f64; 4] = std::array::from_fn(|i| if i < n { hsum(self.rhs[i]) } else { 0.0 });
+        let vb: [[f64; 4]; D] = std::array::from_fn(|d| {
+            std::array::from_fn(|i| if i < n { hsum(self.vrhs[d][i]) } else { 0.0 })
+        });
+        let wsum = a[0][0];
+        if wsum <= 0.0 {
+            return GhostFit {
+                value: f64::NAN,
+                gradient: SVector::zeros(),
+                velocity: SVector::zeros(),
+                order: 2,
+            };
+        }
+        let inv = if wsum >= MIN_KERNEL_SUM {
+            inverse(&a, n).filter(|inv| norm1(&a, n) * norm1(inv, n) <= MAX_CONDITION)
+        } else {
+            None
+        };
+        match inv {
+            Some(inv) => {
+                let beta: [f64; 4] =
+                    std::array::from_fn(|i| (0..n).map(|j| inv[i][j] * b[j]).sum());
+                let velocity = if with_velocity {
+                    SVector::from_fn(|d, _| first_of(&inv, &vb[d], n))
+                } else {
+                    SVector::zeros()
+                };
+                // The basis holds r_g − r_f, so the gradient is −β/h.
+                GhostFit {
+                    value: beta[0],
+                    gradient: SVector::from_fn(|d, _| -beta[d + 1] / h),
+                    velocity,
+                    order: 0,
+                }
+            }
+            None => GhostFit {
+                value: b[0] / wsum,
+                gradient: SVector::zeros(),
+                velocity: SVector::from_fn(|d, _| vb[d][0] / wsum),
+                order: 1,
+            },
+        }
+    }
+}
+
+/// Linear fit of `field` (per lane, from the sorted index of its first
+/// lane) over the fluid particles in the support of `point`, from the
+/// packed arrays in cell order, two candidates at a time (for probes; the
+/// pass uses [`FluidArrays`]).
+#[inline]
+pub(crate) fn fit_at<K: Kernel<D>, const D: usize>(
+    kernel: &K,
+    grid: &NeighbourGrid<D>,
+    pk: &PackedRun<'_, D>,
+    point: &SVector<f64, D>,
+    runs: &mut Runs,
+    field: impl Fn(usize) -> f64x2,
+) -> GhostFit<D> {
+    let kernel = *kernel;
+    let h = kernel.smoothing_length();
+    let mut sums = FitSums::<D>::new(h);
     runs.clear();
     grid.for_each_segment(point, |k0, k1, shift| {
         if !pk.dry(k0, k1) {
@@ -198,79 +293,156 @@ pub(crate) fn fit_at<K: Kernel<D>, const D: usize>(
         grid.support_squared(),
         |k, r, r2, fluid| {
             let w = fluid.select(kernel.w_lanes(r2.sqrt()), f64x2::ZERO) * load(pk.volume, k);
-            // Basis (1, (r_g − r_f)/h): r is r_g − r_f here.
-            let mut p = [f64x2::ONE; 4];
-            for d in 0..D {
-                p[d + 1] = r[d] * inv_h;
-            }
-            let mut wp = [f64x2::ZERO; 4];
-            for i in 0..=D {
-                wp[i] = p[i] * w;
-            }
-            for (m, &(i, j)) in am.iter_mut().zip(tri) {
-                *m += wp[i] * p[j];
-            }
-            let f = field(k);
-            for i in 0..=D {
-                rhs[i] += wp[i] * f;
-            }
-            if with_velocity {
-                for d in 0..D {
-                    let v = load(pk.vel[d], k);
-                    for i in 0..=D {
-                        vrhs[d][i] += wp[i] * v;
-                    }
-                }
-            }
+            sums.add(r, w, field(k), None);
         },
     );
-    let n = D + 1;
-    let mut a = [[0.0; 4]; 4];
-    for (m, &(i, j)) in am.iter().zip(tri) {
-        let v = hsum(*m);
-        a[i][j] = v;
-        a[j][i] = v;
+    sums.solve(h, false)
+}
+
+/// The fluid particles alone, in cell order (index `fluid_before[k]` for
+/// the fluid particle at sorted index `k`), padded by two lanes: what the
+/// ghost-node fits read, without the boundary particles' lanes that a fit
+/// over the packed arrays masks out (about 40 % of the candidates of a
+/// floor particle's ghost).
+#[derive(Debug, Clone)]
+pub(crate) struct FluidArrays<const D: usize> {
+    pos: [Vec<f64>; D],
+    vel: [Vec<f64>; D],
+    volume: Vec<f64>,
+    /// ρ/ρ0.
+    relative: Vec<f64>,
+}
+
+impl<const D: usize> Default for FluidArrays<D> {
+    fn default() -> Self {
+        Self {
+            pos: std::array::from_fn(|_| Vec::new()),
+            vel: std::array::from_fn(|_| Vec::new()),
+            volume: Vec::new(),
+            relative: Vec::new(),
+        }
     }
-    let b: [f64; 4] = std::array::from_fn(|i| if i < n { hsum(rhs[i]) } else { 0.0 });
-    let vb: [[f64; 4]; D] = std::array::from_fn(|d| {
-        std::array::from_fn(|i| if i < n { hsum(vrhs[d][i]) } else { 0.0 })
-    });
-    let wsum = a[0][0];
-    if wsum <= 0.0 {
-        return GhostFit {
-            value: f64::NAN,
-            gradient: SVector::zeros(),
-            velocity: SVector::zeros(),
-            order: 2,
-        };
+}
+
+impl<const D: usize> FluidArrays<D> {
+    /// Gathers the fluid particles of `pk` (`n` sorted indices).
+    fn gather(&mut self, pk: &PackedRun<'_, D>, n: usize, fluid_rest: &[f64]) {
+        let nf = pk.fluid_before[n] as usize;
+        let len = nf + LANES;
+        for v in self
+            .pos
+            .iter_mut()
+            .chain(self.vel.iter_mut())
+            .chain([&mut self.volume, &mut self.relative])
+        {
+            v.resize(len, 0.0);
+        }
+        // In parts of whole sorted ranges; part c writes the compact range
+        // of its fluid particles.
+        let parts = part_count().max(1);
+        let step = n.div_ceil(parts).max(1);
+        let mut bounds: Vec<(usize, usize)> = (0..n.div_ceil(step))
+            .map(|c| (c * step, ((c + 1) * step).min(n)))
+            .collect();
+        if bounds.is_empty() {
+            bounds.push((0, 0));
+        }
+        let Self {
+            pos,
+            vel,
+            volume,
+            relative,
+        } = self;
+        // Split every compact array at the parts' fluid counts.
+        let mut rest_pos: [&mut [f64]; D] = pos.each_mut().map(|v| &mut v[..nf]);
+        let mut rest_vel: [&mut [f64]; D] = vel.each_mut().map(|v| &mut v[..nf]);
+        let (mut rest_vol, mut rest_rel) = (&mut volume[..nf], &mut relative[..nf]);
+        let mut jobs = Vec::with_capacity(bounds.len());
+        for &(k0, k1) in &bounds {
+            let take = (pk.fluid_before[k1] - pk.fluid_before[k0]) as usize;
+            let mut p: [&mut [f64]; D] = std::array::from_fn(|_| <&mut [f64]>::default());
+            let mut v: [&mut [f64]; D] = std::array::from_fn(|_| <&mut [f64]>::default());
+            for d in 0..D {
+                let (h, t) = std::mem::take(&mut rest_pos[d]).split_at_mut(take);
+                p[d] = h;
+                rest_pos[d] = t;
+                let (h, t) = std::mem::take(&mut rest_vel[d]).split_at_mut(take);
+                v[d] = h;
+                rest_vel[d] = t;
+            }
+            let (vo, t) = std::mem::take(&mut rest_vol).split_at_mut(take);
+            rest_vol = t;
+            let (re, t) = std::mem::take(&mut rest_rel).split_at_mut(take);
+            rest_rel = t;
+            jobs.push((k0, k1, p, v, vo, re));
+        }
+        run_parts(jobs.into_iter(), |(k0, k1, p, v, vo, re)| {
+            let mut j = 0;
+            for k in k0..k1 {
+                let t = pk.tag[k];
+                if t >= 0.0 {
+                    for d in 0..D {
+                        p[d][j] = pk.pos[d][k];
+                        v[d][j] = pk.vel[d][k];
+                    }
+                    vo[j] = pk.volume[k];
+                    re[j] = pk.density[k] / fluid_rest[t as usize];
+                    j += 1;
+                }
+            }
+        });
     }
-    let inv = if wsum >= MIN_KERNEL_SUM {
-        inverse(&a, n).filter(|inv| norm1(&a, n) * norm1(inv, n) <= MAX_CONDITION)
-    } else {
-        None
-    };
-    match inv {
-        Some(inv) => {
-            let beta: [f64; 4] = std::array::from_fn(|i| (0..n).map(|j| inv[i][j] * b[j]).sum());
-            let velocity = if with_velocity {
-                SVector::from_fn(|d, _| first_of(&inv, &vb[d], n))
-            } else {
-                SVector::zeros()
-            };
-            // The basis holds r_g − r_f, so the gradient is −β/h.
-            GhostFit {
-                value: beta[0],
-                gradient: SVector::from_fn(|d, _| -beta[d + 1] / h),
-                velocity,
-                order: 0,
+
+    /// The linear fit of ρ/ρ0 (and, with `with_velocity`, of the velocity)
+    /// at `point` over the fluid in its support.
+    #[inline]
+    fn fit<K: Kernel<D>>(
+        &self,
+        kernel: &K,
+        grid: &NeighbourGrid<D>,
+        fluid_before: &[u32],
+        point: &SVector<f64, D>,
+        runs: &mut Runs,
+        with_velocity: bool,
+    ) -> GhostFit<D> {
+        let kernel = *kernel;
+        let h = kernel.smoothing_length();
+        let s2 = f64x2::splat(grid.support_squared());
+        let mut sums = FitSums::<D>::new(h);
+        runs.clear();
+        grid.for_each_segment(point, |k0, k1, shift| {
+            let (f0, f1) = (fluid_before[k0] as usize, fluid_before[k1] as usize);
+            if f1 > f0 {
+                runs.push(f0, f1, shift);
+            }
+        });
+        for &(k0, k1, shift) in runs.as_slice() {
+            let (k0, k1) = (k0 as usize, k1 as usize);
+            let mut k = k0;
+            while k < k1 {
+                let mut r = [f64x2::ZERO; D];
+                for d in 0..D {
+                    r[d] = f64x2::splat(point[d]) - load(&self.pos[d], k);
+                }
+                r[0] += f64x2::splat(shift);
+                let mut r2 = r[0] * r[0];
+                for d in 1..D {
+                    r2 += r[d] * r[d];
+                }
+                let mut inside = r2.simd_lt(s2);
+                if k1 - k < LANES {
+                    inside &= f64x2::new([0.0, 1.0]).simd_lt(f64x2::splat((k1 - k) as f64));
+                }
+                if inside.any() {
+                    let w = inside.select(kernel.w_lanes(r2.sqrt()), f64x2::ZERO)
+                        * load(&self.volume, k);
+                    let v = with_velocity.then(|| std::array::from_fn(|d| load(&self.vel[d], k)));
+                    sums.add(&r, w, load(&self.relative, k), v);
+                }
+                k += LANES;
             }
         }
-        None => GhostFit {
-            value: b[0] / wsum,
-            gradient: SVector::zeros(),
-            velocity: SVector::from_fn(|d, _| vb[d][0] / wsum),
-            order: 1,
-        },
+        sums.solve(h, with_velocity)
     }
 }
 
@@ -304,86 +476,55 @@ pub(crate) fn mdbc_pass<K: Kernel<D>, const D: usize>(
     slip: Option<Slip>,
     rho_out: &mut [f64],
     vel_out: &mut [Vec<f64>; D],
-    rel_scratch: &mut Vec<f64>,
+    fluid: &mut FluidArrays<D>,
 ) -> MdbcStats {
     let n = grid.sorted().len();
     let lanes = pk.lanes(n);
     let pk = &lanes;
-    // ρ/ρ0 of the fluid lanes (walls are masked out); with one rest density
-    // for every fluid no per-lane lookup, else a pass that writes it.
-    let uniform = fluid_rest
-        .iter()
-        .all(|r| *r == fluid_rest[0])
-        .then(|| f64x2::splat(1.0 / fluid_rest[0]));
-    if uniform.is_none() {
-        rel_scratch.resize(n + crate::forces::LANES, 0.0);
-        rel_scratch[..n]
-            .par_chunks_mut(4 * CHUNK)
-            .enumerate()
-            .for_each(|(c, out)| {
-                for (j, o) in out.iter_mut().enumerate() {
-                    let k = c * 4 * CHUNK + j;
-                    let t = pk.tag[k];
-                    *o = if t >= 0.0 {
-                        pk.density[k] / fluid_rest[t as usize]
-                    } else {
-                        0.0
-                    };
-                }
-            });
-    }
-    let rel_arr = &*rel_scratch;
-    let rel = |k: usize| match uniform {
-        Some(inv) => load(pk.density, k) * inv,
-        None => load(rel_arr, k),
-    };
+    fluid.gather(pk, n, fluid_rest);
+    let fluid = &*fluid;
     let with_velocity = slip.is_some();
-    // The velocity arrays are split into the same chunks as the densities.
-    let mut vel_chunks: Vec<[&mut [f64]; D]> = Vec::with_capacity(n.div_ceil(CHUNK));
-    {
-        let mut rest: [&mut [f64]; D] = vel_out.each_mut().map(|v| &mut v[..n]);
-        while !rest[0].is_empty() {
-            let take = rest[0].len().min(CHUNK);
-            let mut head: [&mut [f64]; D] = std::array::from_fn(|_| <&mut [f64]>::default());
-            for d in 0..D {
-                let (h, t) = std::mem::take(&mut rest[d]).split_at_mut(take);
-                head[d] = h;
-                rest[d] = t;
-            }
-            vel_chunks.push(head);
+    // Fluid particles keep their own velocity in the viscous terms.
+    if with_velocity {
+        for d in 0..D {
+            vel_out[d][..n].copy_from_slice(&pk.vel[d][..n]);
         }
     }
-    rho_out[..n]
-        .par_chunks_mut(CHUNK)
-        .zip(vel_chunks.into_par_iter())
-        .enumerate()
-        .map(|(c, (rhos, mut vels))| {
-            let mut st = MdbcStats::default();
-            let mut runs = Runs::default();
-            for (j, rho) in rhos.iter_mut().enumerate() {
-                let k = c * CHUNK + j;
+    // The boundary particles to fit, split evenly into one part per thread
+    // (they come in clusters in cell order, the floor first: chunks of the
+    // sorted range left a thread idle a third of the pass).
+    let mut stats = MdbcStats::default();
+    let mut todo: Vec<u32> = Vec::new();
+    for k in 0..n {
+        if pk.tag[k] < 0.0 {
+            if wanted(k) {
+                todo.push(k as u32);
+            } else {
+                // No fluid near: rest density, its own velocity (2 v_w − v_w).
+                rho_out[k] = wall_rest(k);
+                stats.dry += 1;
+            }
+        }
+    }
+    let len = todo.len().div_ceil(part_count()).max(1);
+    let results = run_parts(todo.chunks(len), |ks| {
+        let mut st = MdbcStats::default();
+        let mut runs = Runs::default();
+        let out: Vec<(f64, SVector<f64, D>)> = ks
+            .iter()
+            .map(|&k| {
+                let k = k as usize;
                 let vw = SVector::<f64, D>::from_fn(|d, _| pk.vel[d][k]);
-                if pk.tag[k] >= 0.0 {
-                    if with_velocity {
-                        for d in 0..D {
-                            vels[d][j] = vw[d];
-                        }
-                    }
-                    continue;
-                }
                 let rb = SVector::<f64, D>::from_fn(|d, _| pk.pos[d][k]);
                 let off = ghost(k);
-                let fit = if wanted(k) {
-                    fit_at(kernel, grid, pk, &(rb + off), &mut runs, rel, with_velocity)
-                } else {
-                    GhostFit {
-                        value: f64::NAN,
-                        gradient: SVector::zeros(),
-                        velocity: SVector::zeros(),
-                        order: 2,
-                    }
-                };
-                let rho0 = wall_rest(k);
+                let fit = fluid.fit(
+                    kernel,
+                    grid,
+                    pk.fluid_before,
+                    &(rb + off),
+                    &mut runs,
+                    with_velocity,
+                );
                 let (value, vg) = match fit.order {
                     2 => {
                         st.dry += 1;
@@ -398,32 +539,40 @@ pub(crate) fn mdbc_pass<K: Kernel<D>, const D: usize>(
                         (fit.value - fit.gradient.dot(&off), fit.velocity)
                     }
                 };
-                *rho = rho0
+                let rho = wall_rest(k)
                     * if value.is_finite() {
                         value.max(1.0)
                     } else {
                         value
                     };
-                if let Some(slip) = slip {
-                    let v = match slip {
-                        Slip::NoSlip => vw * 2.0 - vg,
-                        Slip::FreeSlip => {
-                            let len = off.norm();
-                            if len > 0.0 {
-                                let nrm = off / len;
-                                vg + nrm * (2.0 * (vw - vg).dot(&nrm))
-                            } else {
-                                vw * 2.0 - vg
-                            }
+                let v = match slip {
+                    None | Some(Slip::NoSlip) => vw * 2.0 - vg,
+                    Some(Slip::FreeSlip) => {
+                        let len = off.norm();
+                        if len > 0.0 {
+                            let nrm = off / len;
+                            vg + nrm * (2.0 * (vw - vg).dot(&nrm))
+                        } else {
+                            vw * 2.0 - vg
                         }
-                    };
-                    for d in 0..D {
-                        vels[d][j] = v[d];
                     }
+                };
+                (rho, v)
+            })
+            .collect();
+        (st, out)
+    });
+    for ((st, out), ks) in results.into_iter().flatten().zip(todo.chunks(len)) {
+        stats = stats.merge(st);
+        for (&k, (rho, v)) in ks.iter().zip(out) {
+            let k = k as usize;
+            rho_out[k] = rho;
+            if with_velocity {
+                for d in 0..D {
+                    vel_out[d][k] = v[d];
                 }
             }
-            let _ = &mut vels;
-            st
-        })
-        .reduce(MdbcStats::default, MdbcStats::merge)
+        }
+    }
+    stats
 }

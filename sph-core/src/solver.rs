@@ -42,7 +42,7 @@ use crate::forces::{
 };
 use crate::grid::NeighbourGrid;
 use crate::material::Material;
-use crate::mdbc::{mdbc_pass, MdbcStats};
+use crate::mdbc::{mdbc_pass, FluidArrays, MdbcStats};
 use crate::motion::LinearMotion;
 use crate::overburden::Columns;
 use crate::particles::{ParticleKind, Particles};
@@ -208,9 +208,8 @@ struct MdbcState<const D: usize> {
     cell_density: Vec<f64>,
     /// Boundary densities in storage order (kg/m³).
     density: Vec<f64>,
-    /// ρ/ρ0 of the fluid in cell order, for scenes whose fluids differ in
-    /// rest density.
-    relative: Vec<f64>,
+    /// The fluid particles alone in cell order, for the ghost-node fits.
+    fluid: FluidArrays<D>,
     /// Counters summed over every evaluation.
     stats: MdbcStats,
     /// Whether the rates hold an evaluation's neighbour counts (false
@@ -394,7 +393,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
                 ghost: scene.wall_ghost,
                 cell_density: vec![0.0; n],
                 density: vec![0.0; n],
-                relative: Vec::new(),
+                fluid: FluidArrays::default(),
                 stats: MdbcStats::default(),
                 counts_valid: false,
             };
@@ -488,15 +487,9 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         let n = self.particles.len();
         let pk = self.packed.lanes(n);
         let mut runs = crate::grid::Runs::default();
-        let fit = crate::mdbc::fit_at(
-            &self.kernel,
-            &self.grid,
-            &pk,
-            point,
-            &mut runs,
-            |k| crate::forces::load(pk.pressure, k),
-            false,
-        );
+        let fit = crate::mdbc::fit_at(&self.kernel, &self.grid, &pk, point, &mut runs, |k| {
+            crate::forces::load(pk.pressure, k)
+        });
         (fit.order < 2).then_some(fit.value)
     }
 
@@ -769,7 +762,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             (
                 &mut mdbc.cell_density,
                 &mut mdbc.density,
-                &mut mdbc.relative,
+                &mut mdbc.fluid,
                 &mut mdbc.stats,
                 &mut mdbc.counts_valid,
             ),
@@ -1367,7 +1360,7 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
     (mdbc_cell, mdbc_storage, mdbc_rel, mdbc_stats, mdbc_counts_valid): (
         &mut [f64],
         &mut [f64],
-        &mut Vec<f64>,
+        &mut FluidArrays<D>,
         &mut MdbcStats,
         &mut bool,
     ),

@@ -744,7 +744,7 @@ fn lobovsky(quick: bool, notes: &mut String, out: &std::path::Path) -> Result<Ca
     }
     Ok(Case {
         name: "lobovsky_sensor1",
-        definition: "|I_sim − I_exp| / I_exp, I = ∫ p dt over the first impact (from the first p ≥ 0.1 ρgH for 1 sqrt(H/g)) at sensor 1 (far wall, 3 mm above the floor) of the Lobovsky et al. (2014) H = 0.3 m dam break; peaks and their times in the notes",
+        definition: "|J_sim − J_exp| / J_exp, J = ∫ p dt over the first impact (from the first p ≥ 0.1 ρgH for 1 sqrt(H/g)) at sensor 1 (far wall, 3 mm above the floor) of the Lobovsky et al. (2014) H = 0.3 m dam break; peaks and their times in the notes",
         rows,
     })
 }

@@ -133,7 +133,7 @@ impl MdbcStats {
 /// What the ghost-node fit gives for one point.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct GhostFit<const D: usize> {
-    /// Fitted relative density at the point (ρ/ρ0).
+    /// Fitted value at the point (ρ/ρ0 in the pass, Pa for a pressure probe).
     pub value: f64,
     /// Its gradient (1/m; zero for the Shepard fallback).
     pub gradient: SVector<f64, D>,

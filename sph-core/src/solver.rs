@@ -206,8 +206,6 @@ struct MdbcState<const D: usize> {
     ghost: Vec<SVector<f64, D>>,
     /// Boundary densities in cell order (kg/m³).
     cell_density: Vec<f64>,
-    /// Boundary densities in storage order (kg/m³).
-    density: Vec<f64>,
     /// The fluid particles alone in cell order, for the ghost-node fits.
     fluid: FluidArrays<D>,
     /// Counters summed over every evaluation.
@@ -392,7 +390,6 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             s.mdbc = MdbcState {
                 ghost: scene.wall_ghost,
                 cell_density: vec![0.0; n],
-                density: vec![0.0; n],
                 fluid: FluidArrays::default(),
                 stats: MdbcStats::default(),
                 counts_valid: false,
@@ -552,7 +549,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             + 2 * std::mem::size_of::<Rates<D>>()
             + 2 * (2 * v + 8) // half and next states
             + 3 * 4 // grid: cell of, sorted, cursor share
-            + if self.mdbc.ghost.is_empty() { 0 } else { v + 2 * 8 } // mDBC ghosts, densities
+            + if self.mdbc.ghost.is_empty() { 0 } else { v + 8 } // mDBC ghosts, densities
     }
 
     /// Force evaluations per step of the configured integrator.
@@ -761,7 +758,6 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             profile,
             (
                 &mut mdbc.cell_density,
-                &mut mdbc.density,
                 &mut mdbc.fluid,
                 &mut mdbc.stats,
                 &mut mdbc.counts_valid,
@@ -781,11 +777,13 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
                     } else {
                         &mut p.density
                     };
-                    for (i, r) in self.mdbc.density.iter().enumerate() {
+                    let (rank, cell) = (self.grid.rank(), &self.mdbc.cell_density);
+                    for i in 0..dst.len() {
                         if !p.kind[i].is_fluid() {
-                            dst[i] = *r;
+                            let r = cell[rank[i] as usize];
+                            dst[i] = r;
                             if !half {
-                                p.density_prev[i] = *r;
+                                p.density_prev[i] = r;
                             }
                         }
                     }
@@ -1357,8 +1355,7 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
     sums: &mut Sums<D>,
     rates: &mut [Rates<D>],
     prof: &mut StepProfile,
-    (mdbc_cell, mdbc_storage, mdbc_rel, mdbc_stats, mdbc_counts_valid): (
-        &mut [f64],
+    (mdbc_cell, mdbc_fluid, mdbc_stats, mdbc_counts_valid): (
         &mut [f64],
         &mut FluidArrays<D>,
         &mut MdbcStats,
@@ -1514,11 +1511,12 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
             viscous.then_some(slip),
             mdbc_cell,
             visc_scratch,
-            mdbc_rel,
+            mdbc_fluid,
         );
         *mdbc_stats = mdbc_stats.merge(st);
         *mdbc_counts_valid = true;
-        // Into the packed arrays, and back to storage order, in parts.
+        // Into the packed arrays, in parts (the state's boundary densities
+        // are set from `mdbc_cell` after the evaluation).
         let len = part_len(n);
         let mdbc_cell = &*mdbc_cell;
         let Packed {
@@ -1543,15 +1541,6 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
                     *rho = r;
                     *inv = 1.0 / r;
                     *vol = pk_mass[k] / r;
-                }
-            }
-        });
-        let rank = grid.rank();
-        run_parts(mdbc_storage.chunks_mut(len).enumerate(), |(c, out)| {
-            for (j, o) in out.iter_mut().enumerate() {
-                let a = c * len + j;
-                if !fluid(a) {
-                    *o = mdbc_cell[rank[a] as usize];
                 }
             }
         });

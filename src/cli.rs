@@ -1,11 +1,13 @@
 //! Command-line options shared by every example.
 //!
 //! `--dx <m>`, `--t-end <s>`, `--out <dir>` (default `out/<example>`),
-//! `--kernel wendland|cubic`, `--quick`, `--threads N`, plus options
+//! `--kernel wendland|cubic`, `--quick`, `--threads N`,
+//! `--memory-limit 8GB|none|available`, plus options
 //! registered by each example (`--column-width 0.1`, `--level-probe 0.1,0.2`,
 //! flags such as `--no-vtk`). Unknown options and malformed values are
 //! reported with the option's name and value.
 
+use crate::core::MemoryLimit;
 use std::collections::BTreeMap;
 use std::fmt;
 use std::path::PathBuf;
@@ -48,6 +50,10 @@ pub struct ExampleArgs {
     pub quick: bool,
     /// Worker threads.
     pub threads: Option<usize>,
+    /// Memory limit of the scene and the solver (default: the memory
+    /// available); [`from_env`](Self::from_env) makes it the process-wide
+    /// default ([`MemoryLimit::set_as_default`]).
+    pub memory_limit: Option<MemoryLimit>,
     values: BTreeMap<String, String>,
     flags: Vec<String>,
 }
@@ -105,6 +111,11 @@ const COMMON: &[OptSpec] = &[
         help: "wall model: dbc | mdbc (no-slip) | mdbc-freeslip",
     },
     OptSpec {
+        name: "memory-limit",
+        takes_value: true,
+        help: "memory the scene may use: a size (8GB, 512MiB), none, or available (default)",
+    },
+    OptSpec {
         name: "frames",
         takes_value: true,
         help: "number of VTK frames (default 50)",
@@ -119,9 +130,14 @@ fn parse_f64(name: &str, v: &str) -> Result<f64, CliError> {
 }
 
 impl ExampleArgs {
-    /// Parses `std::env::args()` for example `name` with its own `extra` options.
+    /// Parses `std::env::args()` for example `name` with its own `extra`
+    /// options, and makes `--memory-limit` the process-wide default.
     pub fn from_env(name: &str, extra: &[OptSpec]) -> Result<Self, CliError> {
-        Self::parse(name, extra, std::env::args().skip(1))
+        let args = Self::parse(name, extra, std::env::args().skip(1))?;
+        if let Some(limit) = args.memory_limit {
+            limit.set_as_default();
+        }
+        Ok(args)
     }
 
     /// Parses an argument list (without the program name).
@@ -138,6 +154,7 @@ impl ExampleArgs {
             kernel: KernelChoice::Wendland,
             quick: false,
             threads: None,
+            memory_limit: None,
             values: BTreeMap::new(),
             flags: Vec::new(),
         };
@@ -210,6 +227,12 @@ impl ExampleArgs {
                         CliError(format!("--threads must be a positive integer, got {v:?}"))
                     })?;
                     out.threads = Some(t);
+                }
+                "memory-limit" => {
+                    let l = v
+                        .parse::<MemoryLimit>()
+                        .map_err(|e| CliError(format!("--memory-limit: {e}")))?;
+                    out.memory_limit = Some(l);
                 }
                 _ => {
                     out.values.insert(key, v);

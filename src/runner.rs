@@ -8,8 +8,38 @@ use crate::io::image::{line_plot, PlotOptions, Series, SeriesStyle};
 use crate::kernels::Kernel;
 use crate::output::{snapshot_view, ColourBy, View, VtkOutput};
 use crate::rheology::Rheology;
+use std::ops::ControlFlow;
 use std::path::PathBuf;
 use std::time::Instant;
+
+/// An output could not be written during a run: the run stopped after
+/// `step`, and the solver keeps that step's state (it can be written
+/// elsewhere).
+#[derive(Debug)]
+pub struct OutputFailed {
+    /// The last step taken.
+    pub step: u64,
+    /// Simulated time after it (s).
+    pub time: f64,
+    /// The write that failed.
+    pub source: Box<dyn std::error::Error>,
+}
+
+impl std::fmt::Display for OutputFailed {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "output failed after step {} (t = {:.6} s): {}; the run stopped there and the solver keeps that state",
+            self.step, self.time, self.source
+        )
+    }
+}
+
+impl std::error::Error for OutputFailed {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        Some(self.source.as_ref())
+    }
+}
 
 /// Gauge history sampled during a run.
 #[derive(Debug, Clone, Default)]
@@ -129,8 +159,12 @@ impl Runner {
         }
     }
 
-    /// Runs `solver` to `t_end` writing every output. On a solver error the
-    /// last good state is written as `<name>_last_good.vtu` and the error returned.
+    /// Runs `solver` to `t_end` writing every output. The output folder is
+    /// checked (created, a probe file written) before the first step. On a
+    /// solver error the last good state is written as
+    /// `<name>_last_good.vtu` and the error returned; when an output cannot
+    /// be written the run stops after that step with [`OutputFailed`], the
+    /// solver keeping the state.
     pub fn run<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
         &self,
         solver: &mut Solver<K, E, R, D>,
@@ -146,7 +180,9 @@ impl Runner {
         t_end: f64,
         each_step: &mut dyn FnMut(&Solver<K, E, R, D>),
     ) -> Result<History, Box<dyn std::error::Error>> {
-        std::fs::create_dir_all(&self.out)?;
+        // An output folder that cannot be written is an error before the
+        // first step, not at the first frame.
+        crate::io::writable_dir(&self.out)?;
         let nphase = solver.materials().len();
         let level: Vec<Vec<f64>> = self
             .level_probes
@@ -172,7 +208,6 @@ impl Runner {
         let mut snaps: Vec<(f64, ColourBy)> = self.snapshots.clone();
         snaps.sort_by(|a, b| a.0.total_cmp(&b.0));
         let mut snap_k = 0;
-        let mut io_error: Option<Box<dyn std::error::Error>> = None;
         let started = Instant::now();
         let views = if self.views.is_empty() {
             vec![View::plane(self.snapshot_box.0, self.snapshot_box.1)]
@@ -180,7 +215,8 @@ impl Runner {
             self.views.clone()
         };
         let (mut pair_sum, mut pair_samples) = (0.0, 0u64);
-        let result = solver.run_until(t_end, |s| {
+        let result = solver.run_until_break(t_end, |s| {
+            let mut io_error: Option<Box<dyn std::error::Error>> = None;
             each_step(s);
             if s.steps() % 10 == 1 {
                 pair_sum += 0.5 * s.rates().iter().map(|r| r.neighbours as f64).sum::<f64>();
@@ -235,16 +271,31 @@ impl Runner {
                     started.elapsed().as_secs_f64()
                 );
             }
+            match io_error {
+                Some(source) => ControlFlow::Break(OutputFailed {
+                    step: s.steps(),
+                    time: s.time(),
+                    source,
+                }),
+                None => ControlFlow::Continue(()),
+            }
         });
-        gauges.flush()?;
+        let flushed = gauges.flush();
         history.mean_pairs = pair_sum / pair_samples.max(1) as f64;
-        if let Err(e) = result {
-            self.write_last_good(solver, &e);
-            return Err(Box::new(e));
+        match result {
+            Err(e) => {
+                self.write_last_good(solver, &e);
+                return Err(Box::new(e));
+            }
+            Ok(ControlFlow::Break(e)) => {
+                if self.progress {
+                    eprintln!("run stopped: {e}");
+                }
+                return Err(Box::new(e));
+            }
+            Ok(ControlFlow::Continue(())) => {}
         }
-        if let Some(e) = io_error {
-            return Err(e);
-        }
+        flushed?;
         self.plot_gauges(&history, solver)?;
         if self.progress {
             eprintln!("  time shares: {}", solver.profile());

@@ -7,6 +7,7 @@ mod common;
 mod dam_break;
 mod dam_break_bed;
 mod failure;
+mod guards;
 mod hydrostatic;
 mod poiseuille;
 mod stability;

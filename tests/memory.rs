@@ -89,6 +89,33 @@ fn live_heap_does_not_grow_with_steps_and_matches_the_reported_bytes_per_particl
 fn memory() {
     live_heap_does_not_grow_with_steps_and_matches_the_reported_bytes_per_particle();
     cost_case_steps_without_heap_growth();
+    a_refused_scene_allocates_nothing_of_its_particles();
+}
+
+/// The dam_break example at Δx = 1e-6 m and a 1 m cube at Δx = 1e-4 m are
+/// refused from their counts: the live heap moves by less than a
+/// kilobyte-scale message, not by the terabytes the particles would take.
+fn a_refused_scene_allocates_nothing_of_its_particles() {
+    use sph::core::{Material, SceneBuilder};
+    use sph::eos::Tait;
+    let water = || {
+        Material::new(
+            "water",
+            Tait::new(1000.0, 20.0).unwrap(),
+            Newtonian::new(1e-3).unwrap(),
+        )
+    };
+    let before = live();
+    let (a, dx) = (0.05715, 1e-6);
+    let mut b = SceneBuilder::<2, Tait, Newtonian>::new(dx, [-dx; 2], [6.0 * a + dx, 4.0 * a + dx])
+        .unwrap();
+    let w = b.add_material(water()).unwrap();
+    assert!(b.fill_box("column", w, [0.0, 0.0], [a, 2.0 * a]).is_err());
+    let mut c = SceneBuilder::<3, Tait, Newtonian>::new(1e-4, [0.0; 3], [1.0; 3]).unwrap();
+    let w = c.add_material(water()).unwrap();
+    assert!(c.fill_box("cube", w, [0.0; 3], [1.0; 3]).is_err());
+    let grew = live() - before;
+    assert!(grew < 64 * 1024, "a refused scene allocated {grew} B");
 }
 
 fn cost_case_steps_without_heap_growth() {

@@ -1,6 +1,7 @@
 //! Solver options.
 
 use crate::error::SolverError;
+use crate::memory::MemoryLimit;
 
 /// Time integration scheme.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -123,6 +124,10 @@ pub struct SolverConfig {
     pub gauge_min_neighbours: usize,
     /// Boundary model of the walls.
     pub boundary: BoundaryModel,
+    /// The memory the solver may hold ([`MemoryLimit::default`], the
+    /// memory available unless changed): [`Solver::new`](crate::Solver::new) estimates its storage
+    /// before allocating it and refuses a scene above the limit.
+    pub memory_limit: MemoryLimit,
 }
 
 impl Default for SolverConfig {
@@ -141,6 +146,7 @@ impl Default for SolverConfig {
             density_limits: (0.5, 2.0),
             gauge_min_neighbours: 4,
             boundary: BoundaryModel::Dbc,
+            memory_limit: MemoryLimit::default(),
         }
     }
 }

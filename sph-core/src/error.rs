@@ -1,5 +1,7 @@
 //! Errors raised while building a scene and while running the solver.
 
+use crate::memory::{MemoryEstimate, SizeLimit};
+
 /// A scene could not be built: each variant names the offending item and value.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
@@ -72,6 +74,19 @@ pub enum SceneError {
         position: Vec<f64>,
         /// The EOS failure.
         source: sph_eos::EosError,
+    },
+    /// The scene would be larger than its 32-bit indices or its memory
+    /// limit allow: refused before the particles are allocated.
+    #[error("{item}: the scene would hold {estimate}, {limit}; a particle spacing of {fitting_spacing:.3e} m or more would fit")]
+    TooLarge {
+        /// The item whose particles (or the domain whose grid) pass the limit.
+        item: String,
+        /// What the scene would need with that item.
+        estimate: Box<MemoryEstimate>,
+        /// The limit passed.
+        limit: SizeLimit,
+        /// The spacing (m) at which the same geometry fits.
+        fitting_spacing: f64,
     },
     /// A periodic axis is too short for the neighbour grid.
     #[error("periodic length {length} m must be at least 3 support radii ({min} m)")]
@@ -167,6 +182,18 @@ pub enum SolverError {
         max_acceleration: f64,
         /// Particle with the largest acceleration.
         particle: usize,
+    },
+    /// The solver's storage would pass its 32-bit indices or its memory
+    /// limit ([`SolverConfig::memory_limit`](crate::SolverConfig::memory_limit)):
+    /// refused before its arrays are allocated.
+    #[error("the solver would hold {estimate}, {limit}; a particle spacing of {fitting_spacing:.3e} m or more would fit")]
+    TooLarge {
+        /// What the solver would need.
+        estimate: Box<MemoryEstimate>,
+        /// The limit passed.
+        limit: SizeLimit,
+        /// The spacing (m) at which the same geometry fits.
+        fitting_spacing: f64,
     },
     /// The thread pool could not be created.
     #[error("thread pool with {threads} threads: {message}")]

@@ -103,6 +103,17 @@ impl<const D: usize> NeighbourGrid<D> {
         }
     }
 
+    /// The cells a grid over `[lo, hi]` for `support_radius` has (cells of
+    /// at least half the support along each axis, at least one), counted in
+    /// `f64` before anything is allocated: [`build`](Self::build) allocates
+    /// one index per cell, and cell numbers are 32-bit, so a usable grid
+    /// has at most `u32::MAX` cells.
+    pub fn cells_for(lo: &SVector<f64, D>, hi: &SVector<f64, D>, support_radius: f64) -> f64 {
+        (0..D)
+            .map(|d| ((hi[d] - lo[d]) / (0.5 * support_radius)).floor().max(1.0))
+            .product()
+    }
+
     /// The physical axis of each grid axis, fastest first: `slow` last in
     /// 3-D without periodic x, else the identity.
     fn axis_order(slow: usize, periodic_x: bool) -> [usize; D] {

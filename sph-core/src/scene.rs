@@ -3,6 +3,7 @@
 
 use crate::error::SceneError;
 use crate::material::{Material, PhaseId};
+use crate::memory::{MemoryEstimate, MemoryLimit};
 use crate::motion::LinearMotion;
 use crate::overburden::Columns;
 use crate::particles::{ParticleKind, Particles, NO_MOTION};
@@ -75,6 +76,7 @@ pub struct SceneBuilder<const D: usize, E, R> {
     regions: Vec<Region<D>>,
     /// The wall boxes and the particles each made (creation indices).
     solids: Vec<(SolidBox<D>, std::ops::Range<usize>)>,
+    memory_limit: MemoryLimit,
 }
 
 fn vec_of<const D: usize>(v: &SVector<f64, D>) -> Vec<f64> {
@@ -120,12 +122,66 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
             particles: Particles::default(),
             regions: Vec::new(),
             solids: Vec::new(),
+            memory_limit: MemoryLimit::default(),
         })
     }
 
-    /// Lattice spacing Δx (m).
-    pub fn particle_spacing(&self) -> f64 {
-        self.spacing
+    /// Sets the memory the scene may use (default: [`MemoryLimit::default`],
+    /// the memory available on the machine when each item is added unless
+    /// the process default was changed). Every item added after this
+    /// call is checked against it, before its particles are allocated,
+    /// with the estimate of [`memory_estimate`](Self::memory_estimate).
+    pub fn memory_limit(&mut self, limit: MemoryLimit) -> &mut Self {
+        self.memory_limit = limit;
+        self
+    }
+
+    /// What the scene built so far needs once a solver runs it: the
+    /// particles at the solver's bytes per particle (with the modified
+    /// dynamic boundary's arrays, the larger case), the neighbour grid of
+    /// the domain for cells of 1.5 Δx (a kernel with h = 1.5 Δx; the solver
+    /// re-checks with its own kernel) and the overburden columns Δx wide.
+    pub fn memory_estimate(&self) -> MemoryEstimate {
+        self.estimate(0.0, 0.0)
+    }
+
+    /// [`memory_estimate`](Self::memory_estimate) with `extra` more
+    /// particles filling `extra_volume` (m^D).
+    fn estimate(&self, extra: f64, extra_volume: f64) -> MemoryEstimate {
+        let dx = self.spacing;
+        let len = self.domain_max - self.domain_min;
+        let cells_along = |d: usize, width: f64| (len[d] / width).floor().max(1.0);
+        let grid: f64 = (0..D).map(|d| cells_along(d, 1.5 * dx)).product();
+        let columns: f64 = (0..D - 1).map(|d| cells_along(d, dx)).product();
+        let dx_d = dx.powi(D as i32);
+        let n = self.particles.len() as f64;
+        let grid_volume: f64 = (0..D).map(|d| len[d] / 1.5).product();
+        MemoryEstimate::new(
+            (
+                n + extra,
+                crate::solver::solver_bytes_per_particle::<D>(true) as f64,
+            ),
+            (grid + columns, 4.0 * grid + 8.0 * columns),
+            (n * dx_d + extra_volume, 4.0 * grid_volume),
+            dx,
+            D,
+        )
+    }
+
+    /// Refuses `extra` more particles filling `extra_volume` (m^D) for
+    /// `item` when the scene would then pass a limit.
+    fn check_size(&self, item: &str, extra: f64, extra_volume: f64) -> Result<(), SceneError> {
+        let estimate = self.estimate(extra, extra_volume);
+        let limit = self.memory_limit.resolve();
+        match estimate.exceeds(limit) {
+            None => Ok(()),
+            Some(passed) => Err(SceneError::TooLarge {
+                item: item.into(),
+                estimate: Box::new(estimate),
+                limit: passed,
+                fitting_spacing: estimate.fitting_spacing(limit),
+            }),
+        }
     }
 
     /// Sets gravity (m/s²). Hydrostatics and levels use the last axis as vertical.
@@ -295,6 +351,13 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
                 });
             }
         }
+        // Count before allocating: a spacing far too small for the box is
+        // refused here, with the estimate, instead of failing to allocate.
+        let total: f64 = (0..D)
+            .map(|d| ((hi[d] - lo[d]) / self.spacing).round().max(1.0))
+            .product();
+        let volume: f64 = (0..D).map(|d| hi[d] - lo[d]).product();
+        self.check_size(item, total, volume)?;
         Ok(std::array::from_fn(|d| self.axis_coords(lo[d], hi[d])))
     }
 
@@ -306,7 +369,12 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
         coords: &[Vec<f64>; D],
     ) -> Result<Vec<SVector<f64, D>>, SceneError> {
         let n: [usize; D] = std::array::from_fn(|d| coords[d].len());
-        let total: usize = n.iter().product();
+        let total = n
+            .iter()
+            .try_fold(1usize, |t, &k| t.checked_mul(k))
+            .unwrap_or(usize::MAX);
+        let t = total as f64;
+        self.check_size(item, t, t * self.spacing.powi(D as i32))?;
         let mut out = Vec::with_capacity(total);
         for k in 0..total {
             let mut rem = k;
@@ -360,6 +428,13 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
         let pts = self.lattice(item, coords)?;
         let rho0 = self.materials[phase].rest_density();
         let mass = rho0 * self.spacing.powi(D as i32);
+        if !(mass.is_finite() && mass > 0.0) {
+            return Err(SceneError::InvalidParameter {
+                name: "particle_spacing",
+                requirement: "such that the particle mass rho0 dx^D is finite and > 0",
+                value: self.spacing,
+            });
+        }
         if !kind.is_fluid() {
             let first = self.particles.len();
             self.solids.push((

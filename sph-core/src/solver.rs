@@ -43,6 +43,7 @@ use crate::forces::{
 use crate::grid::NeighbourGrid;
 use crate::material::Material;
 use crate::mdbc::{mdbc_pass, FluidArrays, MdbcStats};
+use crate::memory::MemoryLimit;
 use crate::motion::LinearMotion;
 use crate::overburden::Columns;
 use crate::particles::{ParticleKind, Particles};
@@ -54,6 +55,7 @@ use rayon::prelude::*;
 use sph_eos::Eos;
 use sph_kernels::Kernel;
 use sph_rheology::{strain_rate_magnitude, Rheology};
+use std::ops::ControlFlow;
 use std::time::Instant;
 
 /// Time-derivatives and per-particle diagnostics of one force evaluation.
@@ -299,6 +301,46 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
                 });
             }
         }
+        // Size before allocation: the grid's cells for this kernel, the
+        // overburden columns and the per-particle arrays against the limit.
+        let n = scene.particles.len();
+        let mdbc = matches!(config.boundary, BoundaryModel::Mdbc { .. });
+        let grid_cells = NeighbourGrid::cells_for(&scene.domain_min, &scene.domain_max, support);
+        let len = scene.domain_max - scene.domain_min;
+        let dx = scene.particle_spacing;
+        let columns: f64 = (0..D - 1)
+            .map(|d| (len[d] / (2.0 * dx)).ceil().max(1.0))
+            .product();
+        let cell_edge = 0.5 * support / dx;
+        let grid_volume: f64 = (0..D).map(|d| len[d] / cell_edge).product();
+        let estimate = crate::memory::MemoryEstimate::new(
+            (n as f64, solver_bytes_per_particle::<D>(mdbc) as f64),
+            (grid_cells + columns, 4.0 * grid_cells + 8.0 * columns),
+            (n as f64 * dx.powi(D as i32), 4.0 * grid_volume),
+            dx,
+            D,
+        );
+        // What the scene already holds is in use, not to be found again.
+        let held = (n
+            * (Particles::<D>::bytes_per_particle() + std::mem::size_of::<SVector<f64, D>>()))
+            as u64;
+        let limit = config
+            .memory_limit
+            .resolve()
+            .map(|l| match config.memory_limit {
+                MemoryLimit::Available => crate::memory::Limit {
+                    bytes: l.bytes.saturating_add(held),
+                    ..l
+                },
+                _ => l,
+            });
+        if let Some(passed) = estimate.exceeds(limit) {
+            return Err(SolverError::TooLarge {
+                estimate: Box::new(estimate),
+                limit: passed,
+                fitting_spacing: estimate.fitting_spacing(limit),
+            });
+        }
         let pool = match config.threads {
             Some(t) => Some(
                 rayon::ThreadPoolBuilder::new()
@@ -311,7 +353,6 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             ),
             None => None,
         };
-        let n = scene.particles.len();
         let phases = PhaseTable {
             rest_density: scene
                 .materials
@@ -551,16 +592,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
     /// states), from the element sizes; the neighbour grid's cell array is
     /// per cell and not included.
     pub fn bytes_per_particle(&self) -> usize {
-        let v = std::mem::size_of::<SVector<f64, D>>();
-        Particles::<D>::bytes_per_particle()
-            + 3 * 8 // pressure, overburden, viscosity
-            + v // viscous-term velocity scratch (D arrays in cell order)
-            + Packed::<D>::ARRAYS * 8 // packed neighbour arrays
-            + Sums::<D>::ARRAYS * 8 // pair sums
-            + 2 * std::mem::size_of::<Rates<D>>()
-            + 2 * (2 * v + 8) // half and next states
-            + 3 * 4 // grid: cell of, sorted, cursor share
-            + if self.mdbc.ghost.is_empty() { 0 } else { v + 8 } // mDBC ghosts, densities
+        solver_bytes_per_particle::<D>(!self.mdbc.ghost.is_empty())
     }
 
     /// Force evaluations per step of the configured integrator.
@@ -639,8 +671,26 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         t_end: f64,
         mut observer: F,
     ) -> Result<(), SolverError> {
+        self.run_until_break(t_end, |s| {
+            observer(s);
+            ControlFlow::<()>::Continue(())
+        })
+        .map(|_| ())
+    }
+
+    /// As [`run_until`](Self::run_until), stopping early when `observer`
+    /// returns [`ControlFlow::Break`] (for instance when an output cannot be
+    /// written): the state is then the one after the last step, and the
+    /// break value is returned.
+    pub fn run_until_break<B, F: FnMut(&Self) -> ControlFlow<B>>(
+        &mut self,
+        t_end: f64,
+        mut observer: F,
+    ) -> Result<ControlFlow<B>, SolverError> {
         if self.step == 0 {
-            observer(self);
+            if let ControlFlow::Break(b) = observer(self) {
+                return Ok(ControlFlow::Break(b));
+            }
         }
         while self.time < t_end * (1.0 - 1e-12) {
             let remaining = t_end - self.time;
@@ -649,9 +699,11 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             let r = self.step();
             self.config.max_dt = saved;
             r?;
-            observer(self);
+            if let ControlFlow::Break(b) = observer(self) {
+                return Ok(ControlFlow::Break(b));
+            }
         }
-        Ok(())
+        Ok(ControlFlow::Continue(()))
     }
 
     fn step_inner(&mut self) -> Result<f64, SolverError> {
@@ -1695,4 +1747,20 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
     };
     lap(&mut prof.fluid);
     Ok(stats)
+}
+
+/// Bytes of per-particle storage of a `D`-dimensional solver (see
+/// [`Solver::bytes_per_particle`]), with the modified dynamic boundary's
+/// arrays when `mdbc`.
+pub(crate) fn solver_bytes_per_particle<const D: usize>(mdbc: bool) -> usize {
+    let v = std::mem::size_of::<SVector<f64, D>>();
+    Particles::<D>::bytes_per_particle()
+        + 3 * 8 // pressure, overburden, viscosity
+        + v // viscous-term velocity scratch (D arrays in cell order)
+        + Packed::<D>::ARRAYS * 8 // packed neighbour arrays
+        + Sums::<D>::ARRAYS * 8 // pair sums
+        + 2 * std::mem::size_of::<Rates<D>>()
+        + 2 * (2 * v + 8) // half and next states
+        + 3 * 4 // grid: cell of, sorted, cursor share
+        + if mdbc { v + 8 } else { 0 } // mDBC ghosts, densities
 }

@@ -47,3 +47,31 @@ where
         IoError::io(path, e)
     })
 }
+
+/// Makes sure `dir` is a folder this process can write: creates it (and its
+/// parents) if needed, then writes and removes a small probe file, so that
+/// a run learns of an unwritable output folder before its first step
+/// rather than at its first frame.
+///
+/// # Errors
+/// [`IoError::Unwritable`] naming the folder: a file (or a file among its
+/// parents) is in the way, it cannot be created, or a file cannot be
+/// written in it (permissions, a read-only or full file system).
+pub fn writable_dir(dir: &Path) -> Result<(), IoError> {
+    let unwritable = |reason: String| IoError::Unwritable {
+        path: dir.to_path_buf(),
+        reason,
+    };
+    if dir.exists() && !dir.is_dir() {
+        return Err(unwritable("is a file, not a folder".into()));
+    }
+    fs::create_dir_all(dir).map_err(|e| unwritable(format!("cannot be created: {e}")))?;
+    let probe = dir.join(format!(".write-probe.{}", std::process::id()));
+    let written = (|| -> std::io::Result<()> {
+        let mut f = File::create(&probe)?;
+        f.write_all(b"sph output probe\n")?;
+        f.sync_all()
+    })();
+    let _ = fs::remove_file(&probe);
+    written.map_err(|e| unwritable(format!("a file cannot be written in it: {e}")))
+}

@@ -19,6 +19,14 @@ pub enum IoError {
         #[source]
         source: std::io::Error,
     },
+    /// An output folder cannot be created or written.
+    #[error("output folder `{}` {reason}", path.display())]
+    Unwritable {
+        /// The folder.
+        path: PathBuf,
+        /// Why (a file in the way, the operating system's error).
+        reason: String,
+    },
     /// The PNG encoder rejected the image.
     #[error("PNG encoding failed for `{}`: {message}", path.display())]
     Png {

@@ -65,4 +65,5 @@ mod font;
 pub mod image;
 pub mod vtk;
 
+pub use atomic::writable_dir;
 pub use error::IoError;

@@ -325,7 +325,7 @@ impl PvdSeries {
                 "invalid series base name {base_name:?} (must be a plain file-name stem)"
             )));
         }
-        std::fs::create_dir_all(dir).map_err(|e| IoError::io(dir, e))?;
+        crate::atomic::writable_dir(dir)?;
         Ok(PvdSeries {
             dir: dir.to_path_buf(),
             base_name: base_name.to_string(),

@@ -10,6 +10,7 @@ mod failure;
 mod guards;
 mod hydrostatic;
 mod poiseuille;
+mod robustness;
 mod stability;
 mod three_d;
 mod two_fluids;

@@ -67,7 +67,7 @@ impl Tait {
     }
 
     /// Full constructor: rest density `ρ0` (kg/m³, > 0), reference sound
-    /// speed `c0` (m/s, > 0), polytropic index `γ ≥ 1`, background pressure
+    /// speed `c0` (m/s, > 0), polytropic index `1 ≤ γ ≤ 100`, background pressure
     /// `P_back` (Pa, any sign) and cohesion `C ≥ 0` (Pa·m⁶/kg²), all finite,
     /// and `B = c0²ρ0/γ` must be finite.
     ///
@@ -94,7 +94,13 @@ impl Tait {
             sound_speed,
             sound_speed > 0.0,
         )?;
-        let gamma = check("gamma", "finite and >= 1", gamma, gamma >= 1.0)?;
+        // Above 100, (ρ/ρ0)^γ overflows within the densities a run admits.
+        let gamma = check(
+            "gamma",
+            "in [1, 100]",
+            gamma,
+            (1.0..=100.0).contains(&gamma),
+        )?;
         let background_pressure = check(
             "background_pressure",
             "finite (Pa)",

@@ -24,11 +24,9 @@ impl<const D: usize> CubicSpline<D> {
             2 => 10.0 / (7.0 * PI * h * h),
             _ => 1.0 / (PI * h * h * h),
         };
-        Ok(Self {
-            h,
-            inv_h: 1.0 / h,
-            sigma,
-        })
+        let inv_h = 1.0 / h;
+        crate::check_coefficients(h, &[sigma, inv_h, sigma * inv_h * inv_h])?;
+        Ok(Self { h, inv_h, sigma })
     }
 }
 

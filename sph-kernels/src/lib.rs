@@ -100,6 +100,16 @@ pub(crate) fn check_smoothing_length(h: f64) -> Result<f64, KernelError> {
     }
 }
 
+/// Checks that a kernel's derived coefficients (normalisation, gradient
+/// factor) are finite and non-zero for the smoothing length `h`.
+pub(crate) fn check_coefficients(h: f64, coefficients: &[f64]) -> Result<(), KernelError> {
+    if coefficients.iter().all(|c| c.is_finite() && *c != 0.0) {
+        Ok(())
+    } else {
+        Err(KernelError::SmoothingLengthOutOfRange { value: h })
+    }
+}
+
 /// Dimension check shared by the kernels: 1, 2 or 3.
 pub(crate) fn check_dimension(d: usize) -> Result<(), KernelError> {
     if (1..=3).contains(&d) {

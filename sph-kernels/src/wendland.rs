@@ -37,12 +37,14 @@ impl<const D: usize> WendlandC2<D> {
             _ => 21.0 / (16.0 * PI * h * h * h),
         };
         let inv_h = 1.0 / h;
+        let f_coef = -5.0 * sigma * inv_h * inv_h;
+        crate::check_coefficients(h, &[sigma, inv_h, f_coef])?;
         Ok(Self {
             h,
             inv_h,
             sigma,
             half_inv_h: 0.5 * inv_h,
-            f_coef: -5.0 * sigma * inv_h * inv_h,
+            f_coef,
         })
     }
 }

@@ -74,11 +74,26 @@ impl Bingham {
                 value: viscosity,
             });
         }
+        if !(alpha * viscosity).is_finite() {
+            return Err(RheologyError::InvalidParameter {
+                name: "alpha",
+                requirement: "such that the unyielded viscosity alpha*viscosity is finite",
+                value: alpha,
+            });
+        }
         let threshold = if yield_stress > 0.0 {
             yield_stress / (2.0 * alpha * viscosity)
         } else {
             0.0
         };
+        let max = viscosity + yield_stress / (2.0 * threshold);
+        if yield_stress > 0.0 && !(threshold > 0.0 && threshold.is_finite() && max.is_finite()) {
+            return Err(RheologyError::InvalidParameter {
+                name: "yield_stress",
+                requirement: "such that the yield strain rate yield_stress/(2*alpha*viscosity) and the viscosity at it are finite and > 0",
+                value: yield_stress,
+            });
+        }
         Ok(Self {
             viscosity,
             yield_stress,

@@ -94,7 +94,8 @@ impl std::str::FromStr for MemoryLimit {
             "none" | "unlimited" => return Ok(MemoryLimit::Unlimited),
             _ => {}
         }
-        let split = t.find(|c: char| c.is_ascii_alphabetic()).unwrap_or(t.len());
+        // The unit is the trailing run of letters ("2e9" has none).
+        let split = t.trim_end_matches(|c: char| c.is_ascii_alphabetic()).len();
         let (number, unit) = t.split_at(split);
         let scale = match unit.trim() {
             "" | "b" => 1.0,

@@ -6,8 +6,8 @@
 //! domain and the spacing Δx:
 //!
 //! `bytes ≈ N · b_p + C · b_c`, with `b_p` the solver's bytes per particle
-//! ([`Solver::bytes_per_particle`](crate::Solver::bytes_per_particle), 300–630 B
-//! in 2-D and 3-D) and `b_c` the bytes per cell (4 B per grid cell, 8 B per
+//! ([`Solver::bytes_per_particle`](crate::Solver::bytes_per_particle): 492 B
+//! in 2-D and 628 B in 3-D with DBC walls, 24 B and 32 B more with mDBC) and `b_c` the bytes per cell (4 B per grid cell, 8 B per
 //! column).
 //!
 //! Both `N` and `C` scale as `Δx^−D` for a fixed geometry, so the spacing

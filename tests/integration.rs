@@ -2,6 +2,7 @@
 //! `cargo test --workspace --release`).
 
 mod bingham;
+mod checkpoint;
 #[path = "support/common.rs"]
 mod common;
 mod dam_break;

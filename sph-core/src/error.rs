@@ -204,3 +204,52 @@ pub enum SolverError {
         message: String,
     },
 }
+
+/// A checkpoint could not be written or restored.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum CheckpointError {
+    /// Reading or writing the file failed.
+    #[error("checkpoint `{}`: {source}", path.display())]
+    Io {
+        /// The file.
+        path: std::path::PathBuf,
+        /// The operating system's error.
+        source: std::io::Error,
+    },
+    /// The file does not start with the checkpoint magic `SPHCKPT\0`.
+    #[error("not a checkpoint of this library (no SPHCKPT header)")]
+    NotACheckpoint,
+    /// The file is of another format version.
+    #[error("checkpoint format version {found}; this build reads version {supported}")]
+    Version {
+        /// Version in the file.
+        found: u32,
+        /// Version this build reads.
+        supported: u32,
+    },
+    /// The file is shorter or longer than its header says.
+    #[error("checkpoint truncated or padded: {found} bytes, the header implies {expected}")]
+    Truncated {
+        /// Bytes the header implies.
+        expected: u64,
+        /// Bytes found.
+        found: u64,
+    },
+    /// The checksum does not match: the file was damaged.
+    #[error("checkpoint damaged: its CRC-32 does not match its content")]
+    Damaged,
+    /// The checkpoint is of another scene or set-up than this solver.
+    #[error("checkpoint of another set-up: {what} is {checkpoint} in the checkpoint, {solver} in this solver")]
+    Mismatch {
+        /// What differs.
+        what: &'static str,
+        /// Its value in the checkpoint.
+        checkpoint: u64,
+        /// Its value in this solver.
+        solver: u64,
+    },
+    /// The evaluation of the restored state failed.
+    #[error("restored state: {0}")]
+    Solver(SolverError),
+}

@@ -52,7 +52,7 @@ mod sweep;
 mod wall_geometry;
 
 pub use config::{BoundaryModel, Integrator, Slip, SolverConfig};
-pub use error::{SceneError, SolverError};
+pub use error::{CheckpointError, SceneError, SolverError};
 pub use filter::{DensityFilter, FilterOutcome, FilterSample, Mls, NoFilter, Shepard};
 pub use gauges::{GaugeWriter, PhaseGauges, ProbeReadings, RunSummary};
 pub use grid::NeighbourGrid;
@@ -62,4 +62,4 @@ pub use memory::{MemoryEstimate, MemoryLimit};
 pub use motion::LinearMotion;
 pub use particles::{ParticleKind, Particles, NO_MOTION};
 pub use scene::{Scene, SceneBuilder};
-pub use solver::{FilterStats, Rates, Solver, StepProfile, TimeStepLimits};
+pub use solver::{FilterStats, Rates, Solver, StepProfile, TimeStepLimits, CHECKPOINT_VERSION};

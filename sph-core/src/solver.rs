@@ -34,6 +34,9 @@
 //! wall no-slip velocities, needed before the sweep, are per-particle SIMD
 //! passes over the same arrays.
 
+mod checkpoint;
+pub use checkpoint::CHECKPOINT_VERSION;
+
 use crate::config::{BoundaryModel, Integrator, SolverConfig};
 use crate::error::SolverError;
 use crate::filter::{DensityFilter, FilterOutcome, FilterSample, NoFilter};
@@ -449,14 +452,23 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         }
         s.half.resize(n);
         s.next.resize(n);
+        s.set_fixed_viscosity();
+        s.update_overburden();
+        // One evaluation of the initial state, so that gauges (neighbour
+        // counts) and rates are defined before the first step.
+        s.evaluate_state(false)?;
+        Ok(s)
+    }
+
+    /// A viscosity that does not follow the strain rate is fixed by the
+    /// phase: set once from the storage order (at the start and after a
+    /// restore), permuted by `reorder`, packed with the neighbour arrays.
+    fn set_fixed_viscosity(&mut self) {
         if !R::NEEDS_STRAIN_RATE {
-            // A viscosity that does not follow the strain rate is fixed by
-            // the phase: set once here, permuted by `reorder`, packed with
-            // the neighbour arrays.
-            let p = &s.particles;
-            for (i, out) in s.viscosity.iter_mut().enumerate() {
+            let p = &self.particles;
+            for (i, out) in self.viscosity.iter_mut().enumerate() {
                 *out = if p.kind[i].is_fluid() {
-                    s.materials[p.phase[i] as usize]
+                    self.materials[p.phase[i] as usize]
                         .rheology
                         .effective_viscosity(0.0)
                 } else {
@@ -464,11 +476,16 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
                 };
             }
         }
-        s.update_overburden();
-        // One evaluation of the initial state, so that gauges (neighbour
-        // counts) and rates are defined before the first step.
-        s.evaluate_state(false)?;
-        Ok(s)
+    }
+
+    /// What a restored state needs before its next step: the fixed
+    /// viscosities in its storage order, the overburden and one evaluation
+    /// (as [`new`](Self::new) ends), so gauges and rates are defined.
+    fn after_restore(&mut self) -> Result<(), crate::error::CheckpointError> {
+        self.set_fixed_viscosity();
+        self.update_overburden();
+        self.in_pool(|s| s.evaluate_state(false))
+            .map_err(crate::error::CheckpointError::Solver)
     }
 
     /// Replaces the density filter (default [`NoFilter`]).

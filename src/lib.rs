@@ -42,5 +42,6 @@ pub mod cli;
 pub mod output;
 pub mod reference;
 pub mod runner;
+pub mod scene_file;
 pub mod scenes;
 pub mod threads;

@@ -138,6 +138,48 @@ pub struct Runner {
     pub title: String,
     /// Print progress to stderr.
     pub progress: bool,
+    /// Write `<out>/checkpoint.ckpt` every this many simulated seconds, at
+    /// the end, when the run fails (its last good state) and when
+    /// `interrupt` is raised (`None`: no checkpoints).
+    pub checkpoint_every: Option<f64>,
+    /// Raised (by a Ctrl-C handler, say) to stop the run after the current
+    /// step, writing a checkpoint first when checkpoints are on.
+    pub interrupt: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
+    /// A progress bar instead of progress lines (for a terminal).
+    pub progress_bar: bool,
+}
+
+/// A run stopped on request (`Runner::interrupt`) after `step`.
+#[derive(Debug)]
+pub struct Interrupted {
+    /// The last step taken.
+    pub step: u64,
+    /// Simulated time after it (s).
+    pub time: f64,
+    /// The checkpoint written, if checkpoints are on.
+    pub checkpoint: Option<PathBuf>,
+}
+
+impl std::fmt::Display for Interrupted {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "interrupted after step {} (t = {:.6} s)",
+            self.step, self.time
+        )?;
+        match &self.checkpoint {
+            Some(p) => write!(f, "; checkpoint written to {}", p.display()),
+            None => write!(f, "; no checkpoint (checkpoints are off)"),
+        }
+    }
+}
+
+impl std::error::Error for Interrupted {}
+
+/// Why a run stopped early from the runner's side.
+enum Stop {
+    Output(OutputFailed),
+    Interrupted(Interrupted),
 }
 
 impl Runner {
@@ -156,6 +198,9 @@ impl Runner {
             views: Vec::new(),
             title: name.to_string(),
             progress: true,
+            checkpoint_every: None,
+            interrupt: None,
+            progress_bar: false,
         }
     }
 
@@ -215,6 +260,11 @@ impl Runner {
             self.views.clone()
         };
         let (mut pair_sum, mut pair_samples) = (0.0, 0u64);
+        let checkpoint = self.out.join("checkpoint.ckpt");
+        let mut next_checkpoint = self
+            .checkpoint_every
+            .map_or(f64::INFINITY, |every| solver.time() + every);
+        let bar = (self.progress && self.progress_bar).then(|| progress_bar(t_end));
         let result = solver.run_until_break(t_end, |s| {
             let mut io_error: Option<Box<dyn std::error::Error>> = None;
             each_step(s);
@@ -260,7 +310,10 @@ impl Runner {
                 }
                 snap_k += 1;
             }
-            if self.progress && t + eps >= next_progress {
+            if let Some(b) = &bar {
+                b.set_position((1000.0 * t / t_end) as u64);
+                b.set_message(format!("t = {t:.4} s, step {}", s.steps()));
+            } else if self.progress && t + eps >= next_progress {
                 next_progress += t_end / 10.0;
                 eprintln!(
                     "  {:>5.1} %  t = {:.4} s  step {}  dt {:.2e} s  wall {:.1} s",
@@ -271,31 +324,79 @@ impl Runner {
                     started.elapsed().as_secs_f64()
                 );
             }
-            match io_error {
-                Some(source) => ControlFlow::Break(OutputFailed {
+            if let Some(every) = self.checkpoint_every {
+                if t + eps >= next_checkpoint && t + eps < t_end {
+                    next_checkpoint += every;
+                    if let Err(e) = s.write_checkpoint(&checkpoint) {
+                        io_error.get_or_insert(Box::new(e));
+                    }
+                }
+            }
+            if let Some(source) = io_error {
+                return ControlFlow::Break(Stop::Output(OutputFailed {
                     step: s.steps(),
                     time: s.time(),
                     source,
-                }),
-                None => ControlFlow::Continue(()),
+                }));
             }
+            let raised = self
+                .interrupt
+                .as_ref()
+                .is_some_and(|f| f.load(std::sync::atomic::Ordering::SeqCst));
+            if raised {
+                let written = self
+                    .checkpoint_every
+                    .is_some()
+                    .then(|| s.write_checkpoint(&checkpoint).map(|_| checkpoint.clone()));
+                return match written {
+                    Some(Err(e)) => ControlFlow::Break(Stop::Output(OutputFailed {
+                        step: s.steps(),
+                        time: s.time(),
+                        source: Box::new(e),
+                    })),
+                    w => ControlFlow::Break(Stop::Interrupted(Interrupted {
+                        step: s.steps(),
+                        time: s.time(),
+                        checkpoint: w.and_then(Result::ok),
+                    })),
+                };
+            }
+            ControlFlow::Continue(())
         });
+        if let Some(b) = bar {
+            b.finish_and_clear();
+        }
         let flushed = gauges.flush();
         history.mean_pairs = pair_sum / pair_samples.max(1) as f64;
         match result {
             Err(e) => {
                 self.write_last_good(solver, &e);
+                if self.checkpoint_every.is_some() {
+                    match solver.write_checkpoint(&checkpoint) {
+                        Ok(()) => {
+                            eprintln!("last good state checkpointed to {}", checkpoint.display())
+                        }
+                        Err(w) => eprintln!("(could not checkpoint the last good state: {w})"),
+                    }
+                }
                 return Err(Box::new(e));
             }
-            Ok(ControlFlow::Break(e)) => {
+            Ok(ControlFlow::Break(Stop::Output(e))) => {
                 if self.progress {
                     eprintln!("run stopped: {e}");
                 }
                 return Err(Box::new(e));
             }
+            Ok(ControlFlow::Break(Stop::Interrupted(e))) => {
+                flushed?;
+                return Err(Box::new(e));
+            }
             Ok(ControlFlow::Continue(())) => {}
         }
         flushed?;
+        if self.checkpoint_every.is_some() {
+            solver.write_checkpoint(&checkpoint)?;
+        }
         self.plot_gauges(&history, solver)?;
         if self.progress {
             eprintln!("  time shares: {}", solver.profile());
@@ -358,4 +459,17 @@ impl Runner {
         line_plot(&self.out.join("gauges.png"), &opts, &series)?;
         Ok(())
     }
+}
+
+/// A progress bar over `t_end` (in thousandths), with simulated time,
+/// steps, steps per second and the time left.
+fn progress_bar(t_end: f64) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::new(1000);
+    let style = indicatif::ProgressStyle::with_template(
+        "{bar:40} {percent:>3} %  {msg}  elapsed {elapsed_precise}, left {eta_precise}",
+    )
+    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
+    bar.set_style(style);
+    bar.set_message(format!("t_end = {t_end} s"));
+    bar
 }

@@ -1,0 +1,170 @@
+//! `sph`: runs, checks and resumes scene files (`docs/scene-file.md`).
+//!
+//! ```text
+//! sph run scenes/dam_break.toml [--set run.t_end=0.1 …] [--out DIR]
+//! sph check scenes/dam_break.toml
+//! sph resume out/dam_break/checkpoint.ckpt
+//! ```
+
+use clap::{Parser, Subcommand};
+use sph::scene_file::{check, run, RunOptions, SceneFile};
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+#[derive(Parser)]
+#[command(
+    name = "sph",
+    version,
+    about = "Smoothed particle hydrodynamics: run, check and resume scene files"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Runs a scene file: outputs, progress, summary and the error against its reference.
+    Run {
+        /// The scene file (TOML).
+        scene: PathBuf,
+        /// Overrides a value: `key.path=value` (for instance `run.t_end=0.1`, `parameters.dx="a/12"`).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+        /// Output folder (default: the file's output.folder, or out/<name>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Worker threads (default: the file's run.threads, or every core).
+        #[arg(long)]
+        threads: Option<usize>,
+    },
+    /// Validates a scene file, prints its particle counts, first time step and an estimate of the run time.
+    Check {
+        /// The scene file (TOML).
+        scene: PathBuf,
+        /// Overrides a value, as for `run`.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+    },
+    /// Continues a run from its checkpoint (the run folder's scene.toml describes it).
+    Resume {
+        /// The checkpoint (`<out>/checkpoint.ckpt`).
+        checkpoint: PathBuf,
+        /// Worker threads.
+        #[arg(long)]
+        threads: Option<usize>,
+    },
+}
+
+fn main() -> ExitCode {
+    match dispatch(Cli::parse()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("sph: {e}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+fn interrupt_flag() -> Arc<AtomicBool> {
+    let flag = Arc::new(AtomicBool::new(false));
+    let f = flag.clone();
+    // Ctrl-C: stop after the current step (writing a checkpoint when the
+    // file asks for them); a second Ctrl-C exits at once.
+    let _ = ctrlc::set_handler(move || {
+        if f.swap(true, Ordering::SeqCst) {
+            std::process::exit(130);
+        }
+        eprintln!("\ninterrupt: stopping after this step");
+    });
+    flag
+}
+
+fn start(
+    file: &SceneFile,
+    path: &Path,
+    threads: Option<usize>,
+    opts: RunOptions,
+) -> Result<(), Box<dyn std::error::Error>> {
+    sph::threads::init_global_pool(threads.or(file.run.threads))?;
+    let report = run(file, path, &opts)?;
+    println!("{}", report.summary);
+    if let Some(r) = report.reference {
+        println!("{r}");
+    }
+    println!("outputs in {}", report.out.display());
+    Ok(())
+}
+
+fn dispatch(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
+    let progress_bar = std::io::stderr().is_terminal();
+    match cli.command {
+        Command::Run {
+            scene,
+            sets,
+            out,
+            threads,
+        } => {
+            let (file, text) = SceneFile::load_effective(&scene, &sets)?;
+            let folder = out.clone().unwrap_or_else(|| {
+                PathBuf::from(
+                    file.output
+                        .folder
+                        .clone()
+                        .unwrap_or_else(|| format!("out/{}", file.scene.name)),
+                )
+            });
+            sph::io::writable_dir(&folder)?;
+            // The run folder keeps the scene as run, for `sph resume`.
+            std::fs::write(folder.join("scene.toml"), text)?;
+            let opts = RunOptions {
+                out: Some(folder),
+                progress: true,
+                progress_bar,
+                interrupt: Some(interrupt_flag()),
+                resume_from: None,
+            };
+            start(&file, &scene, threads, opts)
+        }
+        Command::Check { scene, sets } => {
+            let file = SceneFile::load(&scene, &sets)?;
+            sph::threads::init_global_pool(file.run.threads)?;
+            let r = check(&file, &scene)?;
+            println!("{}: valid", scene.display());
+            for (name, fluid, wall) in &r.particles {
+                println!("  material {name:?}: {fluid} fluid and {wall} boundary particles");
+            }
+            println!("  solver storage about {}", r.memory);
+            println!(
+                "  first time step {:.3e} s, limited by the {} criterion",
+                r.first_dt.0, r.first_dt.1
+            );
+            println!(
+                "  {:.3} ms per step measured; about {:.0} steps, {:.0} s of wall time to run.t_end",
+                1e3 * r.seconds_per_step,
+                r.estimate.0,
+                r.estimate.1
+            );
+            Ok(())
+        }
+        Command::Resume {
+            checkpoint,
+            threads,
+        } => {
+            let dir = checkpoint.parent().unwrap_or(Path::new("."));
+            let scene = dir.join("scene.toml");
+            let file = SceneFile::load(&scene, &[])?;
+            let opts = RunOptions {
+                out: Some(dir.to_path_buf()),
+                progress: true,
+                progress_bar,
+                interrupt: Some(interrupt_flag()),
+                resume_from: Some(checkpoint.clone()),
+            };
+            start(&file, &scene, threads, opts)
+        }
+    }
+}

@@ -1,0 +1,624 @@
+//! From a parsed scene file to a scene, a solver and a run: the same calls
+//! the Rust API makes, in the file's order, so a file and the program it
+//! describes give the same bits.
+
+use super::{GeometrySpec, Num, Params, SceneFile, SceneFileError};
+use crate::core::{
+    BoundaryModel, Integrator, LinearMotion, Material, MemoryLimit, Mls, SceneBuilder, Shepard,
+    Solver, SolverConfig,
+};
+use crate::eos::Tait;
+use crate::kernels::{CubicSpline, Kernel, KernelError, WendlandC2};
+use crate::output::ColourBy;
+use crate::rheology::{Bingham, Newtonian};
+use crate::runner::{History, Runner};
+use crate::scenes::SceneRheology;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
+
+/// How `sph run` (or `resume`) runs a file.
+#[derive(Debug, Clone, Default)]
+pub struct RunOptions {
+    /// Output folder (overrides the file's `output.folder`).
+    pub out: Option<PathBuf>,
+    /// Progress on stderr.
+    pub progress: bool,
+    /// A progress bar instead of progress lines.
+    pub progress_bar: bool,
+    /// Raised to stop after the current step (Ctrl-C).
+    pub interrupt: Option<Arc<AtomicBool>>,
+    /// Continue from this checkpoint instead of the initial state.
+    pub resume_from: Option<PathBuf>,
+}
+
+/// A file with its parameters evaluated.
+pub struct Case<'a> {
+    file: &'a SceneFile,
+    path: &'a Path,
+    params: Params,
+}
+
+/// What `sph check` reports.
+#[derive(Debug, Clone)]
+pub struct CheckReport {
+    /// Particles per material (name, fluid, wall).
+    pub particles: Vec<(String, usize, usize)>,
+    /// The first time step (s) and its limiting criterion.
+    pub first_dt: (f64, &'static str),
+    /// Measured wall seconds per step over a few steps.
+    pub seconds_per_step: f64,
+    /// The run's estimated steps and wall time (s).
+    pub estimate: (f64, f64),
+    /// The memory estimate of the scene.
+    pub memory: String,
+}
+
+impl<'a> Case<'a> {
+    /// Evaluates the parameters of `file`.
+    pub fn new(file: &'a SceneFile, path: &'a Path) -> Result<Self, SceneFileError> {
+        let err = |message| SceneFileError {
+            file: path.to_path_buf(),
+            message,
+        };
+        let mut params = Params::evaluate(&file.parameters).map_err(err)?;
+        // `t_end` may be used by the other values (snapshot instants).
+        let t_end = params
+            .eval(&file.run.t_end)
+            .map_err(|e| err(format!("run.t_end: {e}")))?;
+        params.define("t_end", t_end);
+        Ok(Self { file, path, params })
+    }
+
+    fn err(&self, message: impl Into<String>) -> SceneFileError {
+        SceneFileError {
+            file: self.path.to_path_buf(),
+            message: message.into(),
+        }
+    }
+
+    fn num(&self, key: &str, n: &Num) -> Result<f64, SceneFileError> {
+        self.params
+            .eval(n)
+            .map_err(|e| self.err(format!("{key}: {e}")))
+    }
+
+    fn opt(&self, key: &str, n: &Option<Num>, default: f64) -> Result<f64, SceneFileError> {
+        n.as_ref().map_or(Ok(default), |n| self.num(key, n))
+    }
+
+    fn vector<const D: usize>(&self, key: &str, v: &[Num]) -> Result<[f64; D], SceneFileError> {
+        if v.len() != D {
+            return Err(self.err(format!(
+                "{key}: {} values for a {D}-D scene, expected {D}",
+                v.len()
+            )));
+        }
+        let mut out = [0.0; D];
+        for (d, n) in v.iter().enumerate() {
+            out[d] = self.num(&format!("{key}[{d}]"), n)?;
+        }
+        Ok(out)
+    }
+
+    /// The end time (s).
+    pub fn t_end(&self) -> Result<f64, SceneFileError> {
+        let t = self.num("run.t_end", &self.file.run.t_end)?;
+        if t > 0.0 {
+            Ok(t)
+        } else {
+            Err(self.err(format!("run.t_end must be > 0 s, got {t}")))
+        }
+    }
+
+    /// The memory limit of `solver.memory_limit`.
+    fn memory_limit(&self) -> Result<MemoryLimit, SceneFileError> {
+        match &self.file.solver.memory_limit {
+            None => Ok(MemoryLimit::default()),
+            Some(t) => t
+                .parse()
+                .map_err(|e| self.err(format!("solver.memory_limit: {e}"))),
+        }
+    }
+
+    fn config(&self) -> Result<SolverConfig, SceneFileError> {
+        let s = &self.file.solver;
+        let d = SolverConfig::default();
+        let integrator = match s.integrator.as_deref().unwrap_or("symplectic") {
+            "symplectic" => Integrator::Symplectic,
+            "verlet" => Integrator::Verlet {
+                euler_interval: s.euler_interval.unwrap_or(40),
+            },
+            o => {
+                return Err(self.err(format!(
+                    "solver.integrator must be \"symplectic\" or \"verlet\", got {o:?}"
+                )))
+            }
+        };
+        let boundary = match s.boundary.as_deref() {
+            None => BoundaryModel::Dbc,
+            Some(b) => BoundaryModel::parse(b).ok_or_else(|| {
+                self.err(format!(
+                    "solver.boundary must be \"dbc\", \"mdbc\" or \"mdbc-freeslip\", got {b:?}"
+                ))
+            })?,
+        };
+        let optional = |key: &str, n: &Option<Num>| -> Result<Option<f64>, SceneFileError> {
+            n.as_ref().map(|n| self.num(key, n)).transpose()
+        };
+        let density_limits = match &s.density_limits {
+            None => d.density_limits,
+            Some(v) if v.len() == 2 => (
+                self.num("solver.density_limits[0]", &v[0])?,
+                self.num("solver.density_limits[1]", &v[1])?,
+            ),
+            Some(v) => {
+                return Err(self.err(format!(
+                    "solver.density_limits: {} values, expected 2 ([lo, hi] over rho0)",
+                    v.len()
+                )))
+            }
+        };
+        let config = SolverConfig {
+            integrator,
+            cfl: self.opt("solver.cfl", &s.cfl, d.cfl)?,
+            artificial_viscosity: self.opt(
+                "solver.artificial_viscosity",
+                &s.artificial_viscosity,
+                d.artificial_viscosity,
+            )?,
+            density_diffusion: optional("solver.density_diffusion", &s.density_diffusion)?,
+            xsph: optional("solver.xsph", &s.xsph)?,
+            fixed_dt: optional("solver.fixed_dt", &s.fixed_dt)?,
+            max_dt: optional("solver.max_dt", &s.max_dt)?,
+            min_dt: self.opt("solver.min_dt", &s.min_dt, d.min_dt)?,
+            reorder_interval: s.reorder_interval.unwrap_or(d.reorder_interval),
+            threads: None,
+            density_limits,
+            boundary,
+            memory_limit: self.memory_limit()?,
+            ..d
+        };
+        config
+            .validate()
+            .map_err(|e| self.err(format!("[solver]: {e}")))?;
+        Ok(config)
+    }
+
+    /// The scene, built through [`SceneBuilder`] item by item.
+    fn scene<R: SceneRheology, const D: usize>(
+        &self,
+    ) -> Result<crate::core::Scene<D, Tait, R>, SceneFileError> {
+        let f = &self.file;
+        let dx = self.num("scene.spacing", &f.scene.spacing)?;
+        let lo = self.vector::<D>("scene.domain.min", &f.scene.domain.min)?;
+        let hi = self.vector::<D>("scene.domain.max", &f.scene.domain.max)?;
+        let mut b = SceneBuilder::<D, Tait, R>::new(dx, lo, hi)
+            .map_err(|e| self.err(format!("[scene]: {e}")))?;
+        b.memory_limit(self.memory_limit()?);
+        if let Some(g) = &f.scene.gravity {
+            let g = self.vector::<D>("scene.gravity", g)?;
+            b.gravity(g)
+                .map_err(|e| self.err(format!("scene.gravity: {e}")))?;
+        }
+        b.periodic_x(f.scene.periodic_x);
+        if f.material.is_empty() {
+            return Err(self.err("no [[material]]: a scene needs at least one"));
+        }
+        for (k, m) in f.material.iter().enumerate() {
+            let key = format!("material[{k}] ({:?})", m.name);
+            let eos = Tait::with_parameters(
+                self.num(&format!("{key}.rest_density"), &m.rest_density)?,
+                self.num(&format!("{key}.sound_speed"), &m.sound_speed)?,
+                self.opt(&format!("{key}.gamma"), &m.gamma, 7.0)?,
+                self.opt(
+                    &format!("{key}.background_pressure"),
+                    &m.background_pressure,
+                    0.0,
+                )?,
+                self.opt(&format!("{key}.cohesion"), &m.cohesion, 0.0)?,
+            )
+            .map_err(|e| self.err(format!("{key}: {e}")))?;
+            let r = &m.rheology;
+            let mu = self.num(&format!("{key}.rheology.viscosity"), &r.viscosity)?;
+            let rheology = match r.model.as_str() {
+                "newtonian" => R::newtonian(mu),
+                "bingham" => {
+                    let tau = self.opt(
+                        &format!("{key}.rheology.yield_stress"),
+                        &r.yield_stress,
+                        0.0,
+                    )?;
+                    let alpha = self.opt(
+                        &format!("{key}.rheology.alpha"),
+                        &r.alpha,
+                        Bingham::DEFAULT_ALPHA,
+                    )?;
+                    R::bingham(mu, tau, alpha).ok_or_else(|| {
+                        self.err(format!("{key}.rheology: Bingham in a Newtonian scene"))
+                    })?
+                }
+                o => {
+                    return Err(self.err(format!(
+                        "{key}.rheology.model must be \"newtonian\" or \"bingham\", got {o:?}"
+                    )))
+                }
+            }
+            .map_err(|e| self.err(format!("{key}.rheology: {e}")))?;
+            let mut material = Material::new(m.name.clone(), eos, rheology);
+            if let Some(w) = &m.overburden_unit_weight {
+                material = material
+                    .with_overburden(self.num(&format!("{key}.overburden_unit_weight"), w)?);
+            }
+            b.add_material(material)
+                .map_err(|e| self.err(format!("{key}: {e}")))?;
+        }
+        for (k, g) in f.geometry.iter().enumerate() {
+            self.add_item(&mut b, k, g)?;
+        }
+        b.build()
+            .map_err(|e| self.err(format!("building the scene: {e}")))
+    }
+
+    fn add_item<R: SceneRheology, const D: usize>(
+        &self,
+        b: &mut SceneBuilder<D, Tait, R>,
+        k: usize,
+        g: &GeometrySpec,
+    ) -> Result<(), SceneFileError> {
+        let key = format!("geometry[{k}] ({:?})", g.name);
+        let phase = self
+            .file
+            .material
+            .iter()
+            .position(|m| m.name == g.material)
+            .ok_or_else(|| {
+                let known: Vec<&str> = self.file.material.iter().map(|m| m.name.as_str()).collect();
+                self.err(format!(
+                    "{key}.material: no material named {:?} (materials: {known:?})",
+                    g.material
+                ))
+            })?;
+        let lo = self.vector::<D>(&format!("{key}.min"), &g.min)?;
+        let hi = self.vector::<D>(&format!("{key}.max"), &g.max)?;
+        let only = |field: &str, present: bool| -> Result<(), SceneFileError> {
+            if present {
+                Err(self.err(format!("{key}.{field}: not a key of kind {:?}", g.kind)))
+            } else {
+                Ok(())
+            }
+        };
+        let r = match g.kind.as_str() {
+            "fluid_box" | "wall_box" => {
+                only("layers", g.layers.is_some())?;
+                only("motion", g.motion.is_some())?;
+                if g.kind == "fluid_box" {
+                    b.fill_box(&g.name, phase, lo, hi)
+                } else {
+                    b.add_wall_box(&g.name, phase, lo, hi)
+                }
+            }
+            "tank" => {
+                only("motion", g.motion.is_some())?;
+                let layers = g
+                    .layers
+                    .ok_or_else(|| self.err(format!("{key}.layers: missing (wall layers of the tank)")))?;
+                b.add_tank(&g.name, phase, lo, hi, layers)
+            }
+            "moving_box" => {
+                only("layers", g.layers.is_some())?;
+                let m = g
+                    .motion
+                    .as_ref()
+                    .ok_or_else(|| self.err(format!("{key}.motion: missing")))?;
+                let v = self.vector::<D>(&format!("{key}.motion.velocity"), &m.velocity)?;
+                let start = self.opt(&format!("{key}.motion.start"), &m.start, 0.0)?;
+                let mut motion = LinearMotion::new(start, v.into());
+                if let Some(end) = &m.end {
+                    motion = motion.until(self.num(&format!("{key}.motion.end"), end)?);
+                }
+                let id = b
+                    .add_motion(&g.name, motion)
+                    .map_err(|e| self.err(format!("{key}.motion: {e}")))?;
+                b.add_moving_box(&g.name, phase, lo, hi, id)
+            }
+            o => {
+                return Err(self.err(format!(
+                    "{key}.kind must be \"fluid_box\", \"wall_box\", \"tank\" or \"moving_box\", got {o:?}"
+                )))
+            }
+        };
+        r.map(|_| ()).map_err(|e| self.err(format!("{key}: {e}")))
+    }
+
+    fn runner<const D: usize>(
+        &self,
+        opts: &RunOptions,
+        t_end: f64,
+    ) -> Result<Runner, SceneFileError> {
+        let f = &self.file;
+        let o = &f.output;
+        let out = opts.out.clone().unwrap_or_else(|| {
+            PathBuf::from(
+                o.folder
+                    .clone()
+                    .unwrap_or_else(|| format!("out/{}", f.scene.name)),
+            )
+        });
+        let (wlo, whi) = match &o.window {
+            Some(w) => (
+                self.vector::<D>("output.window.min", &w.min)?,
+                self.vector::<D>("output.window.max", &w.max)?,
+            ),
+            None => (
+                self.vector::<D>("scene.domain.min", &f.scene.domain.min)?,
+                self.vector::<D>("scene.domain.max", &f.scene.domain.max)?,
+            ),
+        };
+        let mut r = Runner::new(
+            out,
+            &f.scene.name,
+            ((wlo[0], whi[0]), (wlo[D - 1], whi[D - 1])),
+        );
+        if let Some(n) = o.frames {
+            r.frames = n;
+        }
+        if let Some(n) = o.gauge_samples {
+            r.gauge_samples = n;
+        }
+        let colour = match o.colour_by.as_deref().unwrap_or("horizontal-velocity") {
+            "phase" => ColourBy::Phase,
+            "horizontal-velocity" => ColourBy::HorizontalVelocity,
+            "speed" => ColourBy::Speed,
+            c => {
+                return Err(self.err(format!(
+                    "output.colour_by must be \"phase\", \"horizontal-velocity\" or \"speed\", got {c:?}"
+                )))
+            }
+        };
+        if let Some(ts) = &o.snapshots {
+            for (k, t) in ts.iter().enumerate() {
+                r.snapshots
+                    .push((self.num(&format!("output.snapshots[{k}]"), t)?, colour));
+            }
+        }
+        if let Some(ps) = &o.level_probes {
+            for (k, x) in ps.iter().enumerate() {
+                r.level_probes
+                    .push(self.num(&format!("output.level_probes[{k}]"), x)?);
+            }
+        }
+        if let Some(ps) = &o.pressure_probes {
+            for (k, p) in ps.iter().enumerate() {
+                r.pressure_probes.push(
+                    self.vector::<D>(&format!("output.pressure_probes[{k}]"), p)?
+                        .to_vec(),
+                );
+            }
+        }
+        r.title = o.title.clone().unwrap_or_else(|| f.scene.name.clone());
+        r.checkpoint_every = match &o.checkpoint_every {
+            Some(n) => {
+                let every = self.num("output.checkpoint_every", n)?;
+                if every <= 0.0 {
+                    return Err(self.err(format!(
+                        "output.checkpoint_every must be > 0 s, got {every}"
+                    )));
+                }
+                Some(every)
+            }
+            None => None,
+        };
+        r.progress = opts.progress;
+        r.progress_bar = opts.progress_bar;
+        r.interrupt = opts.interrupt.clone();
+        if opts.resume_from.is_some() {
+            // A new series and gauge file from the checkpoint's time on.
+            r.name = format!("{}_resumed", r.name);
+            r.checkpoint_every = r.checkpoint_every.or(Some(t_end));
+        }
+        Ok(r)
+    }
+
+    fn solver<K: NewKernel<D>, R: SceneRheology, const D: usize>(
+        &self,
+    ) -> Result<Solver<K, Tait, R, D>, SceneFileError> {
+        let scene = self.scene::<R, D>()?;
+        let dx = scene.particle_spacing;
+        let h = self.opt("solver.h_factor", &self.file.solver.h_factor, 1.5)? * dx;
+        let kernel = K::make(h).map_err(|e| self.err(format!("solver.h_factor: {e}")))?;
+        let solver = Solver::new(scene, kernel, self.config()?)
+            .map_err(|e| self.err(format!("[solver]: {e}")))?;
+        let interval = self.file.solver.filter_interval.unwrap_or(30);
+        let filter_err =
+            |e: crate::core::SolverError| self.err(format!("solver.filter_interval: {e}"));
+        Ok(
+            match self.file.solver.density_filter.as_deref().unwrap_or("none") {
+                "none" => solver,
+                "mls" => {
+                    solver.with_density_filter(Box::new(Mls::new(interval).map_err(filter_err)?))
+                }
+                "shepard" => solver
+                    .with_density_filter(Box::new(Shepard::new(interval).map_err(filter_err)?)),
+                o => {
+                    return Err(self.err(format!(
+                        "solver.density_filter must be \"none\", \"mls\" or \"shepard\", got {o:?}"
+                    )))
+                }
+            },
+        )
+    }
+}
+
+/// Kernels the file can name.
+pub trait NewKernel<const D: usize>: Kernel<D> + Sized {
+    /// The kernel of smoothing length `h` (m).
+    fn make(h: f64) -> Result<Self, KernelError>;
+}
+
+impl<const D: usize> NewKernel<D> for WendlandC2<D> {
+    fn make(h: f64) -> Result<Self, KernelError> {
+        WendlandC2::new(h)
+    }
+}
+
+impl<const D: usize> NewKernel<D> for CubicSpline<D> {
+    fn make(h: f64) -> Result<Self, KernelError> {
+        CubicSpline::new(h)
+    }
+}
+
+/// Calls `$f::<K, R, D>` for the file's kernel, rheology and dimension: a
+/// Newtonian type when no material is Bingham, so a Newtonian scene skips
+/// the strain-rate pass, as the API's would.
+macro_rules! dispatch {
+    ($case:expr, $f:ident ( $($arg:expr),* )) => {{
+        let file = $case.file;
+        let bingham = file.material.iter().any(|m| m.rheology.model == "bingham");
+        let cubic = match file.solver.kernel.as_deref().unwrap_or("wendland") {
+            "wendland" => false,
+            "cubic" => true,
+            o => return Err($case.err(format!("solver.kernel must be \"wendland\" or \"cubic\", got {o:?}")).into()),
+        };
+        match (file.scene.dimension, cubic, bingham) {
+            (2, false, false) => $f::<WendlandC2<2>, Newtonian, 2>($($arg),*),
+            (2, false, true) => $f::<WendlandC2<2>, Bingham, 2>($($arg),*),
+            (2, true, false) => $f::<CubicSpline<2>, Newtonian, 2>($($arg),*),
+            (2, true, true) => $f::<CubicSpline<2>, Bingham, 2>($($arg),*),
+            (3, false, false) => $f::<WendlandC2<3>, Newtonian, 3>($($arg),*),
+            (3, false, true) => $f::<WendlandC2<3>, Bingham, 3>($($arg),*),
+            (3, true, false) => $f::<CubicSpline<3>, Newtonian, 3>($($arg),*),
+            (3, true, true) => $f::<CubicSpline<3>, Bingham, 3>($($arg),*),
+            (d, _, _) => Err($case.err(format!("scene.dimension must be 2 or 3, got {d}")).into()),
+        }
+    }};
+}
+
+/// What a run ended with: its summary line and its error line.
+#[derive(Debug, Clone)]
+pub struct RunReport {
+    /// The summary line (particles, steps, times, ns/particle/step, threads).
+    pub summary: String,
+    /// The error against the file's reference, if it names one.
+    pub reference: Option<String>,
+    /// Output folder.
+    pub out: PathBuf,
+}
+
+/// Runs a scene file (or resumes it from a checkpoint) with its outputs.
+pub fn run(
+    file: &SceneFile,
+    path: &Path,
+    opts: &RunOptions,
+) -> Result<RunReport, Box<dyn std::error::Error>> {
+    let case = Case::new(file, path)?;
+    dispatch!(case, run_typed(&case, opts))
+}
+
+fn run_typed<K: NewKernel<D>, R: SceneRheology, const D: usize>(
+    case: &Case,
+    opts: &RunOptions,
+) -> Result<RunReport, Box<dyn std::error::Error>> {
+    let t_end = case.t_end()?;
+    let mut solver = case.solver::<K, R, D>()?;
+    if let Some(ckpt) = &opts.resume_from {
+        solver.restore_checkpoint(ckpt)?;
+    }
+    let runner = case.runner::<D>(opts, t_end)?;
+    std::fs::create_dir_all(&runner.out)?;
+    let history = runner.run(&mut solver, t_end)?;
+    let summary = solver.summary();
+    let line = format!(
+        "{summary}; {:.1} ns per interacting pair",
+        history.ns_per_pair(&summary)
+    );
+    Ok(RunReport {
+        summary: line,
+        reference: reference(case, &history)?,
+        out: runner.out.clone(),
+    })
+}
+
+fn reference(case: &Case, history: &History) -> Result<Option<String>, SceneFileError> {
+    let Some(r) = &case.file.reference else {
+        return Ok(None);
+    };
+    match r.kind.as_str() {
+        "martin-moyce" => {
+            let a = case.num("reference.column_width", &r.column_width)?;
+            let front = history.front(0);
+            let text = match (
+                crate::reference::martin_moyce_error(&front, a, 9.81, 0.175),
+                crate::reference::martin_moyce_error(&front, a, 9.81, 0.0),
+            ) {
+                (Ok((shifted, n)), Ok((unshifted, _))) => format!(
+                    "front error vs Martin & Moyce (1952): {shifted:.3} a with T shifted by +0.175, {unshifted:.3} a unshifted (mean |ΔZ| over {n} table points)"
+                ),
+                (Err(e), _) | (_, Err(e)) => format!("front error vs Martin & Moyce (1952): n/a ({e})"),
+            };
+            Ok(Some(text))
+        }
+        o => Err(case.err(format!(
+            "reference.kind must be \"martin-moyce\", got {o:?}"
+        ))),
+    }
+}
+
+/// Validates a file, builds its solver and measures a few steps.
+pub fn check(file: &SceneFile, path: &Path) -> Result<CheckReport, Box<dyn std::error::Error>> {
+    let case = Case::new(file, path)?;
+    dispatch!(case, check_typed(&case))
+}
+
+fn check_typed<K: NewKernel<D>, R: SceneRheology, const D: usize>(
+    case: &Case,
+) -> Result<CheckReport, Box<dyn std::error::Error>> {
+    let t_end = case.t_end()?;
+    let _ = case.runner::<D>(&RunOptions::default(), t_end)?;
+    let mut solver = case.solver::<K, R, D>()?;
+    let p = solver.particles();
+    let particles = solver
+        .materials()
+        .iter()
+        .enumerate()
+        .map(|(k, m)| {
+            let of = |fluid: bool| {
+                (0..p.len())
+                    .filter(|&i| p.phase[i] as usize == k && p.kind[i].is_fluid() == fluid)
+                    .count()
+            };
+            (m.name.clone(), of(true), of(false))
+        })
+        .collect();
+    let memory = crate::core::memory::bytes((p.len() * solver.bytes_per_particle()) as u64);
+    let started = std::time::Instant::now();
+    let mut steps = 0u64;
+    let mut first = None;
+    while steps < 20 && started.elapsed().as_secs_f64() < 5.0 {
+        solver.step()?;
+        steps += 1;
+        if first.is_none() {
+            let l = solver.time_step_limits();
+            let which = if l.dt < l.force.min(l.acoustic).min(l.viscous) {
+                "fixed or maximum time step"
+            } else if l.force <= l.acoustic && l.force <= l.viscous {
+                "force (CFL sqrt(h/|a|max))"
+            } else if l.acoustic <= l.viscous {
+                "acoustic (CFL h/(c + max mu_ab))"
+            } else {
+                "viscous (0.125 h^2/nu)"
+            };
+            first = Some((l.dt, which));
+        }
+    }
+    let per_step = started.elapsed().as_secs_f64() / steps.max(1) as f64;
+    let (dt, which) = first.unwrap_or((f64::NAN, "none"));
+    let est_steps = t_end / solver.time() * steps as f64;
+    Ok(CheckReport {
+        particles,
+        first_dt: (dt, which),
+        seconds_per_step: per_step,
+        estimate: (est_steps, est_steps * per_step),
+        memory,
+    })
+}

@@ -1,0 +1,451 @@
+//! Scene files: a case described in TOML and run by the `sph` command
+//! (`sph run scene.toml`), the same case the Rust API builds.
+//!
+//! The format is documented with complete examples in
+//! `docs/scene-file.md`; the shipped scenes are under `scenes/`. Parsing
+//! goes through `serde` and `toml`: unknown keys, wrong types and missing
+//! values are refused with the file, line and column, and a misspelt key
+//! gets the nearest valid one as a suggestion. Physical checks (the errors
+//! the builders give) are reported with the key path of the value, such as
+//! `material[1].rheology.yield_stress`.
+
+mod build;
+mod expr;
+
+pub use build::{check, run, Case, CheckReport, NewKernel, RunOptions, RunReport};
+pub use expr::{Num, Params};
+
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// A scene file could not be read, parsed or built.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SceneFileError {
+    /// The file.
+    pub file: PathBuf,
+    /// What is wrong and where (line and column, or key path).
+    pub message: String,
+}
+
+impl fmt::Display for SceneFileError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}: {}", self.file.display(), self.message)
+    }
+}
+
+impl std::error::Error for SceneFileError {}
+
+/// A whole scene file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SceneFile {
+    /// `[scene]`: name, dimension, spacing, domain, gravity.
+    pub scene: SceneSection,
+    /// `[parameters]`: named numbers the other values may use.
+    #[serde(default)]
+    pub parameters: BTreeMap<String, Num>,
+    /// `[[material]]`, in phase order.
+    pub material: Vec<MaterialSpec>,
+    /// `[[geometry]]`, in creation order (which fixes particle ids).
+    pub geometry: Vec<GeometrySpec>,
+    /// `[solver]`: numerics.
+    #[serde(default)]
+    pub solver: SolverSpec,
+    /// `[run]`: end time and threads.
+    pub run: RunSpec,
+    /// `[output]`: what is written.
+    #[serde(default)]
+    pub output: OutputSpec,
+    /// `[reference]`: what the run is compared with at its end.
+    #[serde(default)]
+    pub reference: Option<ReferenceSpec>,
+}
+
+/// `[scene]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SceneSection {
+    /// Name (file names, titles).
+    pub name: String,
+    /// 2 or 3.
+    pub dimension: usize,
+    /// Particle spacing Δx (m).
+    pub spacing: Num,
+    /// Domain corners (m).
+    pub domain: BoxSpec,
+    /// Gravity (m/s²; default −9.81 along the last axis).
+    #[serde(default)]
+    pub gravity: Option<Vec<Num>>,
+    /// Periodic along x.
+    #[serde(default)]
+    pub periodic_x: bool,
+}
+
+/// Two corners `min`, `max` (m).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BoxSpec {
+    /// Lower corner.
+    pub min: Vec<Num>,
+    /// Upper corner.
+    pub max: Vec<Num>,
+}
+
+/// `[[material]]`: Tait EOS and a rheology.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MaterialSpec {
+    /// Name, used by the geometry's `material`.
+    pub name: String,
+    /// ρ0 (kg/m³).
+    pub rest_density: Num,
+    /// c0 (m/s).
+    pub sound_speed: Num,
+    /// γ (7).
+    #[serde(default)]
+    pub gamma: Option<Num>,
+    /// Background pressure (Pa, 0).
+    #[serde(default)]
+    pub background_pressure: Option<Num>,
+    /// Cohesion (Pa m⁶/kg², 0).
+    #[serde(default)]
+    pub cohesion: Option<Num>,
+    /// Submerged unit weight γ' (N/m³) of a bed carrying the overburden χ.
+    #[serde(default)]
+    pub overburden_unit_weight: Option<Num>,
+    /// The rheology.
+    pub rheology: RheologySpec,
+}
+
+/// A rheology: `{ model = "newtonian", viscosity = 1e-3 }` or
+/// `{ model = "bingham", viscosity, yield_stress, alpha = 1000 }`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RheologySpec {
+    /// `newtonian` or `bingham`.
+    pub model: String,
+    /// μ (Pa s).
+    pub viscosity: Num,
+    /// τ_y (Pa, Bingham).
+    #[serde(default)]
+    pub yield_stress: Option<Num>,
+    /// α (Bingham, 1000).
+    #[serde(default)]
+    pub alpha: Option<Num>,
+}
+
+/// `[[geometry]]`: one item of the scene.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GeometrySpec {
+    /// `fluid_box`, `wall_box`, `moving_box` or `tank`.
+    pub kind: String,
+    /// Item name (errors, regions).
+    pub name: String,
+    /// Material name.
+    pub material: String,
+    /// Lower corner (m); for a tank, of its inner box.
+    pub min: Vec<Num>,
+    /// Upper corner (m).
+    pub max: Vec<Num>,
+    /// Wall layers of a tank.
+    #[serde(default)]
+    pub layers: Option<usize>,
+    /// Motion of a moving box.
+    #[serde(default)]
+    pub motion: Option<MotionSpec>,
+}
+
+/// A linear motion: velocity from `start` to `end` (s).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MotionSpec {
+    /// Velocity (m/s).
+    pub velocity: Vec<Num>,
+    /// Start time (s, 0).
+    #[serde(default)]
+    pub start: Option<Num>,
+    /// End time (s; none: forever).
+    #[serde(default)]
+    pub end: Option<Num>,
+}
+
+/// `[solver]`: the numerics (defaults those of `SolverConfig`).
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SolverSpec {
+    /// `wendland` (default) or `cubic`.
+    pub kernel: Option<String>,
+    /// h/Δx (1.5).
+    pub h_factor: Option<Num>,
+    /// `symplectic` (default) or `verlet`.
+    pub integrator: Option<String>,
+    /// Verlet's Euler interval (40).
+    pub euler_interval: Option<usize>,
+    /// CFL number (0.2).
+    pub cfl: Option<Num>,
+    /// Artificial viscosity α (0.01).
+    pub artificial_viscosity: Option<Num>,
+    /// δ-SPH coefficient (off).
+    pub density_diffusion: Option<Num>,
+    /// XSPH ε (off).
+    pub xsph: Option<Num>,
+    /// `none` (default), `mls` or `shepard`.
+    pub density_filter: Option<String>,
+    /// Steps between filter applications (30).
+    pub filter_interval: Option<usize>,
+    /// `dbc` (default), `mdbc` or `mdbc-freeslip`.
+    pub boundary: Option<String>,
+    /// Fixed time step (s).
+    pub fixed_dt: Option<Num>,
+    /// Largest time step (s).
+    pub max_dt: Option<Num>,
+    /// Time-step floor (s).
+    pub min_dt: Option<Num>,
+    /// Steps between reorderings (20).
+    pub reorder_interval: Option<usize>,
+    /// Admissible density range `[lo, hi]` over ρ0.
+    pub density_limits: Option<Vec<Num>>,
+    /// Memory limit: a size (`"8GB"`), `"none"` or `"available"`.
+    pub memory_limit: Option<String>,
+}
+
+/// `[run]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunSpec {
+    /// End time (s).
+    pub t_end: Num,
+    /// Threads (default: all cores).
+    #[serde(default)]
+    pub threads: Option<usize>,
+}
+
+/// `[output]`.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSpec {
+    /// Output folder (default `out/<scene name>`; `--out` overrides).
+    pub folder: Option<String>,
+    /// VTK frames over the run (50; 0: none).
+    pub frames: Option<usize>,
+    /// Gauge samples over the run (400).
+    pub gauge_samples: Option<usize>,
+    /// Snapshot instants (s).
+    pub snapshots: Option<Vec<Num>>,
+    /// What snapshots are coloured by: `phase`, `horizontal-velocity`
+    /// (default) or `speed`.
+    pub colour_by: Option<String>,
+    /// Snapshot window (m; default the domain).
+    pub window: Option<BoxSpec>,
+    /// Level probes at x (m).
+    pub level_probes: Option<Vec<Num>>,
+    /// Pressure probes (points, m).
+    pub pressure_probes: Option<Vec<Vec<Num>>>,
+    /// Title on images (default the scene name).
+    pub title: Option<String>,
+    /// Write a checkpoint every this many simulated seconds (and at the
+    /// end, on failure and on Ctrl-C).
+    pub checkpoint_every: Option<Num>,
+}
+
+/// `[reference]`: `{ kind = "martin-moyce", column_width = "a" }`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReferenceSpec {
+    /// `martin-moyce` (surge front of a column of width a and height 2a).
+    pub kind: String,
+    /// The column width a (m).
+    pub column_width: Num,
+}
+
+/// Every key the format knows, for suggestions.
+const KEYS: &[&str] = &[
+    "scene",
+    "parameters",
+    "material",
+    "geometry",
+    "solver",
+    "run",
+    "output",
+    "reference",
+    "name",
+    "dimension",
+    "spacing",
+    "domain",
+    "gravity",
+    "periodic_x",
+    "min",
+    "max",
+    "rest_density",
+    "sound_speed",
+    "gamma",
+    "background_pressure",
+    "cohesion",
+    "overburden_unit_weight",
+    "rheology",
+    "model",
+    "viscosity",
+    "yield_stress",
+    "alpha",
+    "kind",
+    "layers",
+    "motion",
+    "velocity",
+    "start",
+    "end",
+    "kernel",
+    "h_factor",
+    "integrator",
+    "euler_interval",
+    "cfl",
+    "artificial_viscosity",
+    "density_diffusion",
+    "xsph",
+    "density_filter",
+    "filter_interval",
+    "boundary",
+    "fixed_dt",
+    "max_dt",
+    "min_dt",
+    "reorder_interval",
+    "density_limits",
+    "memory_limit",
+    "t_end",
+    "threads",
+    "folder",
+    "frames",
+    "gauge_samples",
+    "snapshots",
+    "colour_by",
+    "window",
+    "level_probes",
+    "pressure_probes",
+    "title",
+    "checkpoint_every",
+    "column_width",
+];
+
+/// Adds "did you mean `…`?" to an unknown-field message.
+fn suggest(message: &str) -> String {
+    let Some(rest) = message.split("unknown field `").nth(1) else {
+        return message.to_string();
+    };
+    let Some(bad) = rest.split('`').next() else {
+        return message.to_string();
+    };
+    let best = KEYS
+        .iter()
+        .map(|k| (strsim::jaro_winkler(bad, k), k))
+        .max_by(|a, b| a.0.total_cmp(&b.0));
+    match best {
+        Some((score, k)) if score > 0.8 => format!("{message}\ndid you mean `{k}`?"),
+        _ => message.to_string(),
+    }
+}
+
+/// Sets `key.path = value` in a TOML table (`value` parsed as TOML, or
+/// taken as a string when it is not valid TOML).
+fn set_key(table: &mut toml::Table, path: &str, value: &str) -> Result<(), String> {
+    let parsed: toml::Value = toml::from_str::<toml::Table>(&format!("v = {value}"))
+        .ok()
+        .and_then(|mut t| t.remove("v"))
+        .unwrap_or_else(|| toml::Value::String(value.to_string()));
+    let mut keys: Vec<&str> = path.split('.').collect();
+    let last = keys
+        .pop()
+        .filter(|k| !k.is_empty())
+        .ok_or_else(|| format!("--set {path}: empty key"))?;
+    let mut t = table;
+    for k in keys {
+        // `geometry.0.max` indexes an array of tables.
+        let next = t
+            .entry(k.to_string())
+            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        t = match next {
+            toml::Value::Table(t) => t,
+            _ => return Err(format!("--set {path}: `{k}` is not a table")),
+        };
+    }
+    t.insert(last.to_string(), parsed);
+    Ok(())
+}
+
+impl SceneFile {
+    /// Reads and parses `path`, applying `sets` (`key.path=value`, as
+    /// `sph run --set`) before the schema is checked.
+    pub fn load(path: &Path, sets: &[String]) -> Result<Self, SceneFileError> {
+        let text = std::fs::read_to_string(path).map_err(|e| SceneFileError {
+            file: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        Self::parse(&text, path, sets)
+    }
+
+    /// Parses `text` (read from `path`, for messages).
+    pub fn parse(text: &str, path: &Path, sets: &[String]) -> Result<Self, SceneFileError> {
+        Self::parse_effective(text, path, sets).map(|(f, _)| f)
+    }
+
+    /// As [`load`](Self::load), also returning the file's text with the
+    /// `sets` applied (what a run folder keeps, for `sph resume`).
+    pub fn load_effective(path: &Path, sets: &[String]) -> Result<(Self, String), SceneFileError> {
+        let text = std::fs::read_to_string(path).map_err(|e| SceneFileError {
+            file: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        Self::parse_effective(&text, path, sets)
+    }
+
+    fn parse_effective(
+        text: &str,
+        path: &Path,
+        sets: &[String],
+    ) -> Result<(Self, String), SceneFileError> {
+        let err = |message: String| SceneFileError {
+            file: path.to_path_buf(),
+            message,
+        };
+        // The file as written first, for line and column in the messages.
+        let file: SceneFile = toml::from_str(text).map_err(|e| err(suggest(&e.to_string())))?;
+        if sets.is_empty() {
+            return Ok((file, text.to_string()));
+        }
+        let mut table: toml::Table = toml::from_str(text).map_err(|e| err(e.to_string()))?;
+        for s in sets {
+            let (k, v) = s
+                .split_once('=')
+                .ok_or_else(|| err(format!("--set {s:?}: expected key.path=value")))?;
+            set_key(&mut table, k.trim(), v.trim()).map_err(err)?;
+        }
+        let text = toml::to_string(&table).map_err(|e| err(e.to_string()))?;
+        let file = toml::from_str(&text)
+            .map_err(|e| err(format!("after --set: {}", suggest(&e.to_string()))))?;
+        Ok((file, text))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn misspelt_keys_get_a_suggestion() {
+        let m = suggest("unknown field `spacng`, expected one of `name`, `spacing`");
+        assert!(m.ends_with("did you mean `spacing`?"), "{m}");
+        let m = suggest("unknown field `zzzzzz`");
+        assert!(!m.contains("did you mean"), "{m}");
+    }
+
+    #[test]
+    fn set_keys_reach_nested_tables() {
+        let mut t: toml::Table = toml::from_str("[run]\nt_end = 1.0\n").unwrap();
+        set_key(&mut t, "run.t_end", "0.5").unwrap();
+        set_key(&mut t, "parameters.dx", "a / 12").unwrap();
+        assert_eq!(t["run"]["t_end"].as_float(), Some(0.5));
+        assert_eq!(t["parameters"]["dx"].as_str(), Some("a / 12"));
+        assert!(set_key(&mut t, "run.t_end.x", "1").is_err());
+    }
+}

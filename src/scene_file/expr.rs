@@ -94,7 +94,6 @@ fn prepare(expr: &str) -> String {
             let word: String = chars[start..i].iter().collect();
             let mapped = match word.as_str() {
                 "sqrt" | "sin" | "cos" | "tan" | "exp" | "ln" | "abs" => format!("math::{word}"),
-                "pi" => "math::pi".into(),
                 _ => word,
             };
             out.push_str(&mapped);
@@ -154,8 +153,10 @@ impl Params {
             Num::Value(v) => *v,
             Num::Expr(e) => {
                 let mut ctx = evalexpr::HashMapContext::<evalexpr::DefaultNumericTypes>::new();
+                use evalexpr::ContextWithMutableVariables;
+                ctx.set_value("pi".into(), evalexpr::Value::Float(std::f64::consts::PI))
+                    .map_err(|e| e.to_string())?;
                 for (k, v) in &self.values {
-                    use evalexpr::ContextWithMutableVariables;
                     ctx.set_value(k.clone(), evalexpr::Value::Float(*v))
                         .map_err(|e| e.to_string())?;
                 }

@@ -58,6 +58,35 @@ pub struct History {
 }
 
 impl History {
+    /// Adds a sample from a row of a gauge file (`time`, then per phase
+    /// front, height, kinetic energy and mass, then `levels` level probes
+    /// and the pressure probes).
+    fn push_row(&mut self, row: &str, phases: usize, levels: usize) {
+        let v: Vec<f64> = row
+            .split(',')
+            .map(|c| c.parse().unwrap_or(f64::NAN))
+            .collect();
+        let Some(&t) = v.first() else { return };
+        let at = |k: usize| v.get(k).copied().unwrap_or(f64::NAN);
+        self.time.push(t);
+        self.gauges.push(
+            (0..phases)
+                .map(|p| PhaseGauges {
+                    front_x: at(1 + 4 * p),
+                    max_height: at(2 + 4 * p),
+                    kinetic_energy: at(3 + 4 * p),
+                    mass: at(4 + 4 * p),
+                    particles: 0,
+                })
+                .collect(),
+        );
+        let first = 1 + 4 * phases;
+        self.probes.push(ProbeReadings {
+            levels: (first..first + levels).map(at).collect(),
+            pressures: (first + levels..v.len()).map(at).collect(),
+        });
+    }
+
     /// `(t, front_x)` of `phase` (NaN samples dropped).
     pub fn front(&self, phase: usize) -> Vec<(f64, f64)> {
         self.series(phase, |g| g.front_x)
@@ -147,6 +176,14 @@ pub struct Runner {
     pub interrupt: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
     /// A progress bar instead of progress lines (for a terminal).
     pub progress_bar: bool,
+    /// Stop as an interrupt does after the first step that reaches this
+    /// time (s): a run split into sessions, resumed from its checkpoint.
+    pub stop_at: Option<f64>,
+    /// The solver was restored from a checkpoint: the gauge rows of
+    /// `<out>/gauges.csv` up to its time are kept and the new rows
+    /// appended, and frames, snapshots, gauges and checkpoints go on at the
+    /// instants the uninterrupted run would have used.
+    pub resume: bool,
 }
 
 /// A run stopped on request (`Runner::interrupt`) after `step`.
@@ -201,6 +238,8 @@ impl Runner {
             checkpoint_every: None,
             interrupt: None,
             progress_bar: false,
+            stop_at: None,
+            resume: false,
         }
     }
 
@@ -235,24 +274,61 @@ impl Runner {
             .map(|&x| vec![x])
             .chain(self.level_points.iter().cloned())
             .collect();
-        let mut gauges = GaugeWriter::with_probes(
-            &self.out.join("gauges.csv"),
-            nphase,
-            &level,
-            &self.pressure_probes,
-        )?;
+        let gauge_path = self.out.join("gauges.csv");
+        let t0 = solver.time();
+        let eps0 = 1e-9 * t_end;
+        // A resumed run keeps the rows it had written up to its checkpoint.
+        let kept: Vec<String> = if self.resume {
+            std::fs::read_to_string(&gauge_path)
+                .map(|text| {
+                    text.lines()
+                        .skip(1)
+                        .filter(|row| {
+                            row.split(',')
+                                .next()
+                                .and_then(|t| t.parse::<f64>().ok())
+                                // Rows hold 7 significant digits.
+                                .is_some_and(|t| t <= t0 * (1.0 + 1e-6) + eps0)
+                        })
+                        .map(str::to_string)
+                        .collect()
+                })
+                .unwrap_or_default()
+        } else {
+            Vec::new()
+        };
+        let mut gauges =
+            GaugeWriter::with_probes(&gauge_path, nphase, &level, &self.pressure_probes)?;
+        let mut history = History::default();
+        for row in &kept {
+            gauges.write_row(row)?;
+            history.push_row(row, nphase, level.len());
+        }
         let mut vtk = if self.frames > 0 {
             Some(VtkOutput::new(&self.out.join("vtk"), &self.name)?)
         } else {
             None
         };
-        let mut history = History::default();
         let frame_dt = t_end / self.frames.max(1) as f64;
         let gauge_dt = t_end / self.gauge_samples.max(1) as f64;
         let (mut next_frame, mut next_gauge, mut next_progress) = (0.0, 0.0, 0.0);
         let mut snaps: Vec<(f64, ColourBy)> = self.snapshots.clone();
         snaps.sort_by(|a, b| a.0.total_cmp(&b.0));
         let mut snap_k = 0;
+        if t0 > 0.0 {
+            // The instants the run had reached, advanced as it advanced them.
+            let past = |next: &mut f64, every: f64| {
+                while t0 + eps0 >= *next {
+                    *next += every;
+                }
+            };
+            past(&mut next_frame, frame_dt);
+            past(&mut next_gauge, gauge_dt);
+            past(&mut next_progress, t_end / 10.0);
+            while snap_k < snaps.len() && t0 + eps0 >= snaps[snap_k].0 {
+                snap_k += 1;
+            }
+        }
         let started = Instant::now();
         let views = if self.views.is_empty() {
             vec![View::plane(self.snapshot_box.0, self.snapshot_box.1)]
@@ -261,9 +337,13 @@ impl Runner {
         };
         let (mut pair_sum, mut pair_samples) = (0.0, 0u64);
         let checkpoint = self.out.join("checkpoint.ckpt");
-        let mut next_checkpoint = self
-            .checkpoint_every
-            .map_or(f64::INFINITY, |every| solver.time() + every);
+        let mut next_checkpoint = f64::INFINITY;
+        if let Some(every) = self.checkpoint_every {
+            next_checkpoint = every;
+            while t0 + eps0 >= next_checkpoint {
+                next_checkpoint += every;
+            }
+        }
         let bar = (self.progress && self.progress_bar).then(|| progress_bar(t_end));
         let result = solver.run_until_break(t_end, |s| {
             let mut io_error: Option<Box<dyn std::error::Error>> = None;
@@ -342,7 +422,8 @@ impl Runner {
             let raised = self
                 .interrupt
                 .as_ref()
-                .is_some_and(|f| f.load(std::sync::atomic::Ordering::SeqCst));
+                .is_some_and(|f| f.load(std::sync::atomic::Ordering::SeqCst))
+                || self.stop_at.is_some_and(|at| t >= at && t + eps < t_end);
             if raised {
                 let written = self
                     .checkpoint_every

@@ -461,6 +461,12 @@ impl GaugeWriter {
         Ok(readings)
     }
 
+    /// Writes a row as it is (rows of an earlier part of the run, kept
+    /// when it is resumed).
+    pub fn write_row(&mut self, row: &str) -> std::io::Result<()> {
+        writeln!(self.out, "{row}")
+    }
+
     /// Flushes buffered rows to disk.
     pub fn flush(&mut self) -> std::io::Result<()> {
         self.out.flush()

@@ -40,6 +40,10 @@ enum Command {
         /// Worker threads (default: the file's run.threads, or every core).
         #[arg(long)]
         threads: Option<usize>,
+        /// Stop after the first step that reaches this time (s), writing a
+        /// checkpoint to resume from (as Ctrl-C does).
+        #[arg(long, value_name = "SECONDS")]
+        stop_at: Option<f64>,
     },
     /// Validates a scene file, prints its particle counts, first time step and an estimate of the run time.
     Check {
@@ -62,6 +66,16 @@ enum Command {
 fn main() -> ExitCode {
     match dispatch(Cli::parse()) {
         Ok(()) => ExitCode::SUCCESS,
+        // Stopped on request (--stop-at, Ctrl-C): resumable, not a failure
+        // of the run; Ctrl-C exits 130 as shells expect.
+        Err(e) if e.downcast_ref::<sph::runner::Interrupted>().is_some() => {
+            eprintln!("sph: {e}");
+            if INTERRUPTED.load(Ordering::SeqCst) {
+                ExitCode::from(130)
+            } else {
+                ExitCode::SUCCESS
+            }
+        }
         Err(e) => {
             eprintln!("sph: {e}");
             ExitCode::from(1)
@@ -69,12 +83,16 @@ fn main() -> ExitCode {
     }
 }
 
+/// Whether Ctrl-C was pressed.
+static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+
 fn interrupt_flag() -> Arc<AtomicBool> {
     let flag = Arc::new(AtomicBool::new(false));
     let f = flag.clone();
     // Ctrl-C: stop after the current step (writing a checkpoint when the
     // file asks for them); a second Ctrl-C exits at once.
     let _ = ctrlc::set_handler(move || {
+        INTERRUPTED.store(true, Ordering::SeqCst);
         if f.swap(true, Ordering::SeqCst) {
             std::process::exit(130);
         }
@@ -107,6 +125,7 @@ fn dispatch(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             sets,
             out,
             threads,
+            stop_at,
         } => {
             let (file, text) = SceneFile::load_effective(&scene, &sets)?;
             let folder = out.clone().unwrap_or_else(|| {
@@ -126,6 +145,7 @@ fn dispatch(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 progress_bar,
                 interrupt: Some(interrupt_flag()),
                 resume_from: None,
+                stop_at,
             };
             start(&file, &scene, threads, opts)
         }
@@ -163,6 +183,7 @@ fn dispatch(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 progress_bar,
                 interrupt: Some(interrupt_flag()),
                 resume_from: Some(checkpoint.clone()),
+                stop_at: None,
             };
             start(&file, &scene, threads, opts)
         }

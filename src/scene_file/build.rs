@@ -30,6 +30,9 @@ pub struct RunOptions {
     pub interrupt: Option<Arc<AtomicBool>>,
     /// Continue from this checkpoint instead of the initial state.
     pub resume_from: Option<PathBuf>,
+    /// Stop (as Ctrl-C does, writing a checkpoint) after the first step
+    /// that reaches this time (s).
+    pub stop_at: Option<f64>,
 }
 
 /// A file with its parameters evaluated.
@@ -412,9 +415,15 @@ impl<'a> Case<'a> {
         r.progress = opts.progress;
         r.progress_bar = opts.progress_bar;
         r.interrupt = opts.interrupt.clone();
+        r.stop_at = opts.stop_at;
+        if r.stop_at.is_some() {
+            r.checkpoint_every = r.checkpoint_every.or(Some(t_end));
+        }
         if opts.resume_from.is_some() {
-            // A new series and gauge file from the checkpoint's time on.
+            // A new VTK series from the checkpoint's time on; the gauge
+            // file goes on.
             r.name = format!("{}_resumed", r.name);
+            r.resume = true;
             r.checkpoint_every = r.checkpoint_every.or(Some(t_end));
         }
         Ok(r)

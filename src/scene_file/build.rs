@@ -369,20 +369,32 @@ impl<'a> Case<'a> {
         if let Some(n) = o.gauge_samples {
             r.gauge_samples = n;
         }
-        let colour = match o.colour_by.as_deref().unwrap_or("horizontal-velocity") {
-            "phase" => ColourBy::Phase,
-            "horizontal-velocity" => ColourBy::HorizontalVelocity,
-            "speed" => ColourBy::Speed,
-            c => {
-                return Err(self.err(format!(
-                    "output.colour_by must be \"phase\", \"horizontal-velocity\" or \"speed\", got {c:?}"
-                )))
-            }
-        };
+        let names = o
+            .colour_by
+            .as_ref()
+            .map_or(vec!["horizontal-velocity"], |c| c.items());
+        let mut colours = Vec::new();
+        for c in names {
+            colours.push(match c {
+                "phase" => ColourBy::Phase,
+                "horizontal-velocity" => ColourBy::HorizontalVelocity,
+                "speed" => ColourBy::Speed,
+                c => {
+                    return Err(self.err(format!(
+                        "output.colour_by must be \"phase\", \"horizontal-velocity\" or \"speed\", got {c:?}"
+                    )))
+                }
+            });
+        }
         if let Some(ts) = &o.snapshots {
             for (k, t) in ts.iter().enumerate() {
-                r.snapshots
-                    .push((self.num(&format!("output.snapshots[{k}]"), t)?, colour));
+                let t = self.num(&format!("output.snapshots[{k}]"), t)?;
+                // Instants past the end are not reached.
+                if t <= t_end {
+                    for &c in &colours {
+                        r.snapshots.push((t, c));
+                    }
+                }
             }
         }
         if let Some(ps) = &o.level_probes {

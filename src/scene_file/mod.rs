@@ -236,8 +236,8 @@ pub struct OutputSpec {
     /// Snapshot instants (s).
     pub snapshots: Option<Vec<Num>>,
     /// What snapshots are coloured by: `phase`, `horizontal-velocity`
-    /// (default) or `speed`.
-    pub colour_by: Option<String>,
+    /// (default) or `speed`, or a list of them (one picture each).
+    pub colour_by: Option<OneOrMany>,
     /// Snapshot window (m; default the domain).
     pub window: Option<BoxSpec>,
     /// Level probes at x (m).
@@ -249,6 +249,26 @@ pub struct OutputSpec {
     /// Write a checkpoint every this many simulated seconds (and at the
     /// end, on failure and on Ctrl-C).
     pub checkpoint_every: Option<Num>,
+}
+
+/// A string or a list of strings.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(untagged)]
+pub enum OneOrMany {
+    /// One.
+    One(String),
+    /// Several.
+    Many(Vec<String>),
+}
+
+impl OneOrMany {
+    /// The strings, in order.
+    pub fn items(&self) -> Vec<&str> {
+        match self {
+            OneOrMany::One(s) => vec![s.as_str()],
+            OneOrMany::Many(v) => v.iter().map(String::as_str).collect(),
+        }
+    }
 }
 
 /// `[reference]`: `{ kind = "martin-moyce", column_width = "a" }`.

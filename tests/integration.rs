@@ -12,6 +12,7 @@ mod guards;
 mod hydrostatic;
 mod poiseuille;
 mod robustness;
+mod scene_files;
 mod stability;
 mod three_d;
 mod two_fluids;

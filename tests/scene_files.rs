@@ -1,0 +1,450 @@
+//! Scene files: each shipped file under `scenes/` gives the bits of the
+//! program its example is (gauges CSV identical, at a small size); a run
+//! stopped at 40 % and resumed from its checkpoint writes the same gauges
+//! and ends in the same state as the uninterrupted run; malformed files are
+//! refused with a message naming the place, never a panic.
+
+use sph::core::{Integrator, Material, Mls, SceneBuilder, Solver, SolverConfig};
+use sph::eos::Tait;
+use sph::kernels::{Kernel, WendlandC2};
+use sph::rheology::{Bingham, Newtonian, Rheology};
+use sph::runner::Runner;
+use sph::scene_file::{check, run, RunOptions, SceneFile};
+use sph::scenes::{BedKind, BinghamColumn, DamBreakBed, MartinMoyce};
+use std::path::{Path, PathBuf};
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("sph-scene-files-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn shipped(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenes")
+        .join(name)
+}
+
+/// Runs a shipped file with `sets` (and no frames or pictures) into a
+/// fresh folder; returns its gauges CSV.
+fn file_gauges(name: &str, sets: &[&str]) -> String {
+    let path = shipped(name);
+    let mut all: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    all.push("output.frames=0".into());
+    all.push("output.snapshots=[]".into());
+    let file = SceneFile::load(&path, &all).unwrap();
+    let out = scratch(&format!("file-{name}"));
+    run(
+        &file,
+        &path,
+        &RunOptions {
+            out: Some(out.clone()),
+            ..RunOptions::default()
+        },
+    )
+    .unwrap();
+    let csv = std::fs::read_to_string(out.join("gauges.csv")).unwrap();
+    std::fs::remove_dir_all(&out).unwrap();
+    csv
+}
+
+/// The example's run through the API, without frames or pictures; its gauges CSV.
+fn api_gauges<K: Kernel<2>, R: Rheology>(
+    name: &str,
+    mut solver: Solver<K, Tait, R, 2>,
+    t_end: f64,
+) -> String {
+    let out = scratch(&format!("api-{name}"));
+    let mut runner = Runner::new(out.clone(), name, ((0.0, 1.0), (0.0, 1.0)));
+    runner.frames = 0;
+    runner.progress = false;
+    runner.run(&mut solver, t_end).unwrap();
+    let csv = std::fs::read_to_string(out.join("gauges.csv")).unwrap();
+    std::fs::remove_dir_all(&out).unwrap();
+    csv
+}
+
+fn dam_break_config(integrator: Integrator, alpha: f64) -> SolverConfig {
+    SolverConfig {
+        integrator,
+        cfl: 0.2,
+        artificial_viscosity: alpha,
+        density_diffusion: Some(0.1),
+        ..SolverConfig::default()
+    }
+}
+
+#[test]
+fn the_dam_break_files_give_the_examples_bits() {
+    // examples/dam_break.rs --quick: a/12, 0.06 s.
+    let a = MartinMoyce::A;
+    let dx = a / 12.0;
+    let scene = MartinMoyce { dx, a }.build::<Newtonian>().unwrap();
+    let config = dam_break_config(Integrator::Symplectic, 0.02);
+    let solver = Solver::new(scene, WendlandC2::<2>::new(1.5 * dx).unwrap(), config).unwrap();
+    assert_eq!(
+        file_gauges(
+            "dam_break.toml",
+            &["parameters.dx=\"a / 12\"", "run.t_end=0.06"]
+        ),
+        api_gauges("dam_break", solver, 0.06)
+    );
+
+    // --preset dualsphysics-val2d at Δx = 0.04 m for 0.02 s.
+    let (a, h, tank, top, dx) = (1.0, 2.0, 4.0, 3.0, 0.04);
+    let m = 4.0 * dx;
+    let mut b = SceneBuilder::<2, Tait, Newtonian>::new(dx, [-m, -m], [tank + m, top + m]).unwrap();
+    let c0 = 20.0 * (9.81f64 * h).sqrt();
+    let w = b
+        .add_material(Material::new(
+            "water",
+            Tait::new(1000.0, c0).unwrap(),
+            Newtonian::new(0.0).unwrap(),
+        ))
+        .unwrap();
+    b.fill_box("water column", w, [0.0, 0.0], [a, h]).unwrap();
+    b.add_tank("tank", w, [0.0, 0.0], [tank, top], 3).unwrap();
+    let config = dam_break_config(Integrator::Verlet { euler_interval: 40 }, 0.02);
+    let kernel = WendlandC2::<2>::new(2f64.sqrt() * dx).unwrap();
+    let solver = Solver::new(b.build().unwrap(), kernel, config).unwrap();
+    assert_eq!(
+        file_gauges(
+            "dualsphysics_val2d.toml",
+            &["parameters.dx=0.04", "run.t_end=0.02"]
+        ),
+        api_gauges("dam_break", solver, 0.02)
+    );
+}
+
+fn bed_solver<R: sph::scenes::SceneRheology>(
+    sediment: bool,
+) -> (Solver<WendlandC2<2>, Tait, R, 2>, f64) {
+    // examples/dam_break_bed.rs --quick: Δx = bed depth / 2.
+    let mut case = DamBreakBed::study(0.015);
+    case.dx = 0.015 / 2.0;
+    if sediment {
+        case.bed = BedKind::Sediment {
+            density: 1000.0 * ((0.53 * 2683.0 + 0.47 * 1000.0) / 1000.0),
+            yield_stress: 5.0,
+            viscosity: 0.1,
+            alpha: 1000.0,
+        };
+    }
+    let config = dam_break_config(Integrator::Verlet { euler_interval: 40 }, 0.02);
+    let kernel = WendlandC2::<2>::new(1.5 * case.dx).unwrap();
+    let s = Solver::new(case.build::<R>().unwrap(), kernel, config).unwrap();
+    let s = if sediment {
+        s.with_density_filter(Box::new(Mls::new(30).unwrap()))
+    } else {
+        s
+    };
+    (s, case.dx)
+}
+
+#[test]
+fn the_bed_and_bingham_files_give_the_examples_bits() {
+    let sets = ["parameters.dx=\"bed_depth / 2\"", "run.t_end=0.1"];
+    let (s, _) = bed_solver::<Newtonian>(false);
+    assert_eq!(
+        file_gauges("dam_break_bed.toml", &sets),
+        api_gauges("dam_break_bed", s, 0.1)
+    );
+    let (s, _) = bed_solver::<Bingham>(true);
+    assert_eq!(
+        file_gauges("dam_break_bed_sediment.toml", &sets),
+        api_gauges("dam_break_bed", s, 0.1)
+    );
+
+    // examples/bingham_dam_break.rs --quick: H/12, here for 0.1 s.
+    let mut case = BinghamColumn::study(0.1, 0.1);
+    case.dx = 0.1 / 12.0;
+    case.tank_length = case.default_tank_length();
+    let config = SolverConfig {
+        integrator: Integrator::Symplectic,
+        artificial_viscosity: 0.01,
+        density_diffusion: Some(0.1),
+        ..SolverConfig::default()
+    };
+    let kernel = WendlandC2::<2>::new(1.5 * case.dx).unwrap();
+    let s = Solver::new(case.build::<Bingham>().unwrap(), kernel, config).unwrap();
+    assert_eq!(
+        file_gauges(
+            "bingham_dam_break.toml",
+            &["parameters.dx=\"H / 12\"", "run.t_end=0.1"]
+        ),
+        api_gauges("bingham_dam_break", s, 0.1)
+    );
+}
+
+#[test]
+fn a_file_run_stopped_at_40_percent_and_resumed_ends_in_the_same_bits() {
+    for (name, sets) in [
+        // Verlet with a moving gate.
+        (
+            "dam_break_bed.toml",
+            vec!["parameters.dx=\"bed_depth / 2\"", "run.t_end=0.1"],
+        ),
+        // Bingham, overburden and MLS.
+        (
+            "dam_break_bed_sediment.toml",
+            vec!["parameters.dx=\"bed_depth / 2\"", "run.t_end=0.1"],
+        ),
+        // Symplectic.
+        (
+            "dam_break.toml",
+            vec!["parameters.dx=\"a / 12\"", "run.t_end=0.06"],
+        ),
+    ] {
+        let path = shipped(name);
+        let mut sets: Vec<String> = sets.into_iter().map(String::from).collect();
+        sets.extend(
+            [
+                "output.frames=0",
+                "output.snapshots=[]",
+                "output.checkpoint_every=0.05",
+            ]
+            .map(String::from),
+        );
+        let file = SceneFile::load(&path, &sets).unwrap();
+        let t_end = file.run.t_end.clone();
+        let t_end = sph::scene_file::Params::default().eval(&t_end).unwrap();
+        let (whole, parts) = (
+            scratch(&format!("whole-{name}")),
+            scratch(&format!("parts-{name}")),
+        );
+        let opts = |out: &Path| RunOptions {
+            out: Some(out.to_path_buf()),
+            ..RunOptions::default()
+        };
+        run(&file, &path, &opts(&whole)).unwrap();
+        let err = run(
+            &file,
+            &path,
+            &RunOptions {
+                stop_at: Some(0.4 * t_end),
+                ..opts(&parts)
+            },
+        )
+        .unwrap_err();
+        let stopped = err
+            .downcast_ref::<sph::runner::Interrupted>()
+            .unwrap_or_else(|| panic!("{name}: expected an interruption, got {err}"));
+        assert!(
+            stopped.time >= 0.4 * t_end && stopped.time < 0.5 * t_end,
+            "{name}: {stopped}"
+        );
+        let checkpoint = parts.join("checkpoint.ckpt");
+        run(
+            &file,
+            &path,
+            &RunOptions {
+                resume_from: Some(checkpoint.clone()),
+                ..opts(&parts)
+            },
+        )
+        .unwrap();
+        let read = |dir: &Path, f: &str| std::fs::read(dir.join(f)).unwrap();
+        assert!(
+            read(&whole, "gauges.csv") == read(&parts, "gauges.csv"),
+            "{name}: gauges differ"
+        );
+        // The final checkpoints hold the same state: equal but for the
+        // wall time (bytes 40..48) and the CRC over it.
+        let (a, b) = (
+            read(&whole, "checkpoint.ckpt"),
+            read(&parts, "checkpoint.ckpt"),
+        );
+        assert_eq!(a.len(), b.len());
+        assert!(
+            a[..40] == b[..40] && a[48..a.len() - 4] == b[48..b.len() - 4],
+            "{name}: final state differs"
+        );
+        std::fs::remove_dir_all(&whole).unwrap();
+        std::fs::remove_dir_all(&parts).unwrap();
+    }
+}
+
+#[test]
+fn every_shipped_file_checks() {
+    for entry in std::fs::read_dir(shipped("")).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            let file = SceneFile::load(&path, &[]).unwrap();
+            let r = check(&file, &path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            assert!(
+                r.particles.iter().map(|p| p.1).sum::<usize>() > 500,
+                "{}",
+                path.display()
+            );
+            assert!(
+                r.first_dt.0 > 0.0 && r.estimate.0 > 100.0,
+                "{}",
+                path.display()
+            );
+        }
+    }
+}
+
+/// A small valid file; `edit` replaces one line of it.
+const BASE: &str = r#"[scene]
+name = "t"
+dimension = 2
+spacing = 0.01
+domain = { min = [-0.05, -0.05], max = [0.45, 0.4] }
+
+[[material]]
+name = "water"
+rest_density = 1000.0
+sound_speed = 20.0
+rheology = { model = "newtonian", viscosity = 1e-3 }
+
+[[geometry]]
+kind = "fluid_box"
+name = "column"
+material = "water"
+min = [0, 0]
+max = [0.1, 0.2]
+
+[[geometry]]
+kind = "tank"
+name = "tank"
+material = "water"
+min = [0, 0]
+max = [0.4, 0.3]
+layers = 3
+
+[run]
+t_end = 0.01
+"#;
+
+/// The error of `text` (parsed, then built by `check`).
+fn refusal(text: &str) -> String {
+    let path = Path::new("malformed.toml");
+    let r = SceneFile::parse(text, path, &[]).map_err(|e| e.to_string());
+    match r {
+        Err(e) => e,
+        Ok(file) => match check(&file, path) {
+            Err(e) => e.to_string(),
+            Ok(_) => panic!("accepted:\n{text}"),
+        },
+    }
+}
+
+#[test]
+fn the_base_file_is_valid() {
+    let file = SceneFile::parse(BASE, Path::new("base.toml"), &[]).unwrap();
+    let r = check(&file, Path::new("base.toml")).unwrap();
+    assert_eq!(r.particles[0].1, 200);
+}
+
+#[test]
+fn malformed_files_are_refused_with_the_place_named() {
+    let cases: Vec<(&str, String, Vec<&str>)> = vec![
+        (
+            "unknown key, misspelt",
+            BASE.replace("spacing = 0.01", "spacng = 0.01"),
+            vec!["line 4", "spacng", "did you mean `spacing`?"],
+        ),
+        (
+            "wrong type",
+            BASE.replace("dimension = 2", "dimension = \"two\""),
+            vec!["line 3", "dimension"],
+        ),
+        (
+            "missing value",
+            BASE.replace("[run]\nt_end = 0.01\n", ""),
+            vec!["missing field `run`"],
+        ),
+        (
+            "negative spacing",
+            BASE.replace("spacing = 0.01", "spacing = -0.01"),
+            vec!["[scene]", "particle_spacing", "-0.01"],
+        ),
+        (
+            "box outside the domain",
+            BASE.replace("max = [0.1, 0.2]", "max = [0.1, 2.0]"),
+            vec!["geometry[0] (\"column\")", "outside the domain"],
+        ),
+        (
+            "unknown material name",
+            BASE.replacen("material = \"water\"", "material = \"mud\"", 1),
+            vec!["geometry[0] (\"column\").material", "\"mud\"", "water"],
+        ),
+        (
+            "overlapping boxes",
+            BASE.replace(
+                "min = [0, 0]\nmax = [0.4, 0.3]",
+                "min = [0.05, 0]\nmax = [0.4, 0.3]",
+            ),
+            vec!["geometry[1] (\"tank\")", "overlaps"],
+        ),
+        (
+            "bad expression",
+            BASE.replace("t_end = 0.01", "t_end = \"0.01 *\""),
+            vec!["run.t_end", "cannot evaluate"],
+        ),
+        (
+            "unknown parameter",
+            BASE.replace("t_end = 0.01", "t_end = \"t_stop\""),
+            vec!["run.t_end", "t_stop"],
+        ),
+        (
+            "wrong vector length",
+            BASE.replace("max = [0.1, 0.2]", "max = [0.1]"),
+            vec!["geometry[0] (\"column\").max", "1 values for a 2-D scene"],
+        ),
+        (
+            "negative yield stress",
+            BASE.replace(
+                "{ model = \"newtonian\", viscosity = 1e-3 }",
+                "{ model = \"bingham\", viscosity = 1e-3, yield_stress = -5 }",
+            ),
+            vec!["material[0] (\"water\").rheology", "yield_stress", "-5"],
+        ),
+        (
+            "unknown geometry kind",
+            BASE.replace("kind = \"fluid_box\"", "kind = \"fluid_circle\""),
+            vec!["geometry[0] (\"column\").kind", "fluid_circle"],
+        ),
+        (
+            "unknown integrator",
+            format!("{BASE}\n[solver]\nintegrator = \"rk4\"\n"),
+            vec!["solver.integrator", "rk4"],
+        ),
+        (
+            "CFL out of range",
+            format!("{BASE}\n[solver]\ncfl = 3\n"),
+            vec!["[solver]", "cfl", "(0, 1]"],
+        ),
+        (
+            "TOML syntax",
+            BASE.replace("max = [0.1, 0.2]", "max = [0.1, 0.2"),
+            vec!["line 20", "missing comma"],
+        ),
+        (
+            "a spacing that needs too much memory",
+            format!(
+                "{}\n[solver]\nmemory_limit = \"10MB\"\n",
+                BASE.replace("spacing = 0.01", "spacing = 1e-4")
+            ),
+            vec![
+                "geometry[0] (\"column\")",
+                "memory limit set (10.0 MB)",
+                "spacing of",
+            ],
+        ),
+        (
+            "a key of another kind",
+            BASE.replace("max = [0.1, 0.2]", "max = [0.1, 0.2]\nlayers = 2"),
+            vec!["geometry[0] (\"column\").layers", "not a key"],
+        ),
+    ];
+    assert!(cases.len() >= 12);
+    for (what, text, expected) in &cases {
+        let msg = refusal(text);
+        assert!(msg.starts_with("malformed.toml"), "{what}: {msg}");
+        for e in expected {
+            assert!(msg.contains(e), "{what}: {e:?} missing from\n{msg}");
+        }
+    }
+}

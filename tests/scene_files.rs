@@ -434,6 +434,16 @@ fn malformed_files_are_refused_with_the_place_named() {
             ],
         ),
         (
+            "empty polygon",
+            BASE.replace("kind = \"fluid_box\"\nname = \"column\"\nmaterial = \"water\"\nmin = [0, 0]\nmax = [0.1, 0.2]", "kind = \"fluid_polygon\"\nname = \"column\"\nmaterial = \"water\"\nvertices = []"),
+            vec!["geometry[0] (\"column\")", "not a valid polygon", "0 vertices"],
+        ),
+        (
+            "self-intersecting polygon",
+            BASE.replace("kind = \"fluid_box\"\nname = \"column\"\nmaterial = \"water\"\nmin = [0, 0]\nmax = [0.1, 0.2]", "kind = \"fluid_polygon\"\nname = \"column\"\nmaterial = \"water\"\nvertices = [[0, 0], [0.1, 0.2], [0.1, 0], [0, 0.2]]"),
+            vec!["geometry[0] (\"column\")", "edges 0 and 2 intersect"],
+        ),
+        (
             "a key of another kind",
             BASE.replace("max = [0.1, 0.2]", "max = [0.1, 0.2]\nlayers = 2"),
             vec!["geometry[0] (\"column\").layers", "not a key"],
@@ -446,5 +456,131 @@ fn malformed_files_are_refused_with_the_place_named() {
         for e in expected {
             assert!(msg.contains(e), "{what}: {e:?} missing from\n{msg}");
         }
+    }
+}
+
+/// Distance from `p` to the segment `ab`.
+fn segment_distance(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    let ab = [b[0] - a[0], b[1] - a[1]];
+    let t = (((p[0] - a[0]) * ab[0] + (p[1] - a[1]) * ab[1]) / (ab[0] * ab[0] + ab[1] * ab[1]))
+        .clamp(0.0, 1.0);
+    ((p[0] - a[0] - t * ab[0]).powi(2) + (p[1] - a[1] - t * ab[1]).powi(2)).sqrt()
+}
+
+fn inside(p: [f64; 2], poly: &[[f64; 2]]) -> bool {
+    let mut c = false;
+    for i in 0..poly.len() {
+        let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
+        if (a[1] > p[1]) != (b[1] > p[1])
+            && p[0] < a[0] + (p[1] - a[1]) / (b[1] - a[1]) * (b[0] - a[0])
+        {
+            c = !c;
+        }
+    }
+    c
+}
+
+fn depth(p: [f64; 2], poly: &[[f64; 2]]) -> f64 {
+    (0..poly.len())
+        .map(|i| segment_distance(p, poly[i], poly[(i + 1) % poly.len()]))
+        .fold(f64::INFINITY, f64::min)
+}
+
+#[test]
+fn the_slope_scene_places_its_polygons_and_the_surge_runs_up_without_entering_the_slope() {
+    let path = shipped("dam_break_slope.toml");
+    let dx = 0.02;
+    let reservoir = [[0.0, 0.0], [0.4, 0.0], [0.25, 0.5], [0.0, 0.5]];
+    let slope = [[0.8, 0.0], [2.0, 0.0], [2.0, 0.12]];
+    for boundary in ["dbc", "mdbc"] {
+        let sets: Vec<String> = [
+            "parameters.dx=0.02".to_string(),
+            "run.t_end=0.8".to_string(),
+            "output.frames=0".to_string(),
+            "output.snapshots=[]".to_string(),
+            format!("solver.boundary=\"{boundary}\""),
+        ]
+        .to_vec();
+        let file = SceneFile::load(&path, &sets).unwrap();
+        // The scene itself, through the API the file drives.
+        let case = sph::scene_file::Case::new(&file, &path).unwrap();
+        let scene = case.scene_for_tests::<Newtonian, 2>().unwrap();
+        let p = &scene.particles;
+        let (fluid, walls): (Vec<usize>, Vec<usize>) =
+            (0..p.len()).partition(|&i| p.kind[i].is_fluid());
+        let xy = |i: usize| [p.position[i][0], p.position[i][1]];
+        for &i in &fluid {
+            assert!(
+                inside(xy(i), &reservoir),
+                "fluid particle {i} at {:?} outside the reservoir",
+                xy(i)
+            );
+            assert!(depth(xy(i), &reservoir) >= 0.5 * dx - 1e-12);
+        }
+        let on_slope: Vec<usize> = walls
+            .iter()
+            .copied()
+            .filter(|&i| inside(xy(i), &slope))
+            .collect();
+        assert!(on_slope.len() > 100, "{} slope particles", on_slope.len());
+        for &i in &on_slope {
+            let d = depth(xy(i), &slope);
+            assert!(
+                d >= 0.5 * dx - 1e-12 && d < 3.0 * dx,
+                "slope particle at depth {d}"
+            );
+        }
+        for &i in &fluid {
+            for &j in &walls {
+                let d = (p.position[i] - p.position[j]).norm();
+                assert!(d >= 0.5 * dx - 1e-12, "fluid {i} and wall {j} {d} m apart");
+            }
+        }
+        // The trapezoid's area over dx², less the margin of its slanted face.
+        let area = 0.5 * (0.4 + 0.25) * 0.5;
+        let n = fluid.len() as f64;
+        assert!(
+            n > 0.9 * area / (dx * dx) && n <= area / (dx * dx),
+            "{n} fluid particles"
+        );
+
+        // The run: the surge reaches the slope and climbs it, and no fluid
+        // particle enters the slope's solid (deeper than dx/2 under its
+        // surface), sampled every 20 steps.
+        let config = SolverConfig {
+            integrator: Integrator::Symplectic,
+            artificial_viscosity: 0.02,
+            density_diffusion: Some(0.1),
+            boundary: sph::core::BoundaryModel::parse(boundary).unwrap(),
+            ..SolverConfig::default()
+        };
+        let kernel = WendlandC2::<2>::new(1.5 * dx).unwrap();
+        let mut s = Solver::new(scene, kernel, config).unwrap();
+        let (mut reach, mut deepest) = (0.0f64, 0.0f64);
+        s.run_until(0.8, |s| {
+            if s.steps() % 20 == 0 {
+                let p = s.particles();
+                for i in 0..p.len() {
+                    let q = [p.position[i][0], p.position[i][1]];
+                    if p.kind[i].is_fluid() && inside(q, &slope) {
+                        deepest = deepest.max(depth(q, &slope));
+                    }
+                }
+                reach = reach.max(s.phase_gauges()[0].front_x);
+            }
+        })
+        .unwrap_or_else(|e| panic!("{boundary}: {e}"));
+        assert!(
+            reach > 1.4,
+            "{boundary}: the front reached only x = {reach} m"
+        );
+        // The slanted face is a staircase of lattice points: fluid resting in
+        // its notches lies up to about dx under the exact face; passing the
+        // first wall layer would take it past 1.5 dx.
+        eprintln!("{boundary}: front reached x = {reach:.3} m, deepest fluid {:.2} dx under the slope face", deepest / dx);
+        assert!(
+            deepest < 1.5 * dx,
+            "{boundary}: fluid {deepest} m inside the slope"
+        );
     }
 }

@@ -88,6 +88,14 @@ pub enum SceneError {
         /// The spacing (m) at which the same geometry fits.
         fitting_spacing: f64,
     },
+    /// A polygon is not a simple polygon of the scene's plane.
+    #[error("{item}: not a valid polygon: {reason}")]
+    InvalidPolygon {
+        /// Which item.
+        item: String,
+        /// Why.
+        reason: String,
+    },
     /// A periodic axis is too short for the neighbour grid.
     #[error("periodic length {length} m must be at least 3 support radii ({min} m)")]
     PeriodicTooShort {

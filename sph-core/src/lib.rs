@@ -46,6 +46,7 @@ mod motion;
 mod overburden;
 mod particles;
 mod parts;
+mod polygon;
 mod scene;
 mod solver;
 mod sweep;

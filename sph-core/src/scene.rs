@@ -7,6 +7,7 @@ use crate::memory::{MemoryEstimate, MemoryLimit};
 use crate::motion::LinearMotion;
 use crate::overburden::Columns;
 use crate::particles::{ParticleKind, Particles, NO_MOTION};
+use crate::polygon::Polygon;
 use crate::wall_geometry::{ghost_offsets, SolidBox};
 use nalgebra::SVector;
 use sph_eos::Eos;
@@ -76,6 +77,9 @@ pub struct SceneBuilder<const D: usize, E, R> {
     regions: Vec<Region<D>>,
     /// The wall boxes and the particles each made (creation indices).
     solids: Vec<(SolidBox<D>, std::ops::Range<usize>)>,
+    /// The polygons (2-D) and the particles each made, and whether they
+    /// are walls.
+    polygons: Vec<(Polygon, std::ops::Range<usize>, bool)>,
     memory_limit: MemoryLimit,
 }
 
@@ -122,6 +126,7 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
             particles: Particles::default(),
             regions: Vec::new(),
             solids: Vec::new(),
+            polygons: Vec::new(),
             memory_limit: MemoryLimit::default(),
         })
     }
@@ -426,6 +431,14 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
     ) -> Result<usize, SceneError> {
         let ph = self.check_phase(item, phase)?;
         let pts = self.lattice(item, coords)?;
+        if !self.polygons.is_empty() {
+            let polygon_particles: Vec<usize> = self
+                .polygons
+                .iter()
+                .flat_map(|(_, r, _)| r.clone())
+                .collect();
+            self.check_clearance(item, &pts, &polygon_particles)?;
+        }
         let rho0 = self.materials[phase].rest_density();
         let mass = rho0 * self.spacing.powi(D as i32);
         if !(mass.is_finite() && mass > 0.0) {
@@ -576,6 +589,192 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
         if let Some((b, _)) = self.solids.last_mut() {
             b.wet = wet;
         }
+    }
+
+    /// Refuses `points` of `item` when one lies closer than Δx/2 to one of
+    /// the existing particles `against` (their lattices are not aligned,
+    /// so regions alone cannot tell).
+    fn check_clearance(
+        &self,
+        item: &str,
+        points: &[SVector<f64, D>],
+        against: &[usize],
+    ) -> Result<(), SceneError> {
+        let dx = self.spacing;
+        let min2 = (0.5 * dx * (1.0 - 1e-9)).powi(2);
+        let key = |p: &SVector<f64, D>| -> Vec<i64> {
+            (0..D)
+                .map(|d| ((p[d] - self.domain_min[d]) / dx).floor() as i64)
+                .collect()
+        };
+        let mut cells: std::collections::HashMap<Vec<i64>, Vec<usize>> = Default::default();
+        for &i in against {
+            cells
+                .entry(key(&self.particles.position[i]))
+                .or_default()
+                .push(i);
+        }
+        for p in points {
+            let k = key(p);
+            let mut offsets = vec![Vec::<i64>::new()];
+            for _ in 0..D {
+                offsets = offsets
+                    .into_iter()
+                    .flat_map(|o| (-1..=1).map(move |x| [o.clone(), vec![x]].concat()))
+                    .collect();
+            }
+            for o in offsets {
+                let c: Vec<i64> = k.iter().zip(&o).map(|(a, b)| a + b).collect();
+                for &i in cells.get(&c).map_or(&[][..], |v| v.as_slice()) {
+                    let q = self.particles.position[i];
+                    if (p - q).norm_squared() < min2 {
+                        return Err(SceneError::Overlap {
+                            item: item.into(),
+                            other: format!("the particle at {:?} (closer than dx/2)", vec_of(&q)),
+                        });
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The lattice points of a 2-D polygon item: its bounding box's lattice
+    /// `lo + (i + ½)Δx` inside the polygon, at a distance `d` from its
+    /// boundary with `Δx/2 ≤ d < max_depth` (less 1e-9 Δx), after the
+    /// checks every item has (phase, size, domain, clearance).
+    fn polygon_points(
+        &mut self,
+        item: &str,
+        phase: PhaseId,
+        vertices: &[[f64; 2]],
+        max_depth: f64,
+    ) -> Result<(Polygon, Vec<SVector<f64, D>>, u8), SceneError> {
+        if D != 2 {
+            return Err(SceneError::InvalidPolygon {
+                item: item.into(),
+                reason: format!("polygons are 2-D; this scene is {D}-D"),
+            });
+        }
+        let poly = Polygon::new(vertices).map_err(|p| SceneError::InvalidPolygon {
+            item: item.into(),
+            reason: p.to_string(),
+        })?;
+        let ph = self.check_phase(item, phase)?;
+        let (lo, hi) = poly.bounds();
+        let dx = self.spacing;
+        let n: [f64; 2] = std::array::from_fn(|d| ((hi[d] - lo[d]) / dx).ceil().max(1.0));
+        let area = (hi[0] - lo[0]) * (hi[1] - lo[1]);
+        self.check_size(item, n[0] * n[1], area)?;
+        let tol = 1e-9 * dx;
+        let mut pts = Vec::new();
+        for j in 0..n[1] as usize {
+            for i in 0..n[0] as usize {
+                let q = [lo[0] + (i as f64 + 0.5) * dx, lo[1] + (j as f64 + 0.5) * dx];
+                if !poly.contains(q) {
+                    continue;
+                }
+                let depth = poly.nearest(q).1;
+                if depth >= 0.5 * dx - tol && depth < max_depth - tol {
+                    let mut p = SVector::<f64, D>::zeros();
+                    p[0] = q[0];
+                    p[1] = q[1];
+                    if let Some(r) = self
+                        .regions
+                        .iter()
+                        .find(|r| (0..D).all(|d| p[d] > r.lo[d] + tol && p[d] < r.hi[d] - tol))
+                    {
+                        return Err(SceneError::Overlap {
+                            item: item.into(),
+                            other: r.name.clone(),
+                        });
+                    }
+                    let inside =
+                        (0..D).all(|d| p[d] >= self.domain_min[d] && p[d] <= self.domain_max[d]);
+                    if !inside {
+                        return Err(SceneError::OutsideDomain {
+                            item: item.into(),
+                            position: vec_of(&p),
+                            domain_min: vec_of(&self.domain_min),
+                            domain_max: vec_of(&self.domain_max),
+                        });
+                    }
+                    pts.push(p);
+                }
+            }
+        }
+        if pts.is_empty() {
+            return Err(SceneError::InvalidPolygon {
+                item: item.into(),
+                reason: format!("no lattice point of spacing {dx} m lies inside it"),
+            });
+        }
+        let all: Vec<usize> = (0..self.particles.len()).collect();
+        self.check_clearance(item, &pts, &all)?;
+        Ok((poly, pts, ph))
+    }
+
+    /// 2-D: fills the polygon `vertices` (m, either orientation, closed
+    /// implicitly) with fluid of `phase`: the lattice of its bounding box,
+    /// `lo + (i + ½)Δx`, at the points at least Δx/2 inside its edges. A
+    /// particle closer than Δx/2 to an existing one is refused as an
+    /// overlap. Returns the number of particles added.
+    pub fn fill_polygon(
+        &mut self,
+        name: &str,
+        phase: PhaseId,
+        vertices: &[[f64; 2]],
+    ) -> Result<usize, SceneError> {
+        let (poly, pts, ph) = self.polygon_points(name, phase, vertices, f64::INFINITY)?;
+        self.push_polygon(poly, &pts, phase, ph, false);
+        Ok(pts.len())
+    }
+
+    /// 2-D: a solid polygon (a slope, a weir, a step) as `layers` layers of
+    /// fixed boundary particles inside its edges: the lattice points of its
+    /// bounding box inside it at a distance `d` from its boundary with
+    /// `Δx/2 ≤ d < layers·Δx`. Their mDBC ghost node is the mirror image
+    /// through the nearest point of the polygon's boundary.
+    pub fn add_wall_polygon(
+        &mut self,
+        name: &str,
+        phase: PhaseId,
+        vertices: &[[f64; 2]],
+        layers: usize,
+    ) -> Result<usize, SceneError> {
+        if layers == 0 {
+            return Err(SceneError::InvalidParameter {
+                name: "layers",
+                requirement: ">= 1",
+                value: 0.0,
+            });
+        }
+        let depth = layers as f64 * self.spacing;
+        let (poly, pts, ph) = self.polygon_points(name, phase, vertices, depth)?;
+        self.push_polygon(poly, &pts, phase, ph, true);
+        Ok(pts.len())
+    }
+
+    fn push_polygon(
+        &mut self,
+        poly: Polygon,
+        pts: &[SVector<f64, D>],
+        phase: PhaseId,
+        ph: u8,
+        wall: bool,
+    ) {
+        let rho0 = self.materials[phase].rest_density();
+        let mass = rho0 * self.spacing.powi(D as i32);
+        let first = self.particles.len();
+        let kind = if wall {
+            ParticleKind::Wall
+        } else {
+            ParticleKind::Fluid
+        };
+        for p in pts {
+            self.particles.push(*p, rho0, mass, ph, kind, NO_MOTION);
+        }
+        self.polygons.push((poly, first..first + pts.len(), wall));
     }
 
     /// Validates everything and sets the hydrostatic initial state:
@@ -736,6 +935,17 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
             .zip(offsets)
         {
             wall_ghost[i] = off;
+        }
+        // Polygon walls: the mirror image through the nearest boundary point.
+        for (poly, range, wall) in &self.polygons {
+            if *wall {
+                for i in range.clone() {
+                    let p = particles.position[i];
+                    let (q, _) = poly.nearest([p[0], p[1]]);
+                    wall_ghost[i][0] = 2.0 * (q[0] - p[0]);
+                    wall_ghost[i][1] = 2.0 * (q[1] - p[1]);
+                }
+            }
         }
         Ok(Scene {
             wall_ghost,

@@ -188,6 +188,14 @@ impl<'a> Case<'a> {
         Ok(config)
     }
 
+    /// The scene alone (for tests and inspection): what [`run`] builds
+    /// before its solver.
+    pub fn scene_for_tests<R: SceneRheology, const D: usize>(
+        &self,
+    ) -> Result<crate::core::Scene<D, Tait, R>, SceneFileError> {
+        self.scene::<R, D>()
+    }
+
     /// The scene, built through [`SceneBuilder`] item by item.
     fn scene<R: SceneRheology, const D: usize>(
         &self,
@@ -282,8 +290,6 @@ impl<'a> Case<'a> {
                     g.material
                 ))
             })?;
-        let lo = self.vector::<D>(&format!("{key}.min"), &g.min)?;
-        let hi = self.vector::<D>(&format!("{key}.max"), &g.max)?;
         let only = |field: &str, present: bool| -> Result<(), SceneFileError> {
             if present {
                 Err(self.err(format!("{key}.{field}: not a key of kind {:?}", g.kind)))
@@ -291,6 +297,49 @@ impl<'a> Case<'a> {
                 Ok(())
             }
         };
+        if g.kind.ends_with("_polygon") {
+            only("min", g.min.is_some())?;
+            only("max", g.max.is_some())?;
+            only("motion", g.motion.is_some())?;
+            let vs = g
+                .vertices
+                .as_ref()
+                .ok_or_else(|| self.err(format!("{key}.vertices: missing")))?;
+            let mut vertices = Vec::with_capacity(vs.len());
+            for (j, v) in vs.iter().enumerate() {
+                let p = self.vector::<2>(&format!("{key}.vertices[{j}]"), v)?;
+                vertices.push(p);
+            }
+            let r = match g.kind.as_str() {
+                "fluid_polygon" => {
+                    only("layers", g.layers.is_some())?;
+                    b.fill_polygon(&g.name, phase, &vertices)
+                }
+                "wall_polygon" => {
+                    let layers = g.layers.ok_or_else(|| {
+                        self.err(format!(
+                            "{key}.layers: missing (wall layers inside the edges)"
+                        ))
+                    })?;
+                    b.add_wall_polygon(&g.name, phase, &vertices, layers)
+                }
+                o => {
+                    return Err(self.err(format!(
+                        "{key}.kind must be \"fluid_polygon\" or \"wall_polygon\", got {o:?}"
+                    )))
+                }
+            };
+            return r.map(|_| ()).map_err(|e| self.err(format!("{key}: {e}")));
+        }
+        only("vertices", g.vertices.is_some())?;
+        let corner = |field: &str, v: &Option<Vec<Num>>| -> Result<[f64; D], SceneFileError> {
+            let v = v
+                .as_ref()
+                .ok_or_else(|| self.err(format!("{key}.{field}: missing")))?;
+            self.vector::<D>(&format!("{key}.{field}"), v)
+        };
+        let lo = corner("min", &g.min)?;
+        let hi = corner("max", &g.max)?;
         let r = match g.kind.as_str() {
             "fluid_box" | "wall_box" => {
                 only("layers", g.layers.is_some())?;
@@ -327,7 +376,7 @@ impl<'a> Case<'a> {
             }
             o => {
                 return Err(self.err(format!(
-                    "{key}.kind must be \"fluid_box\", \"wall_box\", \"tank\" or \"moving_box\", got {o:?}"
+                    "{key}.kind must be \"fluid_box\", \"wall_box\", \"tank\", \"moving_box\", \"fluid_polygon\" or \"wall_polygon\", got {o:?}"
                 )))
             }
         };
@@ -424,19 +473,17 @@ impl<'a> Case<'a> {
             }
             None => None,
         };
+        // A checkpoint at the end, on failure and on Ctrl-C in any case.
+        r.checkpoint_every = r.checkpoint_every.or(Some(t_end));
         r.progress = opts.progress;
         r.progress_bar = opts.progress_bar;
         r.interrupt = opts.interrupt.clone();
         r.stop_at = opts.stop_at;
-        if r.stop_at.is_some() {
-            r.checkpoint_every = r.checkpoint_every.or(Some(t_end));
-        }
         if opts.resume_from.is_some() {
             // A new VTK series from the checkpoint's time on; the gauge
             // file goes on.
             r.name = format!("{}_resumed", r.name);
             r.resume = true;
-            r.checkpoint_every = r.checkpoint_every.or(Some(t_end));
         }
         Ok(r)
     }

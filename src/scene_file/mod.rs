@@ -140,16 +140,22 @@ pub struct RheologySpec {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GeometrySpec {
-    /// `fluid_box`, `wall_box`, `moving_box` or `tank`.
+    /// `fluid_box`, `wall_box`, `moving_box`, `tank`, `fluid_polygon` or
+    /// `wall_polygon`.
     pub kind: String,
     /// Item name (errors, regions).
     pub name: String,
     /// Material name.
     pub material: String,
-    /// Lower corner (m); for a tank, of its inner box.
-    pub min: Vec<Num>,
-    /// Upper corner (m).
-    pub max: Vec<Num>,
+    /// Lower corner (m) of a box; for a tank, of its inner box.
+    #[serde(default)]
+    pub min: Option<Vec<Num>>,
+    /// Upper corner (m) of a box.
+    #[serde(default)]
+    pub max: Option<Vec<Num>>,
+    /// Vertices `[[x, y], …]` (m) of a polygon (2-D).
+    #[serde(default)]
+    pub vertices: Option<Vec<Vec<Num>>>,
     /// Wall layers of a tank.
     #[serde(default)]
     pub layers: Option<usize>,
@@ -346,6 +352,7 @@ const KEYS: &[&str] = &[
     "title",
     "checkpoint_every",
     "column_width",
+    "vertices",
 ];
 
 /// Adds "did you mean `…`?" to an unknown-field message.

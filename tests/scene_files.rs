@@ -584,3 +584,17 @@ fn the_slope_scene_places_its_polygons_and_the_surge_runs_up_without_entering_th
         );
     }
 }
+
+#[test]
+fn the_readme_scene_file_is_valid() {
+    let readme = std::fs::read_to_string(shipped("").parent().unwrap().join("README.md")).unwrap();
+    let block = readme
+        .split("```toml\n")
+        .nth(1)
+        .and_then(|b| b.split("```").next())
+        .expect("a TOML block in the README");
+    let path = Path::new("README.md");
+    let file = SceneFile::parse(block, path, &[]).unwrap();
+    let r = check(&file, path).unwrap();
+    assert_eq!(r.particles[0].1, 40 * 80);
+}

@@ -5,7 +5,9 @@
 //! `--memory-limit 8GB|none|available`, plus options
 //! registered by each example (`--column-width 0.1`, `--level-probe 0.1,0.2`,
 //! flags such as `--no-vtk`). Unknown options and malformed values are
-//! reported with the option's name and value.
+//! reported with the option's name and value. Parsing goes through `clap`
+//! (its builder API, since the options are data: the common ones and each
+//! example's own).
 
 use crate::core::MemoryLimit;
 use std::collections::BTreeMap;
@@ -158,42 +160,38 @@ impl ExampleArgs {
             values: BTreeMap::new(),
             flags: Vec::new(),
         };
-        let mut it = args.into_iter();
-        while let Some(a) = it.next() {
-            if a == "--help" || a == "-h" {
-                let mut msg = format!("usage: cargo run --release --example {name} -- [options]\n");
-                for o in COMMON.iter().chain(extra) {
-                    let v = if o.takes_value { " <value>" } else { "" };
-                    msg.push_str(&format!("  --{}{}\t{}\n", o.name, v, o.help));
-                }
-                return Err(CliError(msg));
-            }
-            let Some(body) = a.strip_prefix("--") else {
-                return Err(CliError(format!(
-                    "unexpected argument {a:?} (options start with --)"
-                )));
-            };
-            let (key, inline) = match body.split_once('=') {
-                Some((k, v)) => (k.to_string(), Some(v.to_string())),
-                None => (body.to_string(), None),
-            };
-            let spec = COMMON
-                .iter()
-                .chain(extra)
-                .find(|o| o.name == key)
-                .ok_or_else(|| CliError(format!("unknown option --{key} (see --help)")))?;
-            if !spec.takes_value {
-                out.flags.push(key.clone());
-                if key == "quick" {
-                    out.quick = true;
+        // Parsing is clap's (builder API: the options are data, the
+        // common ones plus each example's); the values are then checked
+        // here with the option's name in the message.
+        let mut cmd = clap::Command::new(name.to_string())
+            .no_binary_name(true)
+            .override_usage(format!("cargo run --release --example {name} -- [options]"));
+        for o in COMMON.iter().chain(extra) {
+            let arg = clap::Arg::new(o.name).long(o.name).help(o.help);
+            cmd = cmd.arg(if o.takes_value {
+                arg.num_args(1)
+                    .value_name("VALUE")
+                    .allow_hyphen_values(true)
+            } else {
+                arg.action(clap::ArgAction::SetTrue)
+            });
+        }
+        let matches = cmd
+            .try_get_matches_from(args)
+            .map_err(|e| CliError(e.render().to_string().trim_end().to_string()))?;
+        for o in COMMON.iter().chain(extra) {
+            let key = o.name.to_string();
+            if !o.takes_value {
+                if matches.get_flag(o.name) {
+                    out.flags.push(key.clone());
+                    if key == "quick" {
+                        out.quick = true;
+                    }
                 }
                 continue;
             }
-            let v = match inline {
-                Some(v) => v,
-                None => it
-                    .next()
-                    .ok_or_else(|| CliError(format!("--{key} needs a value")))?,
+            let Some(v) = matches.get_one::<String>(o.name).cloned() else {
+                continue;
             };
             match key.as_str() {
                 "dx" => {
@@ -399,6 +397,6 @@ mod tests {
         assert!(p(&["--kernel", "gauss"]).unwrap_err().0.contains("gauss"));
         assert!(p(&["--bogus"]).unwrap_err().0.contains("--bogus"));
         assert!(p(&["--threads", "0"]).unwrap_err().0.contains("--threads"));
-        assert!(p(&["--dx"]).unwrap_err().0.contains("needs a value"));
+        assert!(p(&["--dx"]).unwrap_err().0.contains("value is required"));
     }
 }

@@ -11,7 +11,7 @@ use sph::cli::{ExampleArgs, KernelChoice, OptSpec};
 use sph::core::{Integrator, Material, SceneBuilder, Solver, SolverConfig};
 use sph::eos::Tait;
 use sph::kernels::{CubicSpline, Kernel, WendlandC2};
-use sph::reference::martin_moyce_error;
+use sph::reference::martin_moyce_summary;
 use sph::rheology::Newtonian;
 use sph::runner::Runner;
 
@@ -228,13 +228,7 @@ fn simulate<K: Kernel<2>>(
     let summary = solver.summary();
     let mut err_text = String::from("no reference for this geometry (needs height = 2 x width)");
     if ((height / a) - 2.0).abs() < 1e-9 {
-        let front = history.front(0);
-        err_text = match (martin_moyce_error(&front, a, 9.81, 0.175), martin_moyce_error(&front, a, 9.81, 0.0)) {
-            (Ok((shifted, n)), Ok((unshifted, _))) => format!(
-                "front error vs Martin & Moyce (1952): {shifted:.3} a with T shifted by +0.175, {unshifted:.3} a unshifted (mean |ΔZ| over {n} table points)"
-            ),
-            (Err(e), _) | (_, Err(e)) => format!("front error vs Martin & Moyce (1952): n/a ({e})"),
-        };
+        err_text = martin_moyce_summary(&history.front(0), a);
     }
     println!(
         "{summary}; wall per simulated second {:.1} s; {:.1} ns per interacting pair ({:.1} pairs per particle)",

@@ -98,6 +98,20 @@ pub fn martin_moyce_surge() -> Result<Vec<(f64, f64)>, String> {
     Ok(tt.into_iter().zip(zz).filter(|(t, _)| *t > 0.0).collect())
 }
 
+/// The line the dam-break runs print: the front error against Martin &
+/// Moyce (1952) with T shifted by +0.175 and unshifted, or why it is n/a.
+pub fn martin_moyce_summary(front: &[(f64, f64)], a: f64) -> String {
+    match (
+        martin_moyce_error(front, a, 9.81, 0.175),
+        martin_moyce_error(front, a, 9.81, 0.0),
+    ) {
+        (Ok((shifted, n)), Ok((unshifted, _))) => format!(
+            "front error vs Martin & Moyce (1952): {shifted:.3} a with T shifted by +0.175, {unshifted:.3} a unshifted (mean |ΔZ| over {n} table points)"
+        ),
+        (Err(e), _) | (_, Err(e)) => format!("front error vs Martin & Moyce (1952): n/a ({e})"),
+    }
+}
+
 /// Front error against Martin & Moyce: the mean absolute error in `Z = x/a`
 /// over the table's points, with the simulated dimensionless time shifted by
 /// `shift` (`T_sim = t sqrt(2g/a) + shift`; 0.175 accounts for the finite

@@ -614,16 +614,7 @@ fn reference(case: &Case, history: &History) -> Result<Option<String>, SceneFile
     match r.kind.as_str() {
         "martin-moyce" => {
             let a = case.num("reference.column_width", &r.column_width)?;
-            let front = history.front(0);
-            let text = match (
-                crate::reference::martin_moyce_error(&front, a, 9.81, 0.175),
-                crate::reference::martin_moyce_error(&front, a, 9.81, 0.0),
-            ) {
-                (Ok((shifted, n)), Ok((unshifted, _))) => format!(
-                    "front error vs Martin & Moyce (1952): {shifted:.3} a with T shifted by +0.175, {unshifted:.3} a unshifted (mean |ΔZ| over {n} table points)"
-                ),
-                (Err(e), _) | (_, Err(e)) => format!("front error vs Martin & Moyce (1952): n/a ({e})"),
-            };
+            let text = crate::reference::martin_moyce_summary(&history.front(0), a);
             Ok(Some(text))
         }
         o => Err(case.err(format!(

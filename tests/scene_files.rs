@@ -598,3 +598,48 @@ fn the_readme_scene_file_is_valid() {
     let r = check(&file, path).unwrap();
     assert_eq!(r.particles[0].1, 40 * 80);
 }
+
+#[test]
+fn a_failing_file_run_checkpoints_its_last_good_state() {
+    // A fixed time step ten times the acoustic limit: the run goes unstable.
+    let path = shipped("dam_break.toml");
+    let sets: Vec<String> = [
+        "parameters.dx=\"a / 12\"",
+        "run.t_end=0.06",
+        "output.frames=0",
+        "output.snapshots=[]",
+        "solver.fixed_dt=1e-3",
+    ]
+    .map(String::from)
+    .to_vec();
+    let file = SceneFile::load(&path, &sets).unwrap();
+    let out = scratch("failing");
+    let opts = RunOptions {
+        out: Some(out.clone()),
+        ..RunOptions::default()
+    };
+    let err = run(&file, &path, &opts).unwrap_err();
+    let first = err
+        .downcast_ref::<sph::core::SolverError>()
+        .unwrap_or_else(|| panic!("expected a SolverError, got {err}"))
+        .clone();
+    assert!(out.join("dam_break_last_good_00000.vtu").exists());
+    let checkpoint = out.join("checkpoint.ckpt");
+    assert!(checkpoint.exists(), "no checkpoint of the last good state");
+    // Resumed from it, the run fails again at the same step and time.
+    let again = run(
+        &file,
+        &path,
+        &RunOptions {
+            resume_from: Some(checkpoint),
+            ..opts
+        },
+    )
+    .unwrap_err();
+    let second = again
+        .downcast_ref::<sph::core::SolverError>()
+        .unwrap()
+        .clone();
+    assert_eq!(first.to_string(), second.to_string());
+    std::fs::remove_dir_all(&out).unwrap();
+}

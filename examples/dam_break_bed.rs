@@ -15,7 +15,7 @@ use sph::core::{Integrator, Mls, Scene, Solver, SolverConfig};
 use sph::eos::Tait;
 use sph::kernels::{CubicSpline, Kernel, WendlandC2};
 use sph::output::ColourBy;
-use sph::reference::Stoker;
+use sph::reference::BoreTracker;
 use sph::rheology::{Bingham, Newtonian};
 use sph::runner::Runner;
 use sph::scenes::{BedKind, DamBreakBed, SceneRheology};
@@ -182,30 +182,19 @@ fn simulate<K: Kernel<2>, R: SceneRheology>(
     let mass0: Vec<f64> = solver.phase_gauges().iter().map(|g| g.mass).collect();
     // Bore front (where the surface first exceeds the mean of h1 and h_m)
     // sampled at the study's instants.
-    let stoker = Stoker::new(case.water_depth, case.bed_depth, 9.81)?;
-    let threshold = 0.5 * (case.bed_depth + stoker.hm);
     let gate = case.gate_face();
-    let mut bores: Vec<(f64, f64, f64)> = Vec::new();
-    let history = {
-        let mut k = 0;
-        let mut step_cb = |s: &Solver<K, Tait, R, 2>| {
-            while k < INSTANTS.len() && s.time() + 1e-12 >= INSTANTS[k] {
-                let mut x = l;
-                while x > gate
-                    && s.level_at(x).partial_cmp(&threshold) != Some(std::cmp::Ordering::Greater)
-                {
-                    x -= 0.5 * case.dx;
-                }
-                let plateau = s.level_at(gate + 0.5 * (x - gate).max(0.0));
-                bores.push((INSTANTS[k], x - gate, plateau));
-                k += 1;
-            }
-        };
-        runner.run_with(&mut solver, t_end, &mut step_cb)?
-    };
+    let mut tracker = BoreTracker::new(
+        case.water_depth,
+        case.bed_depth,
+        gate,
+        l,
+        case.dx,
+        &INSTANTS,
+    )?;
+    let history = runner.run_with(&mut solver, t_end, &mut |s| tracker.observe(s))?;
+    let stoker = &tracker.stoker;
     println!("  t (s) | water front x-x_gate (m) | max height (m) | bore front (m) | Stoker S t (m) | plateau (m) | Stoker h_m (m)");
-    let mut front_err = Vec::new();
-    for &(t, bore, plateau) in &bores {
+    for &(t, bore, plateau) in &tracker.bores {
         let wf = history.at(t, 0, |g| g.front_x) - gate;
         let hmax = history
             .at(t, 0, |g| g.max_height)
@@ -215,7 +204,6 @@ fn simulate<K: Kernel<2>, R: SceneRheology>(
             stoker.front(t),
             stoker.hm
         );
-        front_err.push((bore - stoker.front(t)).abs());
     }
     let mass_ok = solver
         .phase_gauges()
@@ -224,18 +212,8 @@ fn simulate<K: Kernel<2>, R: SceneRheology>(
         .all(|(g, m)| g.mass == *m);
     let summary = solver.summary();
     println!("{summary}; phase masses conserved exactly: {mass_ok}");
-    if !front_err.is_empty() {
-        let mean = front_err.iter().sum::<f64>() / front_err.len() as f64;
-        println!(
-            "bore front error vs Stoker (h0 {} m, h1 {} m): mean |x_bore − S t| = {:.4} m ({:.1} % of S t at {:.1} s) over {} instants; wall {:.2} s",
-            case.water_depth,
-            case.bed_depth,
-            mean,
-            100.0 * front_err.last().unwrap() / stoker.front(bores.last().unwrap().0),
-            bores.last().unwrap().0,
-            front_err.len(),
-            summary.wall_time
-        );
+    if let Some(line) = tracker.summary() {
+        println!("{line}; wall {:.2} s", summary.wall_time);
     }
     println!("outputs in {}", args.out.display());
     Ok(())

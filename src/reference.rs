@@ -142,6 +142,95 @@ pub fn martin_moyce_error(
     Ok((sum / n as f64, n))
 }
 
+/// The bore of a dam break over a wet bed, tracked during a run and
+/// compared with [`Stoker`]: at each of `instants` the bore front is the
+/// first x, scanning from the tank's end towards the gate in steps of Δx/2,
+/// where the level exceeds the mean of h1 and h_m; the plateau is the level
+/// halfway between the gate and the bore.
+#[derive(Debug, Clone)]
+pub struct BoreTracker {
+    /// The Stoker solution.
+    pub stoker: Stoker,
+    gate: f64,
+    end: f64,
+    dx: f64,
+    instants: Vec<f64>,
+    /// `(t, bore front − gate, plateau)` at each instant reached (m).
+    pub bores: Vec<(f64, f64, f64)>,
+}
+
+impl BoreTracker {
+    /// A tracker for upstream depth `h0`, bed depth `h1` (m), the gate's
+    /// downstream face at x = `gate`, the tank's end at `end`, spacing `dx`.
+    pub fn new(
+        h0: f64,
+        h1: f64,
+        gate: f64,
+        end: f64,
+        dx: f64,
+        instants: &[f64],
+    ) -> Result<Self, String> {
+        Ok(Self {
+            stoker: Stoker::new(h0, h1, 9.81)?,
+            gate,
+            end,
+            dx,
+            instants: instants.to_vec(),
+            bores: Vec::new(),
+        })
+    }
+
+    /// Reads the bore at every instant `s` has reached since the last call.
+    pub fn observe<
+        K: crate::kernels::Kernel<D>,
+        E: crate::eos::Eos,
+        R: crate::rheology::Rheology,
+        const D: usize,
+    >(
+        &mut self,
+        s: &crate::core::Solver<K, E, R, D>,
+    ) {
+        let threshold = 0.5 * (self.stoker.h1 + self.stoker.hm);
+        while self.bores.len() < self.instants.len()
+            && s.time() + 1e-12 >= self.instants[self.bores.len()]
+        {
+            let mut x = self.end;
+            while x > self.gate
+                && s.level_at(x).partial_cmp(&threshold) != Some(std::cmp::Ordering::Greater)
+            {
+                x -= 0.5 * self.dx;
+            }
+            let plateau = s.level_at(self.gate + 0.5 * (x - self.gate).max(0.0));
+            self.bores
+                .push((self.instants[self.bores.len()], x - self.gate, plateau));
+        }
+    }
+
+    /// `|x_bore − S t|` at each instant reached (m).
+    pub fn errors(&self) -> Vec<f64> {
+        self.bores
+            .iter()
+            .map(|&(t, bore, _)| (bore - self.stoker.front(t)).abs())
+            .collect()
+    }
+
+    /// The error line the runs print (`None` before the first instant).
+    pub fn summary(&self) -> Option<String> {
+        let errors = self.errors();
+        let &(t_last, _, _) = self.bores.last()?;
+        let mean = errors.iter().sum::<f64>() / errors.len() as f64;
+        Some(format!(
+            "bore front error vs Stoker (h0 {} m, h1 {} m): mean |x_bore − S t| = {:.4} m ({:.1} % of S t at {:.1} s) over {} instants",
+            self.stoker.h0,
+            self.stoker.h1,
+            mean,
+            100.0 * errors.last()? / self.stoker.front(t_last),
+            t_last,
+            errors.len()
+        ))
+    }
+}
+
 /// The intermediate state of Stoker's wet-bed dam break.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Stoker {

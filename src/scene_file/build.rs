@@ -104,6 +104,42 @@ impl<'a> Case<'a> {
         Ok(out)
     }
 
+    fn required(&self, key: &str, n: &Option<Num>) -> Result<f64, SceneFileError> {
+        let n = n
+            .as_ref()
+            .ok_or_else(|| self.err(format!("{key}: missing")))?;
+        self.num(key, n)
+    }
+
+    /// The Stoker bore tracker of a `stoker-bore` reference.
+    fn bore_tracker(
+        &self,
+        dx: f64,
+    ) -> Result<Option<crate::reference::BoreTracker>, SceneFileError> {
+        let Some(r) = self
+            .file
+            .reference
+            .as_ref()
+            .filter(|r| r.kind == "stoker-bore")
+        else {
+            return Ok(None);
+        };
+        let mut instants = Vec::new();
+        for (k, t) in r.instants.iter().flatten().enumerate() {
+            instants.push(self.num(&format!("reference.instants[{k}]"), t)?);
+        }
+        crate::reference::BoreTracker::new(
+            self.required("reference.upstream_depth", &r.upstream_depth)?,
+            self.required("reference.downstream_depth", &r.downstream_depth)?,
+            self.required("reference.gate", &r.gate)?,
+            self.required("reference.end", &r.end)?,
+            dx,
+            &instants,
+        )
+        .map(Some)
+        .map_err(|e| self.err(format!("[reference]: {e}")))
+    }
+
     /// The end time (s).
     pub fn t_end(&self) -> Result<f64, SceneFileError> {
         let t = self.num("run.t_end", &self.file.run.t_end)?;
@@ -594,7 +630,12 @@ fn run_typed<K: NewKernel<D>, R: SceneRheology, const D: usize>(
     }
     let runner = case.runner::<D>(opts, t_end)?;
     std::fs::create_dir_all(&runner.out)?;
-    let history = runner.run(&mut solver, t_end)?;
+    let mut tracker = case.bore_tracker(solver.particle_spacing())?;
+    let history = runner.run_with(&mut solver, t_end, &mut |s| {
+        if let Some(t) = tracker.as_mut() {
+            t.observe(s);
+        }
+    })?;
     let summary = solver.summary();
     let line = format!(
         "{summary}; {:.1} ns per interacting pair",
@@ -602,7 +643,12 @@ fn run_typed<K: NewKernel<D>, R: SceneRheology, const D: usize>(
     );
     Ok(RunReport {
         summary: line,
-        reference: reference(case, &history)?,
+        reference: match tracker {
+            Some(t) => t.summary().or(Some(
+                "bore front error vs Stoker: n/a (no instant reached)".into(),
+            )),
+            None => reference(case, &history)?,
+        },
         out: runner.out.clone(),
     })
 }
@@ -613,12 +659,15 @@ fn reference(case: &Case, history: &History) -> Result<Option<String>, SceneFile
     };
     match r.kind.as_str() {
         "martin-moyce" => {
-            let a = case.num("reference.column_width", &r.column_width)?;
-            let text = crate::reference::martin_moyce_summary(&history.front(0), a);
-            Ok(Some(text))
+            let a = case.required("reference.column_width", &r.column_width)?;
+            Ok(Some(crate::reference::martin_moyce_summary(
+                &history.front(0),
+                a,
+            )))
         }
+        "stoker-bore" => Ok(None),
         o => Err(case.err(format!(
-            "reference.kind must be \"martin-moyce\", got {o:?}"
+            "reference.kind must be \"martin-moyce\" or \"stoker-bore\", got {o:?}"
         ))),
     }
 }

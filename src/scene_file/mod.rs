@@ -277,14 +277,37 @@ impl OneOrMany {
     }
 }
 
-/// `[reference]`: `{ kind = "martin-moyce", column_width = "a" }`.
+/// `[reference]`: what the run is compared with at its end.
+///
+/// - `kind = "martin-moyce"`, `column_width`: the surge front of a column
+///   of width a and height 2a against Martin & Moyce (1952);
+/// - `kind = "stoker-bore"`, `upstream_depth`, `downstream_depth`, `gate`,
+///   `end`, `instants`: the bore of a dam break over a wet bed against
+///   Stoker's solution at the instants (s), scanning from x = `end` to the
+///   gate's downstream face x = `gate`.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ReferenceSpec {
-    /// `martin-moyce` (surge front of a column of width a and height 2a).
+    /// `martin-moyce` or `stoker-bore`.
     pub kind: String,
-    /// The column width a (m).
-    pub column_width: Num,
+    /// The column width a (m, Martin & Moyce).
+    #[serde(default)]
+    pub column_width: Option<Num>,
+    /// h0 (m, Stoker).
+    #[serde(default)]
+    pub upstream_depth: Option<Num>,
+    /// h1 (m, Stoker).
+    #[serde(default)]
+    pub downstream_depth: Option<Num>,
+    /// x of the gate's downstream face (m, Stoker).
+    #[serde(default)]
+    pub gate: Option<Num>,
+    /// x where the scan for the bore starts (m, Stoker).
+    #[serde(default)]
+    pub end: Option<Num>,
+    /// Instants of the comparison (s, Stoker).
+    #[serde(default)]
+    pub instants: Option<Vec<Num>>,
 }
 
 /// Every key the format knows, for suggestions.
@@ -353,6 +376,10 @@ const KEYS: &[&str] = &[
     "checkpoint_every",
     "column_width",
     "vertices",
+    "upstream_depth",
+    "downstream_depth",
+    "gate",
+    "instants",
 ];
 
 /// Adds "did you mean `…`?" to an unknown-field message.

@@ -177,6 +177,34 @@ fn the_bed_and_bingham_files_give_the_examples_bits() {
 }
 
 #[test]
+fn the_two_fluids_file_gives_the_examples_shared_run() {
+    // examples/two_fluids_wall.rs --quick (Δx 5 mm), its "both" run, 0.05 s.
+    let mut case = sph::scenes::TwoFluidsWall::study();
+    case.dx = 0.005;
+    let h = 1.5 * case.dx;
+    let config = SolverConfig {
+        integrator: Integrator::Symplectic,
+        artificial_viscosity: 0.02,
+        density_diffusion: Some(0.1),
+        fixed_dt: Some(case.common_time_step(h)),
+        ..SolverConfig::default()
+    };
+    let s = Solver::new(
+        case.build::<Bingham>().unwrap(),
+        WendlandC2::<2>::new(h).unwrap(),
+        config,
+    )
+    .unwrap();
+    assert_eq!(
+        file_gauges(
+            "two_fluids_wall.toml",
+            &["parameters.dx=0.005", "run.t_end=0.05"]
+        ),
+        api_gauges("two_fluids_wall", s, 0.05)
+    );
+}
+
+#[test]
 fn a_file_run_stopped_at_40_percent_and_resumed_ends_in_the_same_bits() {
     for (name, sets) in [
         // Verlet with a moving gate.

@@ -205,6 +205,33 @@ fn the_two_fluids_file_gives_the_examples_shared_run() {
 }
 
 #[test]
+fn the_3d_file_gives_the_dualsphysics_presets_bits() {
+    // examples/dam_break_3d.rs --preset dualsphysics-dambreak3d at Δx 0.04 m, 0.02 s.
+    let case = sph::scenes::DsphDamBreak3d { dx: 0.04 };
+    let kernel = sph::kernels::CubicSpline::<3>::new(3f64.sqrt() * case.dx).unwrap();
+    let mut s = Solver::new(
+        case.build().unwrap(),
+        kernel,
+        sph::scenes::DsphDamBreak3d::config(),
+    )
+    .unwrap();
+    let out = scratch("api-3d");
+    let mut runner = Runner::new(out.clone(), "dam_break_3d", ((0.0, 1.0), (0.0, 1.0)));
+    runner.frames = 0;
+    runner.progress = false;
+    runner.run(&mut s, 0.02).unwrap();
+    let api = std::fs::read_to_string(out.join("gauges.csv")).unwrap();
+    std::fs::remove_dir_all(&out).unwrap();
+    assert_eq!(
+        file_gauges(
+            "dualsphysics_dambreak3d.toml",
+            &["parameters.dx=0.04", "run.t_end=0.02"]
+        ),
+        api
+    );
+}
+
+#[test]
 fn a_file_run_stopped_at_40_percent_and_resumed_ends_in_the_same_bits() {
     for (name, sets) in [
         // Verlet with a moving gate.

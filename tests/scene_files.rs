@@ -232,6 +232,46 @@ fn the_3d_file_gives_the_dualsphysics_presets_bits() {
 }
 
 #[test]
+fn the_spheric_file_gives_the_examples_gauges() {
+    // examples/dam_break_3d.rs --quick (Δx 0.08 m), here for 0.05 s: the
+    // level points and the box's pressure sensors.
+    use sph::scenes::SphericTest2;
+    let case = SphericTest2::new(0.08);
+    let config = SolverConfig {
+        cfl: 0.2,
+        artificial_viscosity: 0.02,
+        density_diffusion: Some(0.1),
+        ..SolverConfig::default()
+    };
+    let kernel = WendlandC2::<3>::new(1.3 * case.dx).unwrap();
+    let mut s = Solver::new(case.build::<Newtonian>().unwrap(), kernel, config).unwrap();
+    let t_end = 0.05;
+    let out = scratch("api-spheric");
+    let mut runner = Runner::new(out.clone(), "dam_break_3d", ((0.0, 1.0), (0.0, 1.0)));
+    runner.frames = 0;
+    runner.progress = false;
+    runner.level_points = SphericTest2::LEVEL_PROBES
+        .iter()
+        .map(|p| p.to_vec())
+        .collect();
+    runner.pressure_probes = SphericTest2::PRESSURE_SENSORS
+        .iter()
+        .map(|p| p.to_vec())
+        .collect();
+    runner.gauge_samples = (t_end / 2e-3f64).ceil() as usize;
+    runner.run(&mut s, t_end).unwrap();
+    let api = std::fs::read_to_string(out.join("gauges.csv")).unwrap();
+    std::fs::remove_dir_all(&out).unwrap();
+    assert_eq!(
+        file_gauges(
+            "spheric_test2.toml",
+            &["parameters.dx=0.08", "run.t_end=0.05"]
+        ),
+        api
+    );
+}
+
+#[test]
 fn a_file_run_stopped_at_40_percent_and_resumed_ends_in_the_same_bits() {
     for (name, sets) in [
         // Verlet with a moving gate.

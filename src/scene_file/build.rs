@@ -451,8 +451,14 @@ impl<'a> Case<'a> {
         if let Some(n) = o.frames {
             r.frames = n;
         }
-        if let Some(n) = o.gauge_samples {
-            r.gauge_samples = n;
+        if let Some(n) = &o.gauge_samples {
+            let v = self.num("output.gauge_samples", n)?;
+            if !(v >= 1.0 && v.fract() == 0.0 && v < 1e9) {
+                return Err(self.err(format!(
+                    "output.gauge_samples must be a whole number >= 1, got {v}"
+                )));
+            }
+            r.gauge_samples = v as usize;
         }
         let names = o
             .colour_by
@@ -486,6 +492,40 @@ impl<'a> Case<'a> {
             for (k, x) in ps.iter().enumerate() {
                 r.level_probes
                     .push(self.num(&format!("output.level_probes[{k}]"), x)?);
+            }
+        }
+        if let Some(ps) = &o.level_points {
+            for (k, p) in ps.iter().enumerate() {
+                r.level_points.push(
+                    self.vector::<2>(&format!("output.level_points[{k}]"), p)?
+                        .to_vec(),
+                );
+            }
+        }
+        if let Some(vs) = &o.views {
+            for (k, v) in vs.iter().enumerate() {
+                let key = format!("output.views[{k}]");
+                let range =
+                    |field: &str, n: &Option<Vec<Num>>| -> Result<(f64, f64), SceneFileError> {
+                        let n = n
+                            .as_ref()
+                            .ok_or_else(|| self.err(format!("{key}.{field}: missing")))?;
+                        let [lo, hi] = self.vector::<2>(&format!("{key}.{field}"), n)?;
+                        Ok((lo, hi))
+                    };
+                let x = range("x", &Some(v.x.clone()))?;
+                r.views.push(match v.kind.as_str() {
+                    "side" => {
+                        let (y_lo, y_hi) = range("slab", &v.slab)?;
+                        crate::output::View::side(x, range("z", &v.z)?, y_lo, y_hi)
+                    }
+                    "plan" => crate::output::View::plan(x, range("y", &v.y)?),
+                    o => {
+                        return Err(self.err(format!(
+                            "{key}.kind must be \"side\" or \"plan\", got {o:?}"
+                        )))
+                    }
+                });
             }
         }
         if let Some(ps) = &o.pressure_probes {

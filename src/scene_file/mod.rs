@@ -237,8 +237,9 @@ pub struct OutputSpec {
     pub folder: Option<String>,
     /// VTK frames over the run (50; 0: none).
     pub frames: Option<usize>,
-    /// Gauge samples over the run (400).
-    pub gauge_samples: Option<usize>,
+    /// Gauge samples over the run (400; may be an expression such as
+    /// `"ceil(t_end / 0.002)"`).
+    pub gauge_samples: Option<Num>,
     /// Snapshot instants (s).
     pub snapshots: Option<Vec<Num>>,
     /// What snapshots are coloured by: `phase`, `horizontal-velocity`
@@ -248,13 +249,40 @@ pub struct OutputSpec {
     pub window: Option<BoxSpec>,
     /// Level probes at x (m).
     pub level_probes: Option<Vec<Num>>,
+    /// Level probes at horizontal points `[x, y]` (m, 3-D).
+    pub level_points: Option<Vec<Vec<Num>>>,
     /// Pressure probes (points, m).
     pub pressure_probes: Option<Vec<Vec<Num>>>,
+    /// Pictures of a 3-D run: side views of a slab and plan views (default:
+    /// the x–z plane over the window).
+    pub views: Option<Vec<ViewSpec>>,
     /// Title on images (default the scene name).
     pub title: Option<String>,
     /// Write a checkpoint every this many simulated seconds (and at the
     /// end, on failure and on Ctrl-C).
     pub checkpoint_every: Option<Num>,
+}
+
+/// A picture of a 3-D run: `{ kind = "side", x = [lo, hi], z = [lo, hi],
+/// slab = [y_lo, y_hi] }` (x horizontal, z up, the particles with y in the
+/// slab) or `{ kind = "plan", x = [lo, hi], y = [lo, hi] }` (from above,
+/// the highest particle of each column on top).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ViewSpec {
+    /// `side` or `plan`.
+    pub kind: String,
+    /// x range (m).
+    pub x: Vec<Num>,
+    /// y range (m, plan).
+    #[serde(default)]
+    pub y: Option<Vec<Num>>,
+    /// z range (m, side).
+    #[serde(default)]
+    pub z: Option<Vec<Num>>,
+    /// y range of the slab drawn (m, side).
+    #[serde(default)]
+    pub slab: Option<Vec<Num>>,
 }
 
 /// A string or a list of strings.
@@ -376,6 +404,12 @@ const KEYS: &[&str] = &[
     "checkpoint_every",
     "column_width",
     "vertices",
+    "level_points",
+    "views",
+    "x",
+    "y",
+    "z",
+    "slab",
     "upstream_depth",
     "downstream_depth",
     "gate",

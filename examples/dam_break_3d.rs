@@ -12,13 +12,12 @@
 use sph::cli::{ExampleArgs, KernelChoice, OptSpec};
 use sph::core::{BoundaryModel, Scene, Solver, SolverConfig};
 use sph::eos::Tait;
-use sph::io::image::{line_plot, PlotOptions, Series, SeriesStyle};
 use sph::kernels::{CubicSpline, Kernel, WendlandC2};
 use sph::output::{ColourBy, View};
-use sph::reference::{rms_error, spheric_test2, Impact};
+use sph::report::spheric_test2_report;
 use sph::rheology::Newtonian;
 use sph::runner::{History, Runner};
-use sph::scenes::{DsphDamBreak3d, SphericTest2, G};
+use sph::scenes::{DsphDamBreak3d, SphericTest2};
 
 const OPTS: &[OptSpec] = &[
     OptSpec {
@@ -111,7 +110,7 @@ fn spheric_run<K: Kernel<3>>(
         .map(|t| (t, ColourBy::Speed))
         .collect();
     let history = runner.run(&mut solver, t_end)?;
-    let report = spheric_report(&history, t_end, &runner)?;
+    let report = spheric_test2_report(&history, t_end, &runner.out)?;
     println!("{report}");
     print_summary(&solver, &history);
     println!("outputs in {}", args.out.display());
@@ -143,95 +142,6 @@ fn runner(
         View::plan((-m, lx + m), (-m, ly + m)),
     ];
     Ok(runner)
-}
-
-/// Errors against the experiment, and plots of every probe with the
-/// measured series drawn in.
-fn spheric_report(
-    h: &History,
-    t_end: f64,
-    runner: &Runner,
-) -> Result<String, Box<dyn std::error::Error>> {
-    let t1 = t_end.min(3.0);
-    let mut lines = Vec::new();
-    let mut rms = Vec::new();
-    for k in 0..4 {
-        let name = format!("H{}", k + 1);
-        let measured = spheric_test2(&format!("{name}_m"))?;
-        let simulated = h.level(k);
-        rms.push(rms_error(&simulated, &measured, 0.0, t1).unwrap_or(f64::NAN));
-        plot(runner, &name, "level (m)", &simulated, &measured, t_end)?;
-    }
-    lines.push(format!(
-        "level RMS error vs SPHERIC Test 2 over 0-{t1} s: H1 {:.4} m, H2 {:.4} m, H3 {:.4} m, H4 {:.4} m",
-        rms[0], rms[1], rms[2], rms[3]
-    ));
-    // Impacts in the units of Impact (t* = t sqrt(g/H), p* = p/(ρ g H)).
-    let hh = SphericTest2::H;
-    let (ts, ps) = ((G / hh).sqrt(), 1.0 / (1000.0 * G * hh));
-    let star = |s: &[(f64, f64)]| -> Vec<(f64, f64)> {
-        s.iter().map(|&(t, p)| (t * ts, p * ps)).collect()
-    };
-    for (k, name) in [(0usize, "P1"), (2, "P3")] {
-        let measured = spheric_test2(&format!("{name}_Pa"))?;
-        let simulated = h.pressure(k);
-        plot(runner, name, "pressure (Pa)", &simulated, &measured, t_end)?;
-        let (e, s) = (
-            Impact::of(&star(&measured), 0.0),
-            Impact::of(&star(&simulated), 0.0),
-        );
-        lines.push(match (e, s) {
-            (Some(e), Some(s)) => format!(
-                "{name} first impact: arrival {:.3} s (measured {:.3} s), peak {:.0} Pa at {:.3} s (measured {:.0} Pa at {:.3} s), impulse over {:.3} s {:.0} Pa s (measured {:.0} Pa s, {:+.1} %)",
-                s.arrival / ts, e.arrival / ts, s.peak / ps, s.peak_time / ts, e.peak / ps, e.peak_time / ts,
-                1.0 / ts, s.impulse / ps / ts, e.impulse / ps / ts, 100.0 * (s.impulse / e.impulse - 1.0)
-            ),
-            _ => format!("{name} first impact: n/a (no arrival, or the run ends before arrival + {:.3} s)", 1.0 / ts),
-        });
-    }
-    Ok(lines.join("\n"))
-}
-
-fn plot(
-    runner: &Runner,
-    name: &str,
-    y_label: &str,
-    simulated: &[(f64, f64)],
-    measured: &[(f64, f64)],
-    t_end: f64,
-) -> Result<(), Box<dyn std::error::Error>> {
-    let measured: Vec<(f64, f64)> = measured.iter().copied().filter(|p| p.0 <= t_end).collect();
-    let series = [
-        Series {
-            name: "measured (Kleefsman et al. 2005)",
-            points: &measured,
-            style: SeriesStyle::Line,
-            colour: Some([0, 0, 0]),
-        },
-        Series {
-            name: "SPH",
-            points: simulated,
-            style: SeriesStyle::Line,
-            colour: Some([214, 39, 40]),
-        },
-    ];
-    let opts = PlotOptions {
-        width_px: 900,
-        height_px: 500,
-        title: format!("SPHERIC Test 2: {name}"),
-        x_label: "t (s)".into(),
-        y_label: y_label.into(),
-        log_x: false,
-        log_y: false,
-        x_range: Some((0.0, t_end)),
-        y_range: None,
-    };
-    line_plot(
-        &runner.out.join(format!("probe_{name}.png")),
-        &opts,
-        &series,
-    )?;
-    Ok(())
 }
 
 /// DualSPHysics' CaseDambreak with its XML's numerics, for timing.

@@ -41,6 +41,7 @@ pub use sph_rheology as rheology;
 pub mod cli;
 pub mod output;
 pub mod reference;
+pub mod report;
 pub mod runner;
 pub mod scene_file;
 pub mod scenes;

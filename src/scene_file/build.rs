@@ -687,6 +687,18 @@ fn run_typed<K: NewKernel<D>, R: SceneRheology, const D: usize>(
             Some(t) => t.summary().or(Some(
                 "bore front error vs Stoker: n/a (no instant reached)".into(),
             )),
+            None if case
+                .file
+                .reference
+                .as_ref()
+                .is_some_and(|r| r.kind == "spheric-test2") =>
+            {
+                Some(crate::report::spheric_test2_report(
+                    &history,
+                    t_end,
+                    &runner.out,
+                )?)
+            }
             None => reference(case, &history)?,
         },
         out: runner.out.clone(),
@@ -705,9 +717,9 @@ fn reference(case: &Case, history: &History) -> Result<Option<String>, SceneFile
                 a,
             )))
         }
-        "stoker-bore" => Ok(None),
+        "stoker-bore" | "spheric-test2" => Ok(None),
         o => Err(case.err(format!(
-            "reference.kind must be \"martin-moyce\" or \"stoker-bore\", got {o:?}"
+            "reference.kind must be \"martin-moyce\", \"stoker-bore\" or \"spheric-test2\", got {o:?}"
         ))),
     }
 }

@@ -312,11 +312,14 @@ impl OneOrMany {
 /// - `kind = "stoker-bore"`, `upstream_depth`, `downstream_depth`, `gate`,
 ///   `end`, `instants`: the bore of a dam break over a wet bed against
 ///   Stoker's solution at the instants (s), scanning from x = `end` to the
-///   gate's downstream face x = `gate`.
+///   gate's downstream face x = `gate`;
+/// - `kind = "spheric-test2"`: the level RMS errors of H1–H4 and the P1
+///   and P3 impacts against the SPHERIC Test 2 measurements, with plots
+///   (the file's first four level points and its P1–P8 sensors).
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ReferenceSpec {
-    /// `martin-moyce` or `stoker-bore`.
+    /// `martin-moyce`, `stoker-bore` or `spheric-test2`.
     pub kind: String,
     /// The column width a (m, Martin & Moyce).
     #[serde(default)]

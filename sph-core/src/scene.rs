@@ -389,15 +389,7 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
                 rem /= n[d];
                 p[d] = coords[d][i];
             }
-            let inside = (0..D).all(|d| p[d] >= self.domain_min[d] && p[d] <= self.domain_max[d]);
-            if !inside {
-                return Err(SceneError::OutsideDomain {
-                    item: item.into(),
-                    position: vec_of(&p),
-                    domain_min: vec_of(&self.domain_min),
-                    domain_max: vec_of(&self.domain_max),
-                });
-            }
+            self.check_inside(item, &p)?;
             out.push(p);
         }
         Ok(out)
@@ -439,15 +431,7 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
                 .collect();
             self.check_clearance(item, &pts, &polygon_particles)?;
         }
-        let rho0 = self.materials[phase].rest_density();
-        let mass = rho0 * self.spacing.powi(D as i32);
-        if !(mass.is_finite() && mass > 0.0) {
-            return Err(SceneError::InvalidParameter {
-                name: "particle_spacing",
-                requirement: "such that the particle mass rho0 dx^D is finite and > 0",
-                value: self.spacing,
-            });
-        }
+        let (rho0, mass) = self.particle_mass(phase)?;
         if !kind.is_fluid() {
             let first = self.particles.len();
             self.solids.push((
@@ -591,6 +575,34 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
         }
     }
 
+    /// Refuses a point of `item` outside the domain.
+    fn check_inside(&self, item: &str, p: &SVector<f64, D>) -> Result<(), SceneError> {
+        if (0..D).all(|d| p[d] >= self.domain_min[d] && p[d] <= self.domain_max[d]) {
+            return Ok(());
+        }
+        Err(SceneError::OutsideDomain {
+            item: item.into(),
+            position: vec_of(p),
+            domain_min: vec_of(&self.domain_min),
+            domain_max: vec_of(&self.domain_max),
+        })
+    }
+
+    /// Rest density and particle mass `ρ0 Δx^D` of `phase` (checked by the
+    /// caller), refused when the mass is not finite and positive.
+    fn particle_mass(&self, phase: PhaseId) -> Result<(f64, f64), SceneError> {
+        let rho0 = self.materials[phase].rest_density();
+        let mass = rho0 * self.spacing.powi(D as i32);
+        if !(mass.is_finite() && mass > 0.0) {
+            return Err(SceneError::InvalidParameter {
+                name: "particle_spacing",
+                requirement: "such that the particle mass rho0 dx^D is finite and > 0",
+                value: self.spacing,
+            });
+        }
+        Ok((rho0, mass))
+    }
+
     /// Refuses `points` of `item` when one lies closer than Δx/2 to one of
     /// the existing particles `against` (their lattices are not aligned,
     /// so regions alone cannot tell).
@@ -689,16 +701,7 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
                             other: r.name.clone(),
                         });
                     }
-                    let inside =
-                        (0..D).all(|d| p[d] >= self.domain_min[d] && p[d] <= self.domain_max[d]);
-                    if !inside {
-                        return Err(SceneError::OutsideDomain {
-                            item: item.into(),
-                            position: vec_of(&p),
-                            domain_min: vec_of(&self.domain_min),
-                            domain_max: vec_of(&self.domain_max),
-                        });
-                    }
+                    self.check_inside(item, &p)?;
                     pts.push(p);
                 }
             }
@@ -726,7 +729,8 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
         vertices: &[[f64; 2]],
     ) -> Result<usize, SceneError> {
         let (poly, pts, ph) = self.polygon_points(name, phase, vertices, f64::INFINITY)?;
-        self.push_polygon(poly, &pts, phase, ph, false);
+        let rm = self.particle_mass(phase)?;
+        self.push_polygon(poly, &pts, rm, ph, false);
         Ok(pts.len())
     }
 
@@ -751,7 +755,8 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
         }
         let depth = layers as f64 * self.spacing;
         let (poly, pts, ph) = self.polygon_points(name, phase, vertices, depth)?;
-        self.push_polygon(poly, &pts, phase, ph, true);
+        let rm = self.particle_mass(phase)?;
+        self.push_polygon(poly, &pts, rm, ph, true);
         Ok(pts.len())
     }
 
@@ -759,12 +764,10 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
         &mut self,
         poly: Polygon,
         pts: &[SVector<f64, D>],
-        phase: PhaseId,
+        (rho0, mass): (f64, f64),
         ph: u8,
         wall: bool,
     ) {
-        let rho0 = self.materials[phase].rest_density();
-        let mass = rho0 * self.spacing.powi(D as i32);
         let first = self.particles.len();
         let kind = if wall {
             ParticleKind::Wall

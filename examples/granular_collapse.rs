@@ -10,6 +10,7 @@
 
 use clap::{Parser, ValueEnum};
 use sph::cli::{positive, positive_count};
+use sph::core::ViscousForm;
 use sph::scenes::GranularColumn;
 use std::time::Instant;
 
@@ -39,12 +40,21 @@ struct Args {
     /// Viscosity cap μ_max (Pa s) [the preset's 1e5].
     #[arg(long, allow_hyphen_values = true, value_parser = positive)]
     cap: Option<f64>,
+    /// Friction angle φ (degrees) [the material's].
+    #[arg(long, allow_hyphen_values = true, value_parser = positive)]
+    friction: Option<f64>,
     /// Papanastasiou's exponent m (s) [the preset's 1000].
     #[arg(long, allow_hyphen_values = true, value_parser = positive)]
     exponent: Option<f64>,
     /// Advance the viscous term explicitly (under its time-step limit).
     #[arg(long)]
     explicit: bool,
+    /// The full-stress form of the viscous term instead of Morris's (implicit step only).
+    #[arg(long, conflicts_with = "explicit")]
+    full_stress: bool,
+    /// Write the deposit's surface (deposit.csv, deposit.png) into this folder.
+    #[arg(long)]
+    out: Option<std::path::PathBuf>,
     /// Worker threads.
     #[arg(long, default_value_t = 2, value_parser = positive_count)]
     threads: usize,
@@ -63,7 +73,11 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     column.resolution = args.resolution;
     column.viscosity_cap = args.cap.unwrap_or(column.viscosity_cap);
     column.exponent = args.exponent.unwrap_or(column.exponent);
+    column.friction_deg = args.friction.unwrap_or(column.friction_deg);
     column.implicit = !args.explicit;
+    if args.full_stress {
+        column.viscous_form = ViscousForm::FullStress;
+    }
     let (a, l) = (column.aspect_ratio, column.width);
     println!(
         "granular_collapse: a = {a}, L = {l} m, H = {:.3} m, phi = {} deg, dx = {:.4} m",
@@ -107,6 +121,9 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         st.max_iterations,
         start.elapsed().as_secs_f64()
     );
+    if let Some(out) = &args.out {
+        column.write_deposit(&s, out)?;
+    }
     println!("summary: {}", s.summary());
     Ok(())
 }

@@ -45,6 +45,9 @@ struct Args {
     /// Advance the viscous term implicitly (no viscous time-step limit).
     #[arg(long)]
     implicit: bool,
+    /// The full-stress form of the viscous term (implies --implicit).
+    #[arg(long)]
+    full_stress: bool,
     /// Worker threads [1: the layer is a few hundred particles].
     #[arg(long, default_value_t = 1, value_parser = positive_count)]
     threads: usize,
@@ -69,7 +72,10 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     }
     layer.consistency = args.consistency.unwrap_or(layer.consistency);
     layer.viscosity_cap = args.cap.unwrap_or(layer.viscosity_cap);
-    layer.implicit = args.implicit;
+    layer.implicit = args.implicit || args.full_stress;
+    if args.full_stress {
+        layer.viscous_form = sph::core::ViscousForm::FullStress;
+    }
     let (d, g) = (layer.depth, InclinedLayer::G);
     println!(
         "inclined_plane: d = {d} m ({} rows), slope {} deg, phi {} deg, c = {} Pa, rho = {} kg/m3; \

@@ -98,7 +98,8 @@ fn a_cohesive_layer_yields_below_its_critical_depth_and_carries_a_plug_above_it(
 
 /// The implicit viscous step against the explicit one on the collapse of a
 /// sand column (a = 0.5, 10 particles across its height, μ_max = 10⁴ Pa·s
-/// so that the explicit run stays affordable): after 0.1 s (one √(H/g))
+/// so that the explicit run stays affordable), both with the Morris form
+/// of the viscous term (the explicit step's only form): after 0.1 s (one √(H/g))
 /// the front's advance agrees within 5 % (it moves by whole particles) and
 /// the kinetic energy within 2 %, with tens of times fewer steps.
 #[test]
@@ -107,6 +108,7 @@ fn implicit_and_explicit_viscous_steps_give_the_same_collapse() {
     let column = GranularColumn {
         resolution: 10,
         viscosity_cap: 1e4,
+        viscous_form: sph::core::ViscousForm::Morris,
         ..GranularColumn::sand(0.5)
     };
     let run = |implicit: bool| {
@@ -198,4 +200,120 @@ fn the_inclined_plane_checks_hold_with_the_implicit_viscous_step() {
         s.steps()
     );
     assert!((z - zc).abs() < 0.1 * zc, "plug base {z} against {zc}");
+}
+
+/// The two discrete forms of the viscous term on a square of viscous
+/// fluid (no gravity, no walls) spun as a rigid body, ω = 2 rad/s. Rigid
+/// rotation has no strain rate, so the full stress `∇·(2μD)` exerts no
+/// torque: under the full-stress form, whose pair forces are central like
+/// the pressure's, the angular momentum about the centre of mass is
+/// conserved over 40 implicit steps at about 30 times the explicit viscous
+/// limit, to within 10⁻⁷ (the solves stop at a relative residual of
+/// 10⁻⁸). The Morris form's pair forces lie along `v_a − v_b`,
+/// across the pair for a rotation: they brake the spin, here by more than
+/// half.
+#[test]
+fn the_full_stress_form_leaves_rigid_rotation_alone_and_the_morris_form_brakes_it() {
+    use sph::core::{Material, SceneBuilder, Solver, SolverConfig, ViscousForm, ViscousStep};
+    use sph::eos::Tait;
+    use sph::kernels::WendlandC2;
+    use sph::rheology::Newtonian;
+    let (dx, side, omega, mu) = (0.01, 0.2, 2.0, 5000.0);
+    let spin = |form: ViscousForm| -> f64 {
+        let mut b = SceneBuilder::<2, Tait, Newtonian>::new(dx, [-0.3, -0.3], [0.3, 0.3]).unwrap();
+        b.gravity([0.0, 0.0]).unwrap();
+        let fluid = b
+            .add_material(Material::new(
+                "syrup",
+                Tait::new(1000.0, 20.0).unwrap(),
+                Newtonian::new(mu).unwrap(),
+            ))
+            .unwrap();
+        b.fill_box("square", fluid, [-0.5 * side; 2], [0.5 * side; 2])
+            .unwrap();
+        let mut scene = b.build().unwrap();
+        let p = &mut scene.particles;
+        for i in 0..p.len() {
+            let x = p.position[i];
+            p.velocity[i][0] = -omega * x[1];
+            p.velocity[i][1] = omega * x[0];
+        }
+        let h = 1.3 * dx;
+        let config = SolverConfig {
+            viscous_step: ViscousStep::implicit(),
+            viscous_form: form,
+            threads: Some(2),
+            ..SolverConfig::default()
+        };
+        let mut s = Solver::new(scene, WendlandC2::<2>::new(h).unwrap(), config).unwrap();
+        let momentum = |s: &Solver<WendlandC2<2>, Tait, Newtonian, 2>| {
+            let p = s.particles();
+            let m: f64 = p.mass.iter().sum();
+            let c: [f64; 2] = std::array::from_fn(|d| {
+                (0..p.len())
+                    .map(|i| p.mass[i] * p.position[i][d])
+                    .sum::<f64>()
+                    / m
+            });
+            (0..p.len())
+                .map(|i| {
+                    let (x, v) = (p.position[i], p.velocity[i]);
+                    p.mass[i] * ((x[0] - c[0]) * v[1] - (x[1] - c[1]) * v[0])
+                })
+                .sum::<f64>()
+        };
+        let l0 = momentum(&s);
+        for _ in 0..40 {
+            s.step().unwrap();
+        }
+        // The acoustic limit sets the step: 30 times the viscous one.
+        let explicit_limit = 0.125 * h * h * 1000.0 / mu;
+        assert!(s.time() > 40.0 * 20.0 * explicit_limit, "t = {}", s.time());
+        momentum(&s) / l0 - 1.0
+    };
+    let (full, morris) = (spin(ViscousForm::FullStress), spin(ViscousForm::Morris));
+    println!("rigid rotation, 40 steps: angular momentum changed by {full:.3e} (full stress), {morris:.3e} (Morris)");
+    assert!(full.abs() < 1e-7, "full-stress form: {full}");
+    assert!(morris < -0.5, "Morris form: {morris}");
+}
+
+/// The low sand column (a = 0.5, 10 particles across its height) in both
+/// forms of the viscous term. The Morris form drops `∇·(μ∇vᵀ)`, a term
+/// that matters where the viscosity jumps by orders of magnitude between
+/// the yielded flank and the rigid core: its runout falls a third short of
+/// the channel law `1.2 a`. With the full stress the runout comes within
+/// 15 % of the law and at least a fifth beyond the Morris form's; both
+/// deposits come to rest with the top intact.
+#[test]
+fn the_full_stress_form_carries_the_low_column_to_the_law() {
+    use sph::core::ViscousForm;
+    use sph::scenes::GranularColumn;
+    let law = GranularColumn::lajeunesse_runout(0.5);
+    let run = |viscous_form| {
+        let column = GranularColumn {
+            resolution: 10,
+            viscous_form,
+            ..GranularColumn::sand(0.5)
+        };
+        let (_, d) = column.run(8.0, 2, |_| {}).unwrap();
+        assert!(
+            d.at_rest,
+            "{viscous_form:?}: still moving at {:.2e} m/s",
+            d.max_speed
+        );
+        assert!(
+            (d.height - column.height()).abs() < 0.5 * column.dx(),
+            "top intact"
+        );
+        (d.runout - column.width) / column.width
+    };
+    let (full, morris) = (run(ViscousForm::FullStress), run(ViscousForm::Morris));
+    println!(
+        "a = 0.5, 10 across: ΔL/L = {full:.3} (full stress), {morris:.3} (Morris); law {law:.3}"
+    );
+    assert!((full / law - 1.0).abs() < 0.15, "full stress: {full}");
+    assert!(
+        full > 1.2 * morris,
+        "full stress {full} against Morris {morris}"
+    );
 }

@@ -483,13 +483,15 @@ fn strain_rate_scenes_give_the_same_bits_on_one_and_two_threads() {
 /// The implicit viscous step assembles its rows and sums its dot products
 /// in fixed blocks, so a collapse with it gives the same bits on one and
 /// two threads (200 steps of a sand column, every position, velocity and
-/// density compared).
+/// density compared), in both forms of the viscous term.
 #[test]
 fn implicit_viscous_step_gives_the_same_bits_on_one_and_two_threads() {
+    use sph::core::ViscousForm;
     use sph::scenes::GranularColumn;
-    fn run(threads: usize) -> (Vec<u64>, u64, u64) {
+    fn run(threads: usize, viscous_form: ViscousForm) -> (Vec<u64>, u64, u64) {
         let column = GranularColumn {
             resolution: 8,
+            viscous_form,
             ..GranularColumn::sand(1.0)
         };
         let mut s = column.solver(threads).unwrap();
@@ -511,7 +513,9 @@ fn implicit_viscous_step_gives_the_same_bits_on_one_and_two_threads() {
         assert!(st.solves == 200 && st.iterations > 200, "{st:?}");
         (bits, s.time().to_bits(), st.iterations)
     }
-    assert!(run(1) == run(2));
+    for form in [ViscousForm::Morris, ViscousForm::FullStress] {
+        assert!(run(1, form) == run(2, form), "{form:?}");
+    }
 }
 
 /// The suspension's volume fraction against a brute-force sum: a sand bed

@@ -15,7 +15,7 @@ use proptest::prelude::*;
 use proptest::test_runner::RngSeed;
 use sph::core::{
     BoundaryModel, Integrator, LinearMotion, Material, MemoryLimit, SceneBuilder, Slip, Solver,
-    SolverConfig, ViscousStep,
+    SolverConfig, ViscousForm, ViscousStep,
 };
 use sph::eos::{Eos, Tait};
 use sph::kernels::{CubicSpline, Kernel, WendlandC2};
@@ -435,6 +435,7 @@ proptest! {
         boundary in boundary(),
         cubic in any::<bool>(),
         viscous in viscous_step(),
+        full_stress in any::<bool>(),
     ) {
         let dx = 0.01;
         let config = SolverConfig {
@@ -453,6 +454,7 @@ proptest! {
             boundary,
             memory_limit: MemoryLimit::Bytes(4_000_000),
             viscous_step: viscous,
+            viscous_form: if full_stress { ViscousForm::FullStress } else { ViscousForm::Morris },
         };
         let h = h_over_dx * dx;
         let scene = small_scene(dx);

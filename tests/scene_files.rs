@@ -683,6 +683,16 @@ fn malformed_files_are_refused_with_the_place_named() {
             vec!["solver.viscous_tolerance", "viscous_step = \"implicit\""],
         ),
         (
+            "unknown viscous form",
+            format!("{BASE}\n[solver]\nviscous_step = \"implicit\"\nviscous_form = \"stress\"\n"),
+            vec!["solver.viscous_form", "\"full_stress\"", "stress"],
+        ),
+        (
+            "full-stress form under the explicit step",
+            format!("{BASE}\n[solver]\nviscous_form = \"full_stress\"\n"),
+            vec!["[solver]", "viscous_form", "implicit"],
+        ),
+        (
             "CFL out of range",
             format!("{BASE}\n[solver]\ncfl = 3\n"),
             vec!["[solver]", "cfl", "(0, 1]"],

@@ -125,6 +125,31 @@ impl ViscousStep {
     }
 }
 
+/// The discrete form of the laminar viscous term `∇·(2μD)`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ViscousForm {
+    /// The pair term of Morris et al. (1997),
+    /// `m_a dv_a/dt = Σ_b m_a m_b 2μ̃_ab F r²/((r² + η²) ρ_a ρ_b) (v_a − v_b)`
+    /// (`∇_a W_ab = F r_ab`): it approximates `∇·(μ∇v)`, which equals
+    /// `∇·(2μD)` for an incompressible flow only where μ is uniform. A
+    /// viscoplastic material, whose viscosity varies by orders of magnitude
+    /// between yielded and rigid zones, loses the term `∇·(μ∇vᵀ)`: half its
+    /// normal (extensional) strength. The default; the only form of the
+    /// explicit step.
+    #[default]
+    Morris,
+    /// Central pair forces, the Morris coefficient times `(d + 2) e e·`
+    /// (`e = r_ab/r`, `d` the dimension; Español & Revenga 2003 with their
+    /// bulk viscosity ζ = (d + 2)μ/d):
+    /// `m_a dv_a/dt = Σ_b (d + 2) k_ab e (e·(v_b − v_a))`. Its continuum
+    /// limit is `∇·(2μD + μ(∇·v) I)` for any smooth μ: the full stress of a
+    /// nearly incompressible material, with a bulk term that vanishes with
+    /// `∇·v`. It conserves linear and angular momentum, leaves rigid
+    /// rotation undamped, and only dissipates energy. Implicit step only
+    /// (the sweep keeps the Morris form).
+    FullStress,
+}
+
 /// Numerical options of the solver. Physical parameters live in the
 /// materials; this holds what is numerics.
 #[derive(Debug, Clone, PartialEq)]
@@ -165,6 +190,8 @@ pub struct SolverConfig {
     pub memory_limit: MemoryLimit,
     /// How the laminar viscous term is advanced in time.
     pub viscous_step: ViscousStep,
+    /// The discrete form of the laminar viscous term.
+    pub viscous_form: ViscousForm,
 }
 
 impl Default for SolverConfig {
@@ -185,6 +212,7 @@ impl Default for SolverConfig {
             boundary: BoundaryModel::Dbc,
             memory_limit: MemoryLimit::default(),
             viscous_step: ViscousStep::Explicit,
+            viscous_form: ViscousForm::Morris,
         }
     }
 }
@@ -256,6 +284,15 @@ impl SolverConfig {
                     f64::NAN,
                 ));
             }
+        }
+        if self.viscous_form == ViscousForm::FullStress
+            && self.viscous_step == ViscousStep::Explicit
+        {
+            return Err(bad(
+                "viscous_form",
+                "Morris under the explicit viscous step (the full-stress form needs viscous_step = implicit)",
+                f64::NAN,
+            ));
         }
         if self.threads == Some(0) {
             return Err(bad("threads", ">= 1", 0.0));

@@ -169,11 +169,12 @@ pub(crate) fn gather<F: Fn(usize) -> f64 + Sync>(out: &mut [f64], n: usize, valu
 
 /// Visits, in the grid's fixed order, every particle within the kernel
 /// support of the particle at sorted index `k` (itself only when
-/// `include_self`): `f(kb, r²)` with `kb` the neighbour's sorted index. A
+/// `include_self`): `f(kb, r_ab, r²)` with `kb` the neighbour's sorted
+/// index and `r_ab = x_a − x_b` (periodic shift included). A
 /// scalar loop for the per-particle passes that run on few particles or
 /// once per step (the implicit viscous step's assembly, the suspension's
 /// volume fraction).
-pub(crate) fn for_each_neighbour<const D: usize, F: FnMut(usize, f64)>(
+pub(crate) fn for_each_neighbour<const D: usize, F: FnMut(usize, [f64; D], f64)>(
     grid: &NeighbourGrid<D>,
     pk: &PackedRun<'_, D>,
     k: usize,
@@ -189,15 +190,17 @@ pub(crate) fn for_each_neighbour<const D: usize, F: FnMut(usize, f64)>(
                 continue;
             }
             let mut r2 = 0.0;
+            let mut r = [0.0; D];
             for d in 0..D {
                 let mut rd = xa[d] - pk.pos[d][kb];
                 if d == 0 {
                     rd += shift;
                 }
+                r[d] = rd;
                 r2 += rd * rd;
             }
             if r2 < s2 {
-                f(kb, r2);
+                f(kb, r, r2);
             }
         }
     });

@@ -25,6 +25,15 @@
 //! conserves momentum (`L` has zero row sums over fluid pairs) and only
 //! dissipates kinetic energy.
 //!
+//! Under [`ViscousForm::FullStress`] each pair's coefficient acts along
+//! the pair only, `k_ab (v_a − v_b) → (d + 2) k_ab e (e·(v_a − v_b))`
+//! (`e = r_ab/r`, `d` the dimension): the velocity components couple, the
+//! matrix has `d × d` blocks `(d + 2) Δt k_ab e eᵀ` and stays symmetric
+//! positive definite (its quadratic form is `Σ_m m v² + Δt Σ_pairs (d + 2)
+//! k_ab (e·(v_a − v_b))²`). It is solved as one system, with the
+//! components' dot products summed together and the inverse diagonal
+//! blocks as preconditioner.
+//!
 //! The pairs are found once per step from the grid and packed arrays of the
 //! last evaluation (the half step under Symplectic) and stored as rows of a
 //! sparse matrix in cell order; every product and every dot product is
@@ -35,6 +44,7 @@
 //! from the SPH pairs, so the assembly is the work and the solver is a
 //! few lines.
 
+use crate::config::ViscousForm;
 use crate::forces::{for_each_neighbour, PackedRun};
 use crate::grid::NeighbourGrid;
 use rayon::prelude::*;
@@ -75,10 +85,15 @@ struct RowBlock<const D: usize> {
     counts: Vec<u32>,
     /// Column (unknown index) of each off-diagonal entry.
     cols: Vec<u32>,
-    /// `Δt k_ab` of each off-diagonal entry.
+    /// `Δt k_ab` of each off-diagonal entry (times `d + 2` under the
+    /// full-stress form).
     coef: Vec<f64>,
-    /// Diagonal `m_a + Δt Σ_b k_ab`.
+    /// The pair's direction `e` of each entry (full-stress form only).
+    dir: Vec<[f64; D]>,
+    /// Diagonal `m_a + Δt Σ_b k_ab` (Morris form).
     diag: Vec<f64>,
+    /// Diagonal block `m_a I + Δt Σ_b (d + 2) k_ab e eᵀ` (full-stress form).
+    block: Vec<[[f64; D]; D]>,
     /// Right-hand side `m_a v*_a + Δt Σ_walls k_ab v_w`.
     rhs: Vec<[f64; D]>,
 }
@@ -89,7 +104,15 @@ pub(crate) struct ImplicitViscosity<const D: usize> {
     start: Vec<usize>,
     cols: Vec<u32>,
     coef: Vec<f64>,
+    dir: Vec<[f64; D]>,
     diag: Vec<f64>,
+    /// Diagonal blocks and their inverses (full-stress form).
+    block: Vec<[[f64; D]; D]>,
+    inv_block: Vec<[[f64; D]; D]>,
+    /// The preconditioned residual (full-stress form).
+    z: Vec<[f64; D]>,
+    /// Whether the last system was assembled in the full-stress form.
+    coupled: bool,
     b: Vec<[f64; D]>,
     x: Vec<[f64; D]>,
     r: Vec<[f64; D]>,
@@ -123,7 +146,11 @@ impl<const D: usize> ImplicitViscosity<D> {
         v_star: V,
         tolerance: f64,
         max_iterations: usize,
+        form: ViscousForm,
     ) -> Result<(), NotConverged> {
+        let coupled = form == ViscousForm::FullStress;
+        // The full-stress form's weight of a pair along its direction.
+        let along = (D + 2) as f64;
         let n = grid.sorted().len();
         let nf = pk.fluid_before[n] as usize;
         self.unknown_at.clear();
@@ -141,9 +168,12 @@ impl<const D: usize> ImplicitViscosity<D> {
                     let (ma, ra, mua) = (pk.mass[ka], pk.density[ka], pk.viscosity[ka]);
                     let vs = v_star(ka);
                     let mut diag = ma;
+                    let mut block: [[f64; D]; D] = std::array::from_fn(|i| {
+                        std::array::from_fn(|j| if i == j { ma } else { 0.0 })
+                    });
                     let mut rhs: [f64; D] = std::array::from_fn(|d| ma * vs[d]);
                     let mut count = 0u32;
-                    for_each_neighbour(grid, pk, ka, false, |kb, r2| {
+                    for_each_neighbour(grid, pk, ka, false, |kb, rv, r2| {
                         let fluid_b = pk.tag[kb] >= 0.0;
                         let mub = if fluid_b { pk.viscosity[kb] } else { mua };
                         // The sweep's pairwise viscosity (harmonic mean,
@@ -162,6 +192,28 @@ impl<const D: usize> ImplicitViscosity<D> {
                         let k = -(ma * pk.mass[kb]) * (2.0 * mu) * (f * r2)
                             / ((r2 + eta2) * (ra * pk.density[kb]));
                         let c = dt * k;
+                        if coupled {
+                            let c = along * c;
+                            let r = r2.sqrt();
+                            let e: [f64; D] = std::array::from_fn(|d| rv[d] / r);
+                            for (i, row) in block.iter_mut().enumerate() {
+                                for (j, bij) in row.iter_mut().enumerate() {
+                                    *bij += c * e[i] * e[j];
+                                }
+                            }
+                            if fluid_b {
+                                out.cols.push(pk.fluid_before[kb]);
+                                out.coef.push(c);
+                                out.dir.push(e);
+                                count += 1;
+                            } else {
+                                let ev: f64 = (0..D).map(|d| e[d] * pk.visc_vel[d][kb]).sum();
+                                for (d, rd) in rhs.iter_mut().enumerate() {
+                                    *rd += c * ev * e[d];
+                                }
+                            }
+                            return;
+                        }
                         diag += c;
                         if fluid_b {
                             out.cols.push(pk.fluid_before[kb]);
@@ -175,6 +227,9 @@ impl<const D: usize> ImplicitViscosity<D> {
                     });
                     out.counts.push(count);
                     out.diag.push(diag);
+                    if coupled {
+                        out.block.push(block);
+                    }
                     out.rhs.push(rhs);
                 }
                 out
@@ -184,7 +239,9 @@ impl<const D: usize> ImplicitViscosity<D> {
         self.start.clear();
         self.cols.clear();
         self.coef.clear();
+        self.dir.clear();
         self.diag.clear();
+        self.block.clear();
         self.b.clear();
         self.start.push(0);
         for blk in blocks {
@@ -194,9 +251,14 @@ impl<const D: usize> ImplicitViscosity<D> {
             }
             self.cols.extend(blk.cols);
             self.coef.extend(blk.coef);
+            self.dir.extend(blk.dir);
             self.diag.extend(blk.diag);
+            self.block.extend(blk.block);
             self.b.extend(blk.rhs);
         }
+        self.coupled = coupled;
+        self.inv_block.clear();
+        self.inv_block.extend(self.block.iter().map(invert));
         self.x.clear();
         self.x
             .extend(unknown_at.iter().map(|&k| v_star(k as usize)));
@@ -225,11 +287,17 @@ impl<const D: usize> ImplicitViscosity<D> {
         self.r.resize(nf, zero);
         self.p.resize(nf, zero);
         self.q.resize(nf, zero);
+        self.z.resize(if self.coupled { nf } else { 0 }, zero);
         let Self {
             start,
             cols,
             coef,
+            dir,
             diag,
+            block,
+            inv_block,
+            z,
+            coupled,
             b,
             x,
             r,
@@ -238,12 +306,28 @@ impl<const D: usize> ImplicitViscosity<D> {
             stats,
             ..
         } = self;
-        let (start, cols, coef, diag) = (&*start, &*cols, &*coef, &*diag);
+        let coupled = *coupled;
+        let (start, cols, coef, dir, diag) = (&*start, &*cols, &*coef, &*dir, &*diag);
+        let (block, inv_block) = (&*block, &*inv_block);
         // y = A x, rows in parallel blocks, each row in its stored order.
         let apply = |x: &[[f64; D]], y: &mut [[f64; D]]| {
             y.par_chunks_mut(BLOCK).enumerate().for_each(|(blk, ys)| {
                 for (j, y) in ys.iter_mut().enumerate() {
                     let a = blk * BLOCK + j;
+                    if coupled {
+                        let mut s: [f64; D] = std::array::from_fn(|i| {
+                            (0..D).map(|j| block[a][i][j] * x[a][j]).sum::<f64>()
+                        });
+                        for e in start[a]..start[a + 1] {
+                            let (xb, u) = (&x[cols[e] as usize], &dir[e]);
+                            let c = coef[e] * (0..D).map(|d| u[d] * xb[d]).sum::<f64>();
+                            for d in 0..D {
+                                s[d] -= c * u[d];
+                            }
+                        }
+                        *y = s;
+                        continue;
+                    }
                     let mut s: [f64; D] = std::array::from_fn(|d| diag[a] * x[a][d]);
                     for e in start[a]..start[a + 1] {
                         let xb = &x[cols[e] as usize];
@@ -254,6 +338,24 @@ impl<const D: usize> ImplicitViscosity<D> {
                     *y = s;
                 }
             });
+        };
+        // The full-stress form solves one coupled system: its dot products
+        // are summed over the components.
+        let join = |v: [f64; D]| -> [f64; D] {
+            if coupled {
+                [v.iter().sum::<f64>(); D]
+            } else {
+                v
+            }
+        };
+        // z = B⁻¹ r with B the diagonal blocks (full-stress form).
+        let precondition = |r: &[[f64; D]], z: &mut [[f64; D]]| {
+            z.par_iter_mut()
+                .zip(r.par_iter())
+                .zip(inv_block.par_iter())
+                .for_each(|((z, r), m)| {
+                    *z = std::array::from_fn(|i| (0..D).map(|j| m[i][j] * r[j]).sum::<f64>())
+                });
         };
         // Σ f(u) over the unknowns per component, in fixed blocks.
         let sum = |f: &(dyn Fn(usize) -> [f64; D] + Sync)| -> [f64; D] {
@@ -284,7 +386,7 @@ impl<const D: usize> ImplicitViscosity<D> {
             .for_each(|((r, b), q)| *r = std::array::from_fn(|d| b[d] - q[d]));
         let bb = {
             let b = &*b;
-            sum(&|a| std::array::from_fn(|d| b[a][d] * b[a][d]))
+            join(sum(&|a| std::array::from_fn(|d| b[a][d] * b[a][d])))
         };
         let goal: [f64; D] = std::array::from_fn(|d| tolerance * tolerance * bb[d]);
         let residual = |rr: &[f64; D]| -> f64 {
@@ -299,17 +401,21 @@ impl<const D: usize> ImplicitViscosity<D> {
                 .fold(0.0, f64::max)
         };
         // z = r / diag, p = z.
-        p.par_iter_mut()
-            .zip(r.par_iter())
-            .zip(diag.par_iter())
-            .for_each(|((p, r), g)| *p = std::array::from_fn(|d| r[d] / g));
+        if coupled {
+            precondition(r, p);
+        } else {
+            p.par_iter_mut()
+                .zip(r.par_iter())
+                .zip(diag.par_iter())
+                .for_each(|((p, r), g)| *p = std::array::from_fn(|d| r[d] / g));
+        }
         let mut rz = {
             let (r, p) = (&*r, &*p);
-            sum(&|a| std::array::from_fn(|d| r[a][d] * p[a][d]))
+            join(sum(&|a| std::array::from_fn(|d| r[a][d] * p[a][d])))
         };
         let mut rr = {
             let r = &*r;
-            sum(&|a| std::array::from_fn(|d| r[a][d] * r[a][d]))
+            join(sum(&|a| std::array::from_fn(|d| r[a][d] * r[a][d])))
         };
         let mut it = 0;
         loop {
@@ -334,7 +440,7 @@ impl<const D: usize> ImplicitViscosity<D> {
             apply(p, q);
             let pq = {
                 let (p, q) = (&*p, &*q);
-                sum(&|a| std::array::from_fn(|d| p[a][d] * q[a][d]))
+                join(sum(&|a| std::array::from_fn(|d| p[a][d] * q[a][d])))
             };
             // A converged component is left as it is.
             let alpha: [f64; D] = std::array::from_fn(|d| {
@@ -353,11 +459,19 @@ impl<const D: usize> ImplicitViscosity<D> {
                         r[d] -= alpha[d] * q[d];
                     }
                 });
+            if coupled {
+                precondition(r, z);
+            }
             let (rz_new, rr_new) = {
-                let r = &*r;
+                let (r, z) = (&*r, &*z);
+                let rz = if coupled {
+                    join(sum(&|a| std::array::from_fn(|d| r[a][d] * z[a][d])))
+                } else {
+                    sum(&|a| std::array::from_fn(|d| r[a][d] * r[a][d] / diag[a]))
+                };
                 (
-                    sum(&|a| std::array::from_fn(|d| r[a][d] * r[a][d] / diag[a])),
-                    sum(&|a| std::array::from_fn(|d| r[a][d] * r[a][d])),
+                    rz,
+                    join(sum(&|a| std::array::from_fn(|d| r[a][d] * r[a][d]))),
                 )
             };
             // A converged component's direction is left at its residual.
@@ -368,16 +482,67 @@ impl<const D: usize> ImplicitViscosity<D> {
                     rz_new[d] / rz[d]
                 }
             });
-            p.par_iter_mut()
-                .zip(r.par_iter())
-                .zip(diag.par_iter())
-                .for_each(|((p, r), g)| {
+            if coupled {
+                p.par_iter_mut().zip(z.par_iter()).for_each(|(p, z)| {
                     for d in 0..D {
-                        p[d] = r[d] / g + beta[d] * p[d];
+                        p[d] = z[d] + beta[d] * p[d];
                     }
                 });
+            } else {
+                p.par_iter_mut()
+                    .zip(r.par_iter())
+                    .zip(diag.par_iter())
+                    .for_each(|((p, r), g)| {
+                        for d in 0..D {
+                            p[d] = r[d] / g + beta[d] * p[d];
+                        }
+                    });
+            }
             rz = rz_new;
             rr = rr_new;
+        }
+    }
+}
+
+/// The inverse of a symmetric positive-definite `D × D` block (Gauss–Jordan
+/// without pivoting, which such a matrix does not need).
+fn invert<const D: usize>(m: &[[f64; D]; D]) -> [[f64; D]; D] {
+    let mut a = *m;
+    let mut inv: [[f64; D]; D] =
+        std::array::from_fn(|i| std::array::from_fn(|j| if i == j { 1.0 } else { 0.0 }));
+    for c in 0..D {
+        let pivot = a[c][c];
+        for j in 0..D {
+            a[c][j] /= pivot;
+            inv[c][j] /= pivot;
+        }
+        for r in 0..D {
+            if r != c {
+                let f = a[r][c];
+                for j in 0..D {
+                    a[r][j] -= f * a[c][j];
+                    inv[r][j] -= f * inv[c][j];
+                }
+            }
+        }
+    }
+    inv
+}
+
+#[cfg(test)]
+mod tests {
+    use super::invert;
+
+    #[test]
+    fn block_inverse_times_block_is_identity() {
+        let m = [[4.0, 1.0, 0.5], [1.0, 3.0, 0.2], [0.5, 0.2, 2.0]];
+        let inv = invert(&m);
+        for i in 0..3 {
+            for j in 0..3 {
+                let p: f64 = (0..3).map(|k| m[i][k] * inv[k][j]).sum();
+                let want = if i == j { 1.0 } else { 0.0 };
+                assert!((p - want).abs() < 1e-14, "({i}, {j}): {p}");
+            }
         }
     }
 }

@@ -54,7 +54,7 @@ mod strain_rate;
 mod sweep;
 mod wall_geometry;
 
-pub use config::{BoundaryModel, Integrator, Slip, SolverConfig, ViscousStep};
+pub use config::{BoundaryModel, Integrator, Slip, SolverConfig, ViscousForm, ViscousStep};
 pub use error::{CheckpointError, SceneError, SolverError};
 pub use filter::{DensityFilter, FilterOutcome, FilterSample, Mls, NoFilter, Shepard};
 pub use gauges::{GaugeWriter, PhaseGauges, ProbeReadings, RunSummary};

@@ -1129,6 +1129,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             },
             tolerance,
             max_iterations,
+            self.config.viscous_form,
         );
         solved.map_err(|e| SolverError::ViscousSolve {
             step: self.step,
@@ -1907,7 +1908,7 @@ fn volume_fraction<K: Kernel<D>, const D: usize>(
         return 1.0;
     }
     let (mut own, mut all) = (0.0, 0.0);
-    for_each_neighbour(grid, pk, k, true, |kb, r2| {
+    for_each_neighbour(grid, pk, k, true, |kb, _, r2| {
         let tb = pk.tag[kb];
         if tb >= 0.0 {
             let w = pk.volume[kb] * kernel.w(r2.sqrt());

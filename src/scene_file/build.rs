@@ -5,7 +5,7 @@
 use super::{GeometrySpec, Num, Params, SceneFile, SceneFileError};
 use crate::core::{
     BoundaryModel, Integrator, LinearMotion, Material, MemoryLimit, Mls, SceneBuilder, Shepard,
-    Solver, SolverConfig, ViscousStep,
+    Solver, SolverConfig, ViscousForm, ViscousStep,
 };
 use crate::eos::Tait;
 use crate::kernels::{CubicSpline, Kernel, KernelError, WendlandC2};
@@ -263,6 +263,15 @@ impl<'a> Case<'a> {
                 )))
             }
         };
+        let viscous_form = match s.viscous_form.as_deref() {
+            None | Some("morris") => ViscousForm::Morris,
+            Some("full_stress") => ViscousForm::FullStress,
+            Some(o) => {
+                return Err(self.err(format!(
+                    "solver.viscous_form must be \"morris\" or \"full_stress\", got {o:?}"
+                )))
+            }
+        };
         let optional = |key: &str, n: &Option<Num>| -> Result<Option<f64>, SceneFileError> {
             n.as_ref().map(|n| self.num(key, n)).transpose()
         };
@@ -298,6 +307,7 @@ impl<'a> Case<'a> {
             boundary,
             memory_limit: self.memory_limit()?,
             viscous_step,
+            viscous_form,
             ..d
         };
         config

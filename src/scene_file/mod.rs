@@ -251,6 +251,9 @@ pub struct SolverSpec {
     pub viscous_tolerance: Option<Num>,
     /// Iterations of the implicit viscous solve before it fails (500).
     pub viscous_max_iterations: Option<usize>,
+    /// `morris` (default) or `full_stress` (implicit step only) form of the
+    /// viscous term.
+    pub viscous_form: Option<String>,
 }
 
 /// `[run]`.
@@ -440,6 +443,7 @@ const KEYS: &[&str] = &[
     "max_concentration",
     "viscous_tolerance",
     "viscous_max_iterations",
+    "viscous_form",
     "t_end",
     "threads",
     "folder",

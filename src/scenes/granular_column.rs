@@ -3,11 +3,15 @@
 //! Lube et al. 2005 and Lajeunesse et al. 2005).
 
 use crate::core::{
-    BoundaryModel, Material, Scene, SceneBuilder, Slip, Solver, SolverConfig, ViscousStep,
+    BoundaryModel, Material, Scene, SceneBuilder, Slip, Solver, SolverConfig, ViscousForm,
+    ViscousStep,
 };
 use crate::eos::Tait;
+use crate::io::image::{line_plot, PlotOptions, Series};
 use crate::kernels::WendlandC2;
 use crate::rheology::{Viscoplastic, YieldCriterion};
+use std::fmt::Write as _;
+use std::path::Path;
 
 /// The solver [`GranularColumn::run`] returns.
 pub type ColumnSolver = Solver<WendlandC2<2>, Tait, Viscoplastic, 2>;
@@ -43,6 +47,9 @@ pub struct GranularColumn {
     /// Whether the viscous term is advanced implicitly (else explicitly,
     /// under its time-step limit: for checks of the implicit step).
     pub implicit: bool,
+    /// The discrete form of the viscous term (the full-stress form needs
+    /// the implicit step).
+    pub viscous_form: ViscousForm,
 }
 
 /// What a collapse ends as.
@@ -83,6 +90,7 @@ impl GranularColumn {
             exponent: 1000.0,
             viscosity_cap: 1e5,
             implicit: true,
+            viscous_form: ViscousForm::Morris,
         }
     }
 
@@ -175,6 +183,7 @@ impl GranularColumn {
             } else {
                 ViscousStep::Explicit
             },
+            viscous_form: self.viscous_form,
             ..SolverConfig::default()
         }
     }
@@ -208,30 +217,40 @@ impl GranularColumn {
         }
     }
 
-    /// The deposit of the current state.
-    pub fn deposit(&self, s: &ColumnSolver) -> Deposit {
-        let g = &s.phase_gauges()[0];
+    /// The free surface of the current state: for each column of width Δx
+    /// from the back wall that holds material, its centre x and the top of
+    /// its highest particle (m), in order of x.
+    pub fn surface_profile(&self, s: &ColumnSolver) -> Vec<[f64; 2]> {
         let dx = self.dx();
         let p = s.particles();
-        let mut max_speed = 0.0f64;
-        // The free surface: the highest particle of each column of width Δx.
         let bins = (self.tank_length() / dx).ceil() as usize + 1;
         let mut top = vec![f64::NEG_INFINITY; bins];
         for i in 0..p.len() {
-            if p.kind[i].is_fluid() {
-                max_speed = max_speed.max(p.velocity[i].norm());
-                let x = p.position[i][0];
-                if x >= 0.0 {
-                    let b = ((x / dx) as usize).min(bins - 1);
-                    top[b] = top[b].max(p.position[i][1] + 0.5 * dx);
-                }
+            let x = p.position[i][0];
+            if p.kind[i].is_fluid() && x >= 0.0 {
+                let b = ((x / dx) as usize).min(bins - 1);
+                top[b] = top[b].max(p.position[i][1] + 0.5 * dx);
             }
         }
+        top.iter()
+            .enumerate()
+            .filter(|(_, y)| y.is_finite())
+            .map(|(b, &y)| [(b as f64 + 0.5) * dx, y])
+            .collect()
+    }
+
+    /// The deposit of the current state.
+    pub fn deposit(&self, s: &ColumnSolver) -> Deposit {
+        let g = &s.phase_gauges()[0];
+        let p = s.particles();
+        let max_speed = (0..p.len())
+            .filter(|&i| p.kind[i].is_fluid())
+            .map(|i| p.velocity[i].norm())
+            .fold(0.0f64, f64::max);
         let h_top = g.max_height;
         let (mut sx, mut sy, mut sxx, mut sxy, mut n) = (0.0, 0.0, 0.0, 0.0, 0.0);
-        for (b, &y) in top.iter().enumerate() {
+        for [x, y] in self.surface_profile(s) {
             if y > 0.2 * h_top && y < 0.8 * h_top {
-                let x = (b as f64 + 0.5) * dx;
                 sx += x;
                 sy += y;
                 sxx += x * x;
@@ -248,5 +267,50 @@ impl GranularColumn {
             at_rest: max_speed < 0.01 * (Self::G * self.height()).sqrt(),
             time: s.time(),
         }
+    }
+
+    /// Writes the deposit's free surface into `out`: `deposit.csv`
+    /// (x, y in m) and `deposit.png`, drawn with the initial column and a
+    /// line at the friction angle φ through the deposit's mid-height.
+    pub fn write_deposit(
+        &self,
+        s: &ColumnSolver,
+        out: &Path,
+    ) -> Result<(), Box<dyn std::error::Error>> {
+        std::fs::create_dir_all(out)?;
+        let profile = self.surface_profile(s);
+        let mut csv = String::from("x_m,surface_m\n");
+        for [x, y] in &profile {
+            let _ = writeln!(csv, "{x:.5},{y:.5}");
+        }
+        std::fs::write(out.join("deposit.csv"), csv)?;
+        let surface: Vec<(f64, f64)> = profile.iter().map(|&[x, y]| (x, y)).collect();
+        let (l, h) = (self.width, self.height());
+        let column = [(0.0, h), (l, h), (l, 0.0)];
+        // The φ line through the flank's point at half the deposit's height.
+        let top = profile.iter().map(|p| p[1]).fold(0.0, f64::max);
+        let mid = profile
+            .iter()
+            .rev()
+            .find(|p| p[1] >= 0.5 * top)
+            .map_or(l, |p| p[0]);
+        let t = self.friction_deg.to_radians().tan();
+        let phi = [(mid - 0.5 * top / t, top), (mid + 0.5 * top / t, 0.0)];
+        line_plot(
+            &out.join("deposit.png"),
+            &PlotOptions {
+                title: format!("deposit, a = {}", self.aspect_ratio),
+                x_label: "x (m)".into(),
+                y_label: "y (m)".into(),
+                ..PlotOptions::default()
+            },
+            &[
+                Series::line("deposit", &surface),
+                Series::line("initial column", &column).with_colour([150, 150, 150]),
+                Series::line(&format!("{} deg", self.friction_deg), &phi)
+                    .with_colour([200, 60, 40]),
+            ],
+        )?;
+        Ok(())
     }
 }

@@ -1,7 +1,7 @@
 //! A granular layer on an inclined plane (periodic in x): the infinite
 //! slope of soil mechanics, the first check of a frictional yield stress.
 
-use crate::core::{Material, Scene, SceneBuilder, Solver, SolverConfig, ViscousStep};
+use crate::core::{Material, Scene, SceneBuilder, Solver, SolverConfig, ViscousForm, ViscousStep};
 use crate::eos::Tait;
 use crate::kernels::{Kernel, WendlandC2};
 use crate::rheology::{Viscoplastic, YieldCriterion};
@@ -54,6 +54,9 @@ pub struct InclinedLayer {
     /// Whether the viscous term is advanced implicitly
     /// ([`ViscousStep::Implicit`]); the presets are explicit.
     pub implicit: bool,
+    /// The discrete form of the viscous term (the presets: Morris; the
+    /// full-stress form needs [`implicit`](Self::implicit)).
+    pub viscous_form: ViscousForm,
 }
 
 impl InclinedLayer {
@@ -78,6 +81,7 @@ impl InclinedLayer {
             viscosity_cap: 4e6,
             criterion: YieldCriterion::Coulomb,
             implicit: false,
+            viscous_form: ViscousForm::Morris,
         }
     }
 
@@ -220,6 +224,7 @@ impl InclinedLayer {
             } else {
                 ViscousStep::Explicit
             },
+            viscous_form: self.viscous_form,
             ..SolverConfig::default()
         };
         let kernel = WendlandC2::<2>::new(1.3 * self.dx())?;

@@ -76,44 +76,73 @@ pub(super) fn granular_slope(quick: bool) -> Result<Case, BoxErr> {
 /// a = 0.5 beside them. Heights, slopes and the fitted exponent go to the
 /// notes.
 pub(super) fn granular_collapse(quick: bool, notes: &mut String) -> Result<Case, BoxErr> {
+    use crate::core::ViscousForm;
     use crate::scenes::GranularColumn;
     use std::fmt::Write as _;
     let mut rows = Vec::new();
     let ratios: &[f64] = if quick { &[0.5] } else { &[0.5, 1.0, 2.0, 4.0] };
     let resolution = if quick { 10 } else { 20 };
-    let mut fit = Vec::new();
-    let mut runs: Vec<(&str, GranularColumn)> = ratios
-        .iter()
-        .map(|&a| ("sand, φ 30°", GranularColumn::sand(a)))
-        .collect();
-    runs.push((
-        "aluminium bars, φ 19.8°",
-        GranularColumn::aluminium_bars(0.5),
-    ));
-    for (name, column) in runs {
-        let column = GranularColumn {
+    // Both discrete forms of the viscous term: the Morris form (the
+    // preset) and the full stress, each over the aspect ratios and the
+    // aluminium bars; the full stress also over a resolution series of the
+    // low column.
+    let mut runs: Vec<(String, GranularColumn)> = Vec::new();
+    for (form, label) in [
+        (ViscousForm::Morris, ""),
+        (ViscousForm::FullStress, ", full stress"),
+    ] {
+        if quick && form == ViscousForm::FullStress {
+            continue;
+        }
+        let with = |c: GranularColumn| GranularColumn {
             resolution,
-            ..column
+            viscous_form: form,
+            ..c
         };
+        for &a in ratios {
+            runs.push((format!("sand, φ 30°{label}"), with(GranularColumn::sand(a))));
+        }
+        runs.push((
+            format!("aluminium bars, φ 19.8°{label}"),
+            with(GranularColumn::aluminium_bars(0.5)),
+        ));
+        if form == ViscousForm::FullStress {
+            for r in [10, 40] {
+                runs.push((
+                    format!("sand, φ 30°{label}"),
+                    GranularColumn {
+                        resolution: r,
+                        ..with(GranularColumn::sand(0.5))
+                    },
+                ));
+            }
+        }
+    }
+    let mut fits: Vec<(ViscousForm, Vec<(f64, f64)>)> = Vec::new();
+    for (name, column) in runs {
         let (s, d) = column.run(12.0, 2, |_| {})?;
         let (a, l) = (column.aspect_ratio, column.width);
         let runout = (d.runout - l) / l;
         let law = GranularColumn::lajeunesse_runout(a);
-        if name.starts_with("sand") {
-            fit.push((a.ln(), runout.ln()));
+        if name.starts_with("sand") && column.resolution == resolution {
+            match fits.iter_mut().find(|f| f.0 == column.viscous_form) {
+                Some(f) => f.1.push((a.ln(), runout.ln())),
+                None => fits.push((column.viscous_form, vec![(a.ln(), runout.ln())])),
+            }
         }
         let variant = format!("{name}, a = {a}: runout |ΔL/L − law|/law");
         rows.push(row(
             "granular_collapse",
             &variant,
-            format!("{resolution} across"),
+            format!("{} across", column.resolution),
             &s,
             (runout / law - 1.0).abs(),
         ));
         let st = s.implicit_viscosity_stats();
         let _ = writeln!(
             notes,
-            "- Granular collapse, {name}, a = {a}, {resolution} across: {} (largest speed {:.1e} m/s) at {:.2} s = {:.1} √(H/g); ΔL/L = {runout:.3} (law {law:.3}); H∞/L = {:.3} (H∞/H = {:.3}); surface slope {:.1}° (φ {}°); {:.0} CG iterations per step (at most {}).",
+            "- Granular collapse, {name}, a = {a}, {} across: {} (largest speed {:.1e} m/s) at {:.2} s = {:.1} √(H/g); ΔL/L = {runout:.3} (law {law:.3}); H∞/L = {:.3} (H∞/H = {:.3}); surface slope {:.1}° (φ {}°); {:.0} CG iterations per step (at most {}).",
+            column.resolution,
             if d.at_rest { "at rest" } else { "**still moving**" },
             d.max_speed,
             d.time,
@@ -126,7 +155,7 @@ pub(super) fn granular_collapse(quick: bool, notes: &mut String) -> Result<Case,
             st.max_iterations,
         );
     }
-    if fit.len() > 1 {
+    for (form, fit) in fits.iter().filter(|f| f.1.len() > 1) {
         let n = fit.len() as f64;
         let (mx, my) = (
             fit.iter().map(|p| p.0).sum::<f64>() / n,
@@ -136,14 +165,15 @@ pub(super) fn granular_collapse(quick: bool, notes: &mut String) -> Result<Case,
         let sxx: f64 = fit.iter().map(|p| (p.0 - mx).powi(2)).sum();
         let _ = writeln!(
             notes,
-            "- Granular collapse, sand: fitted ΔL/L ∝ a^{:.2} over a = {:?} (Lajeunesse et al. 2005: exponent 1 below a = 3, 2/3 above; Balmforth & Kerswell 2005: 0.9 ± 0.1 wide channel, 0.65 ± 0.05 narrow).",
+            "- Granular collapse, sand{}: fitted ΔL/L ∝ a^{:.2} over a = {:?} (Lajeunesse et al. 2005: exponent 1 below a = 3, 2/3 above; Balmforth & Kerswell 2005: 0.9 ± 0.1 wide channel, 0.65 ± 0.05 narrow).",
+            if *form == ViscousForm::FullStress { ", full stress" } else { "" },
             sxy / sxx,
             ratios
         );
     }
     Ok(Case {
         name: "granular_collapse",
-        definition: "a dry granular column L = 0.2 m wide and aL high against the back wall, released onto a rough floor (`GranularColumn`: cohesionless Coulomb yield on a Herschel–Bulkley–Papanastasiou law, K = 1 Pa·s, m = 1000 s, μ_max = 10⁵ Pa·s, implicit viscous step, mDBC), run until its largest speed is below 1 % of √(gH): the relative error of the normalised runout (L∞ − L)/L against the 2-D channel law of Lajeunesse et al. (2005), 1.2 a for a < 3 and 1.9 a^(2/3) above (a law for glass beads, quoted from the literature, not re-derived here)",
+        definition: "a dry granular column L = 0.2 m wide and aL high against the back wall, released onto a rough floor (`GranularColumn`: cohesionless Coulomb yield on a Herschel–Bulkley–Papanastasiou law, K = 1 Pa·s, m = 1000 s, μ_max = 10⁵ Pa·s, implicit viscous step, mDBC; the Morris form of the viscous term unless the variant says full stress), run until its largest speed is below 1 % of √(gH): the relative error of the normalised runout (L∞ − L)/L against the 2-D channel law of Lajeunesse et al. (2005), 1.2 a for a < 3 and 1.9 a^(2/3) above (a law for glass beads, quoted from the literature, not re-derived here)",
         rows,
     })
 }

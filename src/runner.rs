@@ -2,13 +2,14 @@
 //! CSV, the VTK series, PNG snapshots at given instants, a PNG plot of the
 //! gauges, progress on stderr, and the last good state when a run fails.
 
-use crate::core::{GaugeWriter, PhaseGauges, ProbeReadings, Solver, SolverError};
+use crate::core::{CostWindow, GaugeWriter, PhaseGauges, ProbeReadings, Solver, SolverError};
 use crate::eos::Eos;
 use crate::io::image::GifWriter;
 use crate::io::image::{line_plot, PlotOptions, Series, SeriesStyle};
 use crate::kernels::Kernel;
 use crate::output::{free_fall_scale, snapshot_picture, ColourBy, View, VtkOutput};
 use crate::rheology::Rheology;
+use std::fmt::Write as _;
 use std::ops::ControlFlow;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -642,10 +643,33 @@ impl Runner {
             solver.write_checkpoint(&checkpoint)?;
         }
         self.plot_gauges(&history, solver)?;
+        let tenths = solver.cost_windows(t0, t_end, 10);
+        self.write_cost(&tenths)?;
         if self.progress {
             eprintln!("  time shares: {}", solver.profile());
+            eprintln!("{}", cost_table(&tenths));
         }
         Ok(history)
+    }
+
+    /// Writes `cost.csv`: the run's cost per window of its simulated time.
+    fn write_cost(&self, windows: &[CostWindow]) -> Result<(), Box<dyn std::error::Error>> {
+        let mut csv =
+            String::from("t_start_s,t_end_s,steps,wall_s,ns_per_particle_step,band_balance\n");
+        for w in windows {
+            let _ = writeln!(
+                csv,
+                "{:.6},{:.6},{},{:.4},{:.1},{:.4}",
+                w.t_start,
+                w.t_end,
+                w.steps,
+                w.wall,
+                w.ns_per_particle_step(),
+                w.band_balance()
+            );
+        }
+        std::fs::write(self.out.join("cost.csv"), csv)?;
+        Ok(())
     }
 
     fn write_last_good<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
@@ -720,4 +744,34 @@ fn progress_bar(t_end: f64) -> indicatif::ProgressBar {
     bar.set_style(style);
     bar.set_message(format!("t_end = {t_end} s"));
     bar
+}
+
+/// The cost of a run per window of its simulated time, as a table for the
+/// terminal: steps, wall time, ns per particle and step, and the banded
+/// passes' thread balance (the share of their thread time spent in bands),
+/// with the last window's cost over the first's.
+pub fn cost_table(windows: &[CostWindow]) -> String {
+    let mut out = String::from(
+        "  cost per tenth of the run:\n      t (s)                steps     wall (s)   ns/particle/step   band balance\n",
+    );
+    for w in windows {
+        let _ = writeln!(
+            out,
+            "      {:>8.4} – {:<8.4} {:>8} {:>12.2} {:>18.1} {:>12.1} %",
+            w.t_start,
+            w.t_end,
+            w.steps,
+            w.wall,
+            w.ns_per_particle_step(),
+            100.0 * w.band_balance()
+        );
+    }
+    if let (Some(first), Some(last)) = (windows.first(), windows.last()) {
+        let _ = write!(
+            out,
+            "      last tenth / first tenth: {:.2}× the cost per particle and step",
+            last.ns_per_particle_step() / first.ns_per_particle_step()
+        );
+    }
+    out
 }

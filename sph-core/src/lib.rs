@@ -34,6 +34,7 @@
 //! ```
 
 mod config;
+mod cost_log;
 mod error;
 pub mod filter;
 mod forces;
@@ -55,6 +56,7 @@ mod sweep;
 mod wall_geometry;
 
 pub use config::{BoundaryModel, Integrator, Slip, SolverConfig, ViscousForm, ViscousStep};
+pub use cost_log::{CostWindow, STEPS_PER_CHUNK};
 pub use error::{CheckpointError, SceneError, SolverError};
 pub use filter::{DensityFilter, FilterOutcome, FilterSample, Mls, NoFilter, Shepard};
 pub use gauges::{GaugeWriter, PhaseGauges, ProbeReadings, RunSummary};

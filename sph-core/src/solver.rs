@@ -40,6 +40,7 @@ mod checkpoint;
 pub use checkpoint::CHECKPOINT_VERSION;
 
 use crate::config::{BoundaryModel, Integrator, SolverConfig, ViscousStep};
+use crate::cost_log::{CostLog, CostWindow};
 use crate::error::SolverError;
 use crate::filter::{DensityFilter, FilterOutcome, FilterSample, NoFilter};
 use crate::forces::{
@@ -132,12 +133,24 @@ pub struct StepProfile {
     pub fluid: f64,
     /// Time-step limits, integration, validation, filters, overburden.
     pub integration: f64,
+    /// Seconds the threads spent inside the bands of the banded passes
+    /// (the pair sweep and the strain-rate pass), summed over the threads.
+    pub band_busy: f64,
+    /// The pool's threads times the wall seconds of the banded passes: with
+    /// [`band_busy`](Self::band_busy), their parallel balance.
+    pub band_capacity: f64,
 }
 
 impl StepProfile {
     /// Sum of all parts (s).
     pub fn total(&self) -> f64 {
         self.grid + self.pressure + self.boundary + self.viscosity + self.fluid + self.integration
+    }
+
+    /// Share of the banded passes' thread time spent in bands (1 when no
+    /// thread waits for another; NaN before the first pass).
+    pub fn band_balance(&self) -> f64 {
+        self.band_busy / self.band_capacity
     }
 }
 
@@ -147,13 +160,14 @@ impl std::fmt::Display for StepProfile {
         let pc = |x: f64| 100.0 * x / self.total().max(1e-300);
         write!(
             f,
-            "grid and packing {:.1} %, pressure {:.1} %, wall velocity {:.1} %, viscosity {:.1} %, pair sweep and rates {:.1} %, integration {:.1} %",
+            "grid and packing {:.1} %, pressure {:.1} %, wall velocity {:.1} %, viscosity {:.1} %, pair sweep and rates {:.1} %, integration {:.1} %; banded passes' thread balance {:.1} %",
             pc(self.grid),
             pc(self.pressure),
             pc(self.boundary),
             pc(self.viscosity),
             pc(self.fluid),
-            pc(self.integration)
+            pc(self.integration),
+            100.0 * self.band_balance()
         )
     }
 }
@@ -284,6 +298,8 @@ pub struct Solver<K, E, R, const D: usize> {
     pool: Option<rayon::ThreadPool>,
     wall_time: f64,
     profile: StepProfile,
+    /// The steps' costs along the simulated time.
+    cost: CostLog,
     mdbc: MdbcState<D>,
     /// The implicit viscous step's system and counters.
     implicit: ImplicitViscosity<D>,
@@ -456,6 +472,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             pool,
             wall_time: 0.0,
             profile: StepProfile::default(),
+            cost: CostLog::default(),
             mdbc: MdbcState::default(),
             implicit: ImplicitViscosity::default(),
         };
@@ -677,9 +694,31 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
     /// Advances one time step.
     pub fn step(&mut self) -> Result<f64, SolverError> {
         let start = Instant::now();
+        let (busy, capacity) = (self.profile.band_busy, self.profile.band_capacity);
         let result = self.in_pool(Self::step_inner);
-        self.wall_time += start.elapsed().as_secs_f64();
+        let wall = start.elapsed().as_secs_f64();
+        self.wall_time += wall;
+        if result.is_ok() {
+            self.cost.record(
+                self.time,
+                wall,
+                self.profile.band_busy - busy,
+                self.profile.band_capacity - capacity,
+            );
+        }
         result
+    }
+
+    /// The cost of the steps so far between the simulated times `t_start`
+    /// and `t_end` (s), in `windows` windows of equal simulated time (a
+    /// window holds the steps that ended in it, to within
+    /// [`STEPS_PER_CHUNK`](crate::STEPS_PER_CHUNK) steps): wall time per
+    /// particle and step and the banded passes' thread balance, per window.
+    /// Steps taken before a checkpoint the solver was restored from are
+    /// not in it.
+    pub fn cost_windows(&self, t_start: f64, t_end: f64, windows: usize) -> Vec<CostWindow> {
+        self.cost
+            .windows(t_start, t_end, windows, self.particles.len())
     }
 
     /// Runs `f` inside the solver's own thread pool, if it has one, or else
@@ -1748,7 +1787,9 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
     }
     lap(&mut prof.boundary);
     if strain_rate {
-        velocity_gradients(kernel, grid, pk, gradients);
+        let load = velocity_gradients(kernel, grid, pk, gradients);
+        prof.band_busy += load.busy;
+        prof.band_capacity += load.capacity;
         let (gradients, pk_ro) = (&*gradients, &*pk);
         let (rank, bed) = (grid.rank(), &ctx.phases.unit_weight);
         let uses_fraction = &ctx.phases.volume_fraction;
@@ -1802,7 +1843,7 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
         gravity: ctx.gravity,
     };
     let pk = &*pk;
-    sweep(
+    let load = sweep(
         &SweepInput {
             kernel,
             grid,
@@ -1813,6 +1854,8 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
         },
         sums,
     );
+    prof.band_busy += load.busy;
+    prof.band_capacity += load.capacity;
     let sums = &*sums;
     let rank = grid.rank();
     let gravity = ctx.gravity;

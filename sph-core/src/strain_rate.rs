@@ -16,7 +16,7 @@
 
 use crate::forces::{hsum, load, separation, Packed, PackedRun, LANES};
 use crate::grid::{NeighbourGrid, Runs};
-use crate::sweep::{add_lanes, plan_bands, sweep_bands, Band, BandView};
+use crate::sweep::{add_lanes, plan_bands, sweep_bands, Band, BandLoad, BandView};
 use nalgebra::{SMatrix, SVector};
 use sph_kernels::{f64x2, Kernel};
 use std::sync::atomic::AtomicU64;
@@ -102,7 +102,7 @@ pub(crate) fn velocity_gradients<K: Kernel<D>, const D: usize>(
     grid: &NeighbourGrid<D>,
     pk: &Packed<D>,
     sums: &mut GradientSums<D>,
-) {
+) -> BandLoad {
     let n = grid.sorted().len();
     if sums.g.first().is_none_or(|g| g.len() < n + LANES) {
         *sums = GradientSums::new(n);
@@ -124,6 +124,7 @@ pub(crate) fn velocity_gradients<K: Kernel<D>, const D: usize>(
             |band, v| gradient_band(kernel, grid, &lanes, band, v),
         );
     }
+    timing.load()
 }
 
 /// The particles of one band and their forward pairs.

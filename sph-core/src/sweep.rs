@@ -199,7 +199,10 @@ pub(crate) struct SweepInput<'a, K, const D: usize> {
 /// Runs the sweep: fills `sums` (cell order) with the pair sums of every
 /// particle. Fluid particles get all terms; boundary particles only their
 /// density rate from fluid neighbours (dynamic boundary condition).
-pub(crate) fn sweep<K: Kernel<D>, const D: usize>(inp: &SweepInput<'_, K, D>, sums: &mut Sums<D>) {
+pub(crate) fn sweep<K: Kernel<D>, const D: usize>(
+    inp: &SweepInput<'_, K, D>,
+    sums: &mut Sums<D>,
+) -> BandLoad {
     let n = inp.grid.sorted().len();
     let Sums {
         acc,
@@ -254,6 +257,7 @@ pub(crate) fn sweep<K: Kernel<D>, const D: usize>(inp: &SweepInput<'_, K, D>, su
             true false false, true false true, true true false, true true true
         );
     }
+    timing.load()
 }
 
 /// Cuts the grid's layers into the bands of a sweep, in two colours
@@ -299,17 +303,40 @@ pub(crate) fn plan_bands<'t, const D: usize>(
     Timing {
         band_ns,
         band_layers,
+        busy_ns: AtomicU64::new(0),
+        capacity_ns: AtomicU64::new(0),
     }
 }
 
 /// The bands' times in the last sweep (they set the order of the next;
-/// results do not depend on it).
+/// results do not depend on it), and the sweep's load: the time its
+/// threads spent in bands against the threads times the sweep's wall time.
 pub(crate) struct Timing<'a> {
     band_ns: &'a [AtomicU64],
     band_layers: usize,
+    busy_ns: AtomicU64,
+    capacity_ns: AtomicU64,
+}
+
+/// What a banded sweep kept its threads busy with: `busy` the seconds
+/// spent inside bands summed over the threads, `capacity` the threads
+/// times the sweep's wall seconds (their ratio is the sweep's parallel
+/// balance; 1 when no thread waits).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub(crate) struct BandLoad {
+    pub busy: f64,
+    pub capacity: f64,
 }
 
 impl Timing<'_> {
+    /// The load of the colours swept so far.
+    pub(crate) fn load(&self) -> BandLoad {
+        BandLoad {
+            busy: self.busy_ns.load(Ordering::Relaxed) as f64 * 1e-9,
+            capacity: self.capacity_ns.load(Ordering::Relaxed) as f64 * 1e-9,
+        }
+    }
+
     fn slot(&self, band: &Band) -> &AtomicU64 {
         &self.band_ns[band.1 / self.band_layers]
     }
@@ -394,10 +421,23 @@ pub(crate) fn sweep_bands<const D: usize, V: BandView, F: Fn(Band, V) + Sync>(
     }
     jobs.sort_unstable_by_key(|(key, ..)| *key);
     let threads = rayon::current_num_threads().min(len);
+    let start = std::time::Instant::now();
     let run = |(b, v): (Band, V)| {
         let t0 = std::time::Instant::now();
         band(b, v);
-        timing.record(&b, t0.elapsed());
+        let t = t0.elapsed();
+        timing.record(&b, t);
+        timing
+            .busy_ns
+            .fetch_add(t.as_nanos() as u64, Ordering::Relaxed);
+    };
+    // The colour's capacity: every pool thread, for its whole wall time.
+    let capacity = |threads: usize| {
+        let wall = start.elapsed().as_nanos() as u64;
+        timing.capacity_ns.fetch_add(
+            wall * rayon::current_num_threads().max(threads) as u64,
+            Ordering::Relaxed,
+        );
     };
     // The lock is released before the band runs.
     let take = |m: &Mutex<Option<_>>| lock(m).take();
@@ -419,6 +459,7 @@ pub(crate) fn sweep_bands<const D: usize, V: BandView, F: Fn(Band, V) + Sync>(
     };
     if threads <= 1 {
         work();
+        capacity(threads);
         return;
     }
     rayon::scope(|s| {
@@ -427,6 +468,7 @@ pub(crate) fn sweep_bands<const D: usize, V: BandView, F: Fn(Band, V) + Sync>(
         }
         work();
     });
+    capacity(threads);
 }
 
 /// The particles of one band (layers `z0..z1`, cell order) and their

@@ -46,12 +46,12 @@ struct Args {
     /// Papanastasiou's exponent m (s) [the preset's 1000].
     #[arg(long, allow_hyphen_values = true, value_parser = positive)]
     exponent: Option<f64>,
-    /// Advance the viscous term explicitly (under its time-step limit).
+    /// Advance the viscous term explicitly (under its time-step limit; Morris form).
     #[arg(long)]
     explicit: bool,
-    /// The full-stress form of the viscous term instead of Morris's (implicit step only).
-    #[arg(long, conflicts_with = "explicit")]
-    full_stress: bool,
+    /// The Morris form of the viscous term instead of the full stress.
+    #[arg(long)]
+    morris: bool,
     /// Write the deposit's surface (deposit.csv, deposit.png) into this folder.
     #[arg(long)]
     out: Option<std::path::PathBuf>,
@@ -75,8 +75,8 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     column.exponent = args.exponent.unwrap_or(column.exponent);
     column.friction_deg = args.friction.unwrap_or(column.friction_deg);
     column.implicit = !args.explicit;
-    if args.full_stress {
-        column.viscous_form = ViscousForm::FullStress;
+    if args.morris || args.explicit {
+        column.viscous_form = ViscousForm::Morris;
     }
     let (a, l) = (column.aspect_ratio, column.width);
     println!(

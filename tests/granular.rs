@@ -202,6 +202,37 @@ fn the_inclined_plane_checks_hold_with_the_implicit_viscous_step() {
     assert!((z - zc).abs() < 0.1 * zc, "plug base {z} against {zc}");
 }
 
+/// The dry layer in the full-stress form of the viscous term, whose pair
+/// directions are weighted so that the kernel's fourth moment is isotropic
+/// on the layer's lattice: it rests at 25° and flows at 35° no faster than
+/// the rigid sliding bound, as in the Morris form. Unweighted, the form's
+/// shear along the lattice is 0.81 of the nominal one (h = 1.3 Δx) and the
+/// 35° layer ran at 128 % of the bound, as a friction angle near 25° would.
+#[test]
+fn the_full_stress_form_keeps_the_friction_angle_on_a_lattice() {
+    use sph::core::ViscousForm;
+    let layer = |slope| InclinedLayer {
+        implicit: true,
+        viscous_form: ViscousForm::FullStress,
+        ..InclinedLayer::dry_sand(slope)
+    };
+    let (below, above) = (layer(25.0), layer(35.0));
+    let scale = (InclinedLayer::G * below.depth).sqrt();
+    let (rest, flow) = (run(&below, 1.0), run(&above, 1.0));
+    let bound = above.sliding_acceleration() * 1.0;
+    println!(
+        "full stress: 25° max speed {:.3} % of √(g d); 35° mean velocity {:.1} % of the sliding bound",
+        100.0 * rest.max_speed / scale,
+        100.0 * flow.mean_u / bound
+    );
+    assert!(rest.max_speed < 0.01 * scale, "25°: {} m/s", rest.max_speed);
+    assert!(
+        flow.mean_u > 0.3 * bound && flow.mean_u < 1.05 * bound,
+        "35°: {} m/s against {bound} m/s",
+        flow.mean_u
+    );
+}
+
 /// The two discrete forms of the viscous term on a square of viscous
 /// fluid (no gravity, no walls) spun as a rigid body, ω = 2 rad/s. Rigid
 /// rotation has no strain rate, so the full stress `∇·(2μD)` exerts no

@@ -85,12 +85,13 @@ fn poiseuille_start_up_and_steady_profiles_match_morris_1997() {
 /// term: the start-up profile within the same tolerance as the explicit
 /// run (its first-order splitting error is small beside the
 /// discretisation's), and the steady one within 2 %. The full-stress form
-/// weighs each pair along its direction by `d + 2`; its shear viscosity on
-/// a square lattice is the nominal one times the lattice's fourth kernel
-/// moment `m = −(d + 2) Σ_b V_b F(r) x² y²/r²` (0.886 at h = 1.5 Δx, 1 for
-/// an isotropic particle cloud), so it is checked against the analytic
-/// profile of the viscosity `m ν`: a wrong weight, or a force not along
-/// the pair, would miss it by as much as the lattice does.
+/// weighs each pair along its direction by `d + 2`; unweighted, its shear
+/// viscosity on the channel's square lattice would be the nominal one
+/// times the lattice's fourth kernel moment `m = −(d + 2) Σ_b V_b F(r)
+/// x² y²/r²` (0.886 at h = 1.5 Δx, computed here) and the steady profile
+/// would miss by 9 %. The direction weights of `moment_correction.rs`
+/// make the moment isotropic, so the profile is checked against the
+/// nominal viscosity.
 #[test]
 fn implicit_viscous_step_at_ten_times_the_explicit_limit_matches_poiseuille() {
     use sph::core::{ViscousForm, ViscousStep};
@@ -121,7 +122,7 @@ fn implicit_viscous_step_at_ten_times_the_explicit_limit_matches_poiseuille() {
     }
     assert!((m - 0.886).abs() < 0.01, "lattice moment {m}");
     let mut errors = Vec::new();
-    for (form, nu_eff) in [(ViscousForm::Morris, nu), (ViscousForm::FullStress, m * nu)] {
+    for (form, nu_eff) in [(ViscousForm::Morris, nu), (ViscousForm::FullStress, nu)] {
         let scene = Channel::morris_poiseuille(rows)
             .build::<Newtonian>()
             .unwrap();

@@ -145,8 +145,12 @@ pub enum ViscousForm {
     /// limit is `∇·(2μD + μ(∇·v) I)` for any smooth μ: the full stress of a
     /// nearly incompressible material, with a bulk term that vanishes with
     /// `∇·v`. It conserves linear and angular momentum, leaves rigid
-    /// rotation undamped, and only dissipates energy. Implicit step only
-    /// (the sweep keeps the Morris form).
+    /// rotation undamped, and only dissipates energy. Each pair is weighted
+    /// by a function of its direction that makes the kernel's fourth
+    /// moment isotropic around each particle (`moment_correction.rs`):
+    /// without it a particle lattice's shear viscosity would be 0.81 of the
+    /// nominal one at h = 1.3 Δx. Implicit step only (the sweep keeps the
+    /// Morris form).
     FullStress,
 }
 

@@ -27,7 +27,10 @@
 //!
 //! Under [`ViscousForm::FullStress`] each pair's coefficient acts along
 //! the pair only, `k_ab (v_a − v_b) → (d + 2) k_ab e (e·(v_a − v_b))`
-//! (`e = r_ab/r`, `d` the dimension): the velocity components couple, the
+//! (`e = r_ab/r`, `d` the dimension), times the pair's direction weight
+//! `g_ab ≥ 0` that makes the kernel's fourth moment isotropic
+//! (`moment_correction.rs`, computed per step before the assembly): the
+//! velocity components couple, the
 //! matrix has `d × d` blocks `(d + 2) Δt k_ab e eᵀ` and stays symmetric
 //! positive definite (its quadratic form is `Σ_m m v² + Δt Σ_pairs (d + 2)
 //! k_ab (e·(v_a − v_b))²`). It is solved as one system, with the
@@ -47,6 +50,7 @@
 use crate::config::ViscousForm;
 use crate::forces::{for_each_neighbour, PackedRun};
 use crate::grid::NeighbourGrid;
+use crate::moment_correction::{quartic_exponents, solve_weights, weight};
 use rayon::prelude::*;
 use sph_kernels::Kernel;
 
@@ -113,6 +117,8 @@ pub(crate) struct ImplicitViscosity<const D: usize> {
     z: Vec<[f64; D]>,
     /// Whether the last system was assembled in the full-stress form.
     coupled: bool,
+    /// The full-stress form's direction-weight coefficients, per unknown.
+    moment: Vec<f64>,
     b: Vec<[f64; D]>,
     x: Vec<[f64; D]>,
     r: Vec<[f64; D]>,
@@ -159,6 +165,32 @@ impl<const D: usize> ImplicitViscosity<D> {
         let h = kernel.smoothing_length();
         let eta2 = 0.01 * h * h;
         let unknown_at = &self.unknown_at;
+        // The full-stress form's direction weights (`moment_correction.rs`),
+        // per fluid particle by its unknown index.
+        let exps = quartic_exponents::<D>();
+        let nq = exps.len();
+        if coupled {
+            self.moment.resize(nf * nq, 0.0);
+            let exps = &exps;
+            self.moment
+                .par_chunks_mut(BLOCK * nq)
+                .enumerate()
+                .for_each(|(blk, out)| {
+                    let mut nb: Vec<(f64, [f64; D])> = Vec::new();
+                    for (j, c) in out.chunks_mut(nq).enumerate() {
+                        let ka = unknown_at[blk * BLOCK + j] as usize;
+                        nb.clear();
+                        for_each_neighbour(grid, pk, ka, false, |kb, rv, r2| {
+                            let r = r2.sqrt();
+                            let w = -pk.volume[kb] * kernel.f(r) * r2;
+                            nb.push((w, std::array::from_fn(|d| rv[d] / r)));
+                        });
+                        solve_weights(exps, &nb, c);
+                    }
+                });
+        }
+        let moment = &self.moment;
+        let exps = &exps;
         let blocks: Vec<RowBlock<D>> = (0..nf.div_ceil(BLOCK))
             .into_par_iter()
             .map(|blk| {
@@ -193,9 +225,19 @@ impl<const D: usize> ImplicitViscosity<D> {
                             / ((r2 + eta2) * (ra * pk.density[kb]));
                         let c = dt * k;
                         if coupled {
-                            let c = along * c;
                             let r = r2.sqrt();
                             let e: [f64; D] = std::array::from_fn(|d| rv[d] / r);
+                            // The pair's direction weight, the mean of its
+                            // two ends' (its fluid end's for a wall).
+                            let ia = pk.fluid_before[ka] as usize * nq;
+                            let ga = weight(exps, &moment[ia..ia + nq], &e);
+                            let g = if fluid_b {
+                                let ib = pk.fluid_before[kb] as usize * nq;
+                                0.5 * (ga + weight(exps, &moment[ib..ib + nq], &e))
+                            } else {
+                                ga
+                            };
+                            let c = along * c * g.max(0.0);
                             for (i, row) in block.iter_mut().enumerate() {
                                 for (j, bij) in row.iter_mut().enumerate() {
                                     *bij += c * e[i] * e[j];

@@ -44,6 +44,7 @@ mod implicit_viscosity;
 mod material;
 mod mdbc;
 pub mod memory;
+mod moment_correction;
 mod motion;
 mod overburden;
 mod particles;

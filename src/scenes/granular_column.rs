@@ -45,10 +45,12 @@ pub struct GranularColumn {
     /// Viscosity cap μ_max (Pa·s).
     pub viscosity_cap: f64,
     /// Whether the viscous term is advanced implicitly (else explicitly,
-    /// under its time-step limit: for checks of the implicit step).
+    /// under its time-step limit and in the Morris form, the explicit
+    /// step's only one: for checks of the implicit step).
     pub implicit: bool,
-    /// The discrete form of the viscous term (the full-stress form needs
-    /// the implicit step).
+    /// The discrete form of the viscous term (the full-stress form, the
+    /// preset's, needs the implicit step; the Morris form drops
+    /// `∇·(μ∇vᵀ)` and runs out a third short).
     pub viscous_form: ViscousForm,
 }
 
@@ -78,7 +80,8 @@ impl GranularColumn {
 
     /// Sand (φ = 30°, ρ = 1600 kg/m³) in a column 0.2 m wide of aspect
     /// ratio `a`, 20 particles across its smaller side; K = 1 Pa·s,
-    /// m = 1000 s, μ_max = 10⁵ Pa·s.
+    /// m = 1000 s, μ_max = 10⁵ Pa·s; the full-stress form of the viscous
+    /// term.
     pub fn sand(aspect_ratio: f64) -> Self {
         Self {
             width: 0.2,
@@ -90,7 +93,7 @@ impl GranularColumn {
             exponent: 1000.0,
             viscosity_cap: 1e5,
             implicit: true,
-            viscous_form: ViscousForm::Morris,
+            viscous_form: ViscousForm::FullStress,
         }
     }
 
@@ -183,7 +186,12 @@ impl GranularColumn {
             } else {
                 ViscousStep::Explicit
             },
-            viscous_form: self.viscous_form,
+            // The explicit step has the Morris form only.
+            viscous_form: if self.implicit {
+                self.viscous_form
+            } else {
+                ViscousForm::Morris
+            },
             ..SolverConfig::default()
         }
     }

@@ -75,7 +75,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     column.exponent = args.exponent.unwrap_or(column.exponent);
     column.friction_deg = args.friction.unwrap_or(column.friction_deg);
     column.implicit = !args.explicit;
-    if args.morris || args.explicit {
+    if args.morris {
         column.viscous_form = ViscousForm::Morris;
     }
     let (a, l) = (column.aspect_ratio, column.width);

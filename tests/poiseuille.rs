@@ -87,11 +87,11 @@ fn poiseuille_start_up_and_steady_profiles_match_morris_1997() {
 /// discretisation's), and the steady one within 2 %. The full-stress form
 /// weighs each pair along its direction by `d + 2`; unweighted, its shear
 /// viscosity on the channel's square lattice would be the nominal one
-/// times the lattice's fourth kernel moment `m = −(d + 2) Σ_b V_b F(r)
-/// x² y²/r²` (0.886 at h = 1.5 Δx, computed here) and the steady profile
-/// would miss by 9 %. The direction weights of `moment_correction.rs`
-/// make the moment isotropic, so the profile is checked against the
-/// nominal viscosity.
+/// times the lattice's fourth kernel moment (0.886 at h = 1.5 Δx) and the
+/// steady profile would miss by 9 % (measured before the direction
+/// weights of `moment_correction.rs` were built). The weights make the
+/// moment isotropic, so the profile is checked against the nominal
+/// viscosity.
 #[test]
 fn implicit_viscous_step_at_ten_times_the_explicit_limit_matches_poiseuille() {
     use sph::core::{ViscousForm, ViscousStep};
@@ -100,29 +100,8 @@ fn implicit_viscous_step_at_ten_times_the_explicit_limit_matches_poiseuille() {
     let dx = l / rows as f64;
     let h = 1.5 * dx;
     let explicit_limit = 0.125 * h * h / nu;
-    let kernel = WendlandC2::<2>::new(h).unwrap();
-    let n = (2.0 * h / dx).ceil() as i64;
-    let mut m = 0.0;
-    for i in -n..=n {
-        for j in -n..=n {
-            let (x, y) = (i as f64 * dx, j as f64 * dx);
-            let r2 = x * x + y * y;
-            if r2 > 0.0 && r2 < 4.0 * h * h {
-                m -= 4.0
-                    * dx
-                    * dx
-                    * sph::kernels::Kernel::<2>::f(&kernel, r2.sqrt())
-                    * x
-                    * x
-                    * y
-                    * y
-                    / r2;
-            }
-        }
-    }
-    assert!((m - 0.886).abs() < 0.01, "lattice moment {m}");
     let mut errors = Vec::new();
-    for (form, nu_eff) in [(ViscousForm::Morris, nu), (ViscousForm::FullStress, nu)] {
+    for form in [ViscousForm::Morris, ViscousForm::FullStress] {
         let scene = Channel::morris_poiseuille(rows)
             .build::<Newtonian>()
             .unwrap();
@@ -136,11 +115,11 @@ fn implicit_viscous_step_at_ten_times_the_explicit_limit_matches_poiseuille() {
         let mut s = Solver::new(scene, WendlandC2::<2>::new(h).unwrap(), config).unwrap();
         for &(t, tol) in &[(0.0225, 0.05), (0.1125, 0.05), (1.0, 0.02)] {
             s.run_until(t, |_| {}).unwrap();
-            let scale = analytic(0.5 * l, t, f, nu_eff, l);
-            let e = profile_error(&s, rows, dx, f, nu_eff, l, scale);
+            let scale = analytic(0.5 * l, t, f, nu, l);
+            let e = profile_error(&s, rows, dx, f, nu, l, scale);
             let st = s.implicit_viscosity_stats();
             println!(
-                "poiseuille, implicit viscous step ({form:?}, against ν = {nu_eff:.3e} m²/s) at dt = {:.2e} s: t = {t} s, L2 error {:.3} % ({} steps, {:.1} CG iterations per step, at most {})",
+                "poiseuille, implicit viscous step ({form:?}) at dt = {:.2e} s: t = {t} s, L2 error {:.3} % ({} steps, {:.1} CG iterations per step, at most {})",
                 10.0 * explicit_limit,
                 100.0 * e,
                 s.steps(),

@@ -91,6 +91,9 @@ pub(crate) fn unit_weight<const D: usize>(exps: &[[u8; D]]) -> Vec<f64> {
         .collect()
 }
 
+/// Most monomials of degree four (15, in 3-D).
+const MAX_TERMS: usize = 15;
+
 /// Accumulates one particle's moment system from its neighbours
 /// (`(w_b, e_b)`) and solves it; writes the coefficients into `out`.
 pub(crate) fn solve_weights<const D: usize>(
@@ -99,12 +102,15 @@ pub(crate) fn solve_weights<const D: usize>(
     out: &mut [f64],
 ) {
     let n = exps.len();
-    let mut m = vec![0.0; n * n];
+    assert!(n <= MAX_TERMS, "{n} quartic terms");
+    // Stack arrays: this runs per particle and step.
+    let mut m = [0.0; MAX_TERMS * MAX_TERMS];
+    let mut t = [0.0; MAX_TERMS];
     let mut total = 0.0;
-    let mut mono = vec![0.0; n];
+    let mut mono = [0.0; MAX_TERMS];
     for (w, e) in neighbours {
         total += w;
-        for (p, mp) in mono.iter_mut().zip(exps) {
+        for (p, mp) in mono[..n].iter_mut().zip(exps) {
             *p = monomial(e, mp);
         }
         for p in 0..n {
@@ -120,12 +126,11 @@ pub(crate) fn solve_weights<const D: usize>(
         }
     }
     let scale = total / (D * (D + 2)) as f64;
-    let mut t: Vec<f64> = exps
-        .iter()
-        .map(|mp| scale * isotropic_component(mp))
-        .collect();
-    if total > 0.0 && gauss(&mut m, &mut t, n) {
-        out.copy_from_slice(&t);
+    for (tp, mp) in t.iter_mut().zip(exps) {
+        *tp = scale * isotropic_component(mp);
+    }
+    if total > 0.0 && gauss(&mut m[..n * n], &mut t[..n], n) {
+        out.copy_from_slice(&t[..n]);
     } else {
         out.copy_from_slice(&unit_weight(exps));
     }

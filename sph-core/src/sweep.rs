@@ -432,10 +432,10 @@ pub(crate) fn sweep_bands<const D: usize, V: BandView, F: Fn(Band, V) + Sync>(
             .fetch_add(t.as_nanos() as u64, Ordering::Relaxed);
     };
     // The colour's capacity: every pool thread, for its whole wall time.
-    let capacity = |threads: usize| {
+    let capacity = || {
         let wall = start.elapsed().as_nanos() as u64;
         timing.capacity_ns.fetch_add(
-            wall * rayon::current_num_threads().max(threads) as u64,
+            wall * rayon::current_num_threads() as u64,
             Ordering::Relaxed,
         );
     };
@@ -459,7 +459,7 @@ pub(crate) fn sweep_bands<const D: usize, V: BandView, F: Fn(Band, V) + Sync>(
     };
     if threads <= 1 {
         work();
-        capacity(threads);
+        capacity();
         return;
     }
     rayon::scope(|s| {
@@ -468,7 +468,7 @@ pub(crate) fn sweep_bands<const D: usize, V: BandView, F: Fn(Band, V) + Sync>(
         }
         work();
     });
-    capacity(threads);
+    capacity();
 }
 
 /// The particles of one band (layers `z0..z1`, cell order) and their

@@ -13,6 +13,7 @@ mod guards;
 mod hydrostatic;
 mod pictures;
 mod poiseuille;
+mod precision;
 mod robustness;
 mod scene_files;
 mod stability;

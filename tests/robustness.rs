@@ -15,7 +15,7 @@ use proptest::prelude::*;
 use proptest::test_runner::RngSeed;
 use sph::core::{
     BoundaryModel, Integrator, LinearMotion, Material, MemoryLimit, SceneBuilder, Slip, Solver,
-    SolverConfig, ViscousForm, ViscousStep,
+    Precision, SolverConfig, ViscousForm, ViscousStep,
 };
 use sph::eos::{Eos, Tait};
 use sph::kernels::{CubicSpline, Kernel, WendlandC2};
@@ -436,6 +436,7 @@ proptest! {
         cubic in any::<bool>(),
         viscous in viscous_step(),
         full_stress in any::<bool>(),
+        single in any::<bool>(),
     ) {
         let dx = 0.01;
         let config = SolverConfig {
@@ -455,6 +456,7 @@ proptest! {
             memory_limit: MemoryLimit::Bytes(4_000_000),
             viscous_step: viscous,
             viscous_form: if full_stress { ViscousForm::FullStress } else { ViscousForm::Morris },
+            precision: if single { Precision::F32 } else { Precision::F64 },
         };
         let h = h_over_dx * dx;
         let scene = small_scene(dx);

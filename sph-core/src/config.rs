@@ -154,6 +154,43 @@ pub enum ViscousForm {
     FullStress,
 }
 
+/// The arithmetic of the pair sweep (continuity, pressure, artificial and
+/// laminar viscosity, δ-SPH and XSPH: the pass that takes most of a step).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Precision {
+    /// Everything in `f64`, two lanes at a time. The default.
+    #[default]
+    F64,
+    /// The pair terms in `f32`, four lanes at a time, summed per particle in
+    /// `f32`; positions, the neighbour search, the strain rates, the
+    /// boundaries, the time step and the integration stay in `f64`. The
+    /// separation `r_ab` is formed in `f64` and rounded once, so its
+    /// relative precision (about 6·10⁻⁸) does not depend on the size of the
+    /// domain or where in it the pair lies. Results differ from
+    /// [`F64`](Self::F64) in the last digits of every pair term, and are
+    /// still the same on any number of threads.
+    F32,
+}
+
+impl Precision {
+    /// `"f64"` or `"f32"`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Precision::F64 => "f64",
+            Precision::F32 => "f32",
+        }
+    }
+
+    /// Parses [`name`](Self::name)'s spelling.
+    pub fn parse(s: &str) -> Option<Self> {
+        match s {
+            "f64" => Some(Precision::F64),
+            "f32" => Some(Precision::F32),
+            _ => None,
+        }
+    }
+}
+
 /// Numerical options of the solver. Physical parameters live in the
 /// materials; this holds what is numerics.
 #[derive(Debug, Clone, PartialEq)]
@@ -196,6 +233,8 @@ pub struct SolverConfig {
     pub viscous_step: ViscousStep,
     /// The discrete form of the laminar viscous term.
     pub viscous_form: ViscousForm,
+    /// The arithmetic of the pair sweep ([`Precision::F64`] by default).
+    pub precision: Precision,
 }
 
 impl Default for SolverConfig {
@@ -217,6 +256,7 @@ impl Default for SolverConfig {
             memory_limit: MemoryLimit::default(),
             viscous_step: ViscousStep::Explicit,
             viscous_form: ViscousForm::Morris,
+            precision: Precision::F64,
         }
     }
 }

@@ -88,11 +88,15 @@ pub(crate) struct Packed<const D: usize> {
     pub fluid_before: Vec<u32>,
 }
 
+/// Zeros after the positions: the single-precision sweep loads four at a
+/// time (`sweep_f32`).
+pub(crate) const POS_PAD: usize = 4;
+
 impl<const D: usize> Packed<D> {
     pub fn new(n: usize) -> Self {
         let v = || vec![0.0; n + LANES];
         Self {
-            pos: std::array::from_fn(|_| v()),
+            pos: std::array::from_fn(|_| vec![0.0; n + POS_PAD]),
             vel: std::array::from_fn(|_| v()),
             visc_vel: std::array::from_fn(|_| v()),
             volume: v(),

@@ -164,7 +164,8 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
         MemoryEstimate::new(
             (
                 n + extra,
-                crate::solver::solver_bytes_per_particle::<D>(true, R::NEEDS_STRAIN_RATE) as f64,
+                crate::solver::solver_bytes_per_particle::<D>(true, R::NEEDS_STRAIN_RATE, false)
+                    as f64,
             ),
             (grid + columns, 4.0 * grid + 8.0 * columns),
             (n * dx_d + extra_volume, 4.0 * grid_volume),

@@ -39,7 +39,7 @@
 mod checkpoint;
 pub use checkpoint::CHECKPOINT_VERSION;
 
-use crate::config::{BoundaryModel, Integrator, SolverConfig, ViscousStep};
+use crate::config::{BoundaryModel, Integrator, Precision, SolverConfig, ViscousStep};
 use crate::cost_log::{CostLog, CostWindow};
 use crate::error::SolverError;
 use crate::filter::{DensityFilter, FilterOutcome, FilterSample, NoFilter};
@@ -58,6 +58,7 @@ use crate::parts::{keep_pool_awake, part_len, run_parts, store_changed};
 use crate::scene::Scene;
 use crate::strain_rate::{velocity_gradients, GradientSums};
 use crate::sweep::{sweep, Sums, SweepInput};
+use crate::sweep_f32::{sweep_f32, SinglePrecision};
 use nalgebra::SVector;
 use rayon::prelude::*;
 use sph_eos::Eos;
@@ -284,6 +285,8 @@ pub struct Solver<K, E, R, const D: usize> {
     visc_scratch: [Vec<f64>; D],
     packed: Packed<D>,
     sums: Sums<D>,
+    /// The `f32` sweep's arrays (empty in `f64`).
+    single: SinglePrecision<D>,
     /// Velocity-gradient sums (empty unless the rheology needs strain rates).
     gradients: GradientSums<D>,
     rates: Vec<Rates<D>>,
@@ -346,7 +349,11 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         let estimate = crate::memory::MemoryEstimate::new(
             (
                 n as f64,
-                solver_bytes_per_particle::<D>(mdbc, R::NEEDS_STRAIN_RATE) as f64,
+                solver_bytes_per_particle::<D>(
+                    mdbc,
+                    R::NEEDS_STRAIN_RATE,
+                    config.precision == Precision::F32,
+                ) as f64,
             ),
             (grid_cells + columns, 4.0 * grid_cells + 8.0 * columns),
             (n as f64 * dx.powi(D as i32), 4.0 * grid_volume),
@@ -408,6 +415,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
                 .map(|m| m.rheology.uses_volume_fraction())
                 .collect(),
         };
+        let precision = config.precision;
         let any_viscosity = scene
             .materials
             .iter()
@@ -455,6 +463,11 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             visc_scratch: std::array::from_fn(|_| vec![0.0; n + LANES]),
             packed: Packed::new(n),
             sums: Sums::new(n),
+            single: if precision == Precision::F32 {
+                SinglePrecision::new(n)
+            } else {
+                SinglePrecision::default()
+            },
             gradients: if R::NEEDS_STRAIN_RATE {
                 GradientSums::new(n)
             } else {
@@ -657,7 +670,11 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
     /// states), from the element sizes; the neighbour grid's cell array is
     /// per cell and not included.
     pub fn bytes_per_particle(&self) -> usize {
-        solver_bytes_per_particle::<D>(!self.mdbc.ghost.is_empty(), R::NEEDS_STRAIN_RATE)
+        solver_bytes_per_particle::<D>(
+            !self.mdbc.ghost.is_empty(),
+            R::NEEDS_STRAIN_RATE,
+            self.config.precision == Precision::F32,
+        )
     }
 
     /// Force evaluations per step of the configured integrator.
@@ -854,6 +871,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             visc_scratch,
             packed,
             sums,
+            single,
             gradients,
             rates,
             rates_half,
@@ -908,7 +926,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             viscosity,
             visc_scratch,
             packed,
-            (sums, gradients),
+            (sums, single, gradients),
             out,
             profile,
             (
@@ -1564,7 +1582,7 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
     viscosity: &mut [f64],
     visc_scratch: &mut [Vec<f64>; D],
     pk: &mut Packed<D>,
-    (sums, gradients): (&mut Sums<D>, &mut GradientSums<D>),
+    (sums, single, gradients): (&mut Sums<D>, &mut SinglePrecision<D>, &mut GradientSums<D>),
     rates: &mut [Rates<D>],
     prof: &mut StepProfile,
     (mdbc_cell, mdbc_fluid, mdbc_stats, mdbc_counts_valid): (
@@ -1843,17 +1861,18 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
         gravity: ctx.gravity,
     };
     let pk = &*pk;
-    let load = sweep(
-        &SweepInput {
-            kernel,
-            grid,
-            pk,
-            prm: &prm,
-            rest_density: &ctx.phases.rest_density,
-            sound_speed: &ctx.phases.sound_speed,
-        },
-        sums,
-    );
+    let input = SweepInput {
+        kernel,
+        grid,
+        pk,
+        prm: &prm,
+        rest_density: &ctx.phases.rest_density,
+        sound_speed: &ctx.phases.sound_speed,
+    };
+    let load = match ctx.config.precision {
+        Precision::F64 => sweep(&input, sums),
+        Precision::F32 => sweep_f32(&input, single, sums),
+    };
     prof.band_busy += load.busy;
     prof.band_capacity += load.capacity;
     let sums = &*sums;
@@ -1971,7 +1990,11 @@ fn volume_fraction<K: Kernel<D>, const D: usize>(
 /// Bytes of per-particle storage of a `D`-dimensional solver (see
 /// [`Solver::bytes_per_particle`]), with the modified dynamic boundary's
 /// arrays when `mdbc` and the velocity-gradient sums when `strain_rate`.
-pub(crate) fn solver_bytes_per_particle<const D: usize>(mdbc: bool, strain_rate: bool) -> usize {
+pub(crate) fn solver_bytes_per_particle<const D: usize>(
+    mdbc: bool,
+    strain_rate: bool,
+    single: bool,
+) -> usize {
     let v = std::mem::size_of::<SVector<f64, D>>();
     Particles::<D>::bytes_per_particle()
         + 3 * 8 // pressure, overburden, viscosity
@@ -1983,4 +2006,5 @@ pub(crate) fn solver_bytes_per_particle<const D: usize>(mdbc: bool, strain_rate:
         + 3 * 4 // grid: cell of, sorted, cursor share
         + if mdbc { v + 8 } else { 0 } // mDBC ghosts, densities
         + if strain_rate { GradientSums::<D>::ARRAYS * 8 } else { 0 }
+        + if single { SinglePrecision::<D>::ARRAYS * 4 } else { 0 }
 }

@@ -71,6 +71,12 @@ impl<const D: usize> Sums<D> {
 
     /// Number of `f64` arrays (for the memory report).
     pub const ARRAYS: usize = 2 * D + 3;
+
+    /// The bands and their timing, for a sweep that writes other sums
+    /// (`sweep_f32`).
+    pub(crate) fn band_scratch(&mut self) -> (&mut [Vec<Band>; 2], &mut Vec<AtomicU64>) {
+        (&mut self.bands, &mut self.band_ns)
+    }
 }
 
 /// Mutable views of the sums over a range of sorted indices starting at

@@ -1,7 +1,7 @@
 //! Wendland C2 kernel (Wendland 1995), the "quintic" kernel of SPHysics and
 //! DualSPHysics.
 
-use crate::{check_dimension, check_smoothing_length, f64x2, Kernel, KernelError};
+use crate::{check_dimension, check_smoothing_length, f32x4, f64x2, Kernel, KernelError};
 use std::f64::consts::PI;
 
 /// Wendland C2 kernel: `W(q) = σ_D (1 − q/2)⁴ (2q + 1)` for `q = r/h < 2`,
@@ -108,5 +108,24 @@ impl<const D: usize> Kernel<D> for WendlandC2<D> {
         let outside = r.simd_ge(f64x2::splat(2.0 * self.h));
         let t = (f64x2::ONE - r * f64x2::splat(self.half_inv_h)).fast_max(f64x2::ZERO);
         outside.select(f64x2::ZERO, f64x2::splat(self.f_coef) * t * (t * t))
+    }
+
+    #[inline(always)]
+    fn w_lanes_f32(&self, r: f32x4) -> f32x4 {
+        let s = f32x4::splat;
+        let outside = r.simd_ge(s((2.0 * self.h) as f32));
+        let q = r * s(self.inv_h as f32);
+        let t = (f32x4::ONE - s(0.5) * q).fast_max(f32x4::ZERO);
+        let t2 = t * t;
+        let w = s(self.sigma as f32) * t2 * t2 * (s(2.0) * q + f32x4::ONE);
+        outside.select(f32x4::ZERO, w)
+    }
+
+    #[inline(always)]
+    fn f_lanes_f32(&self, r: f32x4) -> f32x4 {
+        let s = f32x4::splat;
+        let outside = r.simd_ge(s((2.0 * self.h) as f32));
+        let t = (f32x4::ONE - r * s(self.half_inv_h as f32)).fast_max(f32x4::ZERO);
+        outside.select(f32x4::ZERO, s(self.f_coef as f32) * t * (t * t))
     }
 }

@@ -396,3 +396,48 @@ fn simd_lanes_equal_scalar_kernels() {
     lanes_match_scalar(CubicSpline::<2>::new(h).unwrap());
     lanes_match_scalar(CubicSpline::<3>::new(h).unwrap());
 }
+
+/// The single-precision lane forms stay within 2·10⁻⁶ of the kernel's
+/// largest value (`W(0)`, `|F(0)|`) at every distance, and are exactly 0 at
+/// and beyond the support radius: what the `f32` pair sweep relies on. A
+/// wrong coefficient or a lost branch would miss by orders of magnitude.
+fn f32_lanes_match_f64<const D: usize, K: Kernel<D>>(k: K) {
+    let s = k.support_radius();
+    let (w0, f0) = (k.w(0.0), k.f(0.0).abs());
+    let rs: Vec<f64> = (0..=4000).map(|i| 1.25 * s * i as f64 / 4000.0).collect();
+    for c in rs.chunks_exact(4) {
+        let r = sph_kernels::f32x4::new(std::array::from_fn(|l| c[l] as f32));
+        let (w, f) = (k.w_lanes_f32(r).to_array(), k.f_lanes_f32(r).to_array());
+        for l in 0..4 {
+            // The distance the lane saw, rounded to f32.
+            let x = c[l] as f32 as f64;
+            assert!(
+                (w[l] as f64 - k.w(x)).abs() <= 2e-6 * w0,
+                "{} {D}-D w({x}): {} against {}",
+                K::NAME,
+                w[l],
+                k.w(x)
+            );
+            assert!(
+                (f[l] as f64 - k.f(x)).abs() <= 2e-6 * f0,
+                "{} {D}-D f({x}): {} against {}",
+                K::NAME,
+                f[l],
+                k.f(x)
+            );
+            if x >= s {
+                assert_eq!((w[l], f[l]), (0.0, 0.0), "{} beyond the support", K::NAME);
+            }
+        }
+    }
+}
+
+#[test]
+fn single_precision_lanes_follow_the_kernels() {
+    for h in [0.0137, 2.5e-5, 3.0] {
+        f32_lanes_match_f64(WendlandC2::<2>::new(h).unwrap());
+        f32_lanes_match_f64(WendlandC2::<3>::new(h).unwrap());
+        f32_lanes_match_f64(CubicSpline::<2>::new(h).unwrap());
+        f32_lanes_match_f64(CubicSpline::<3>::new(h).unwrap());
+    }
+}

@@ -5,7 +5,7 @@
 use super::{GeometrySpec, Num, Params, SceneFile, SceneFileError};
 use crate::core::{
     BoundaryModel, Integrator, LinearMotion, Material, MemoryLimit, Mls, SceneBuilder, Shepard,
-    Solver, SolverConfig, ViscousForm, ViscousStep,
+    Precision, Solver, SolverConfig, ViscousForm, ViscousStep,
 };
 use crate::eos::Tait;
 use crate::kernels::{CubicSpline, Kernel, KernelError, WendlandC2};
@@ -272,6 +272,14 @@ impl<'a> Case<'a> {
                 )))
             }
         };
+        let precision = match s.precision.as_deref() {
+            None => Precision::F64,
+            Some(p) => Precision::parse(p).ok_or_else(|| {
+                self.err(format!(
+                    "solver.precision must be \"f64\" or \"f32\", got {p:?}"
+                ))
+            })?,
+        };
         let optional = |key: &str, n: &Option<Num>| -> Result<Option<f64>, SceneFileError> {
             n.as_ref().map(|n| self.num(key, n)).transpose()
         };
@@ -308,6 +316,7 @@ impl<'a> Case<'a> {
             memory_limit: self.memory_limit()?,
             viscous_step,
             viscous_form,
+            precision,
             ..d
         };
         config

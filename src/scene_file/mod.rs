@@ -254,6 +254,8 @@ pub struct SolverSpec {
     /// `morris` (default) or `full_stress` (implicit step only) form of the
     /// viscous term.
     pub viscous_form: Option<String>,
+    /// `f64` (default) or `f32` arithmetic of the pair sweep.
+    pub precision: Option<String>,
 }
 
 /// `[run]`.
@@ -444,6 +446,7 @@ const KEYS: &[&str] = &[
     "viscous_tolerance",
     "viscous_max_iterations",
     "viscous_form",
+    "precision",
     "t_end",
     "threads",
     "folder",

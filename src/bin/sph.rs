@@ -5,10 +5,11 @@
 //! sph check scenes/dam_break.toml
 //! sph resume out/dam_break/checkpoint.ckpt
 //! sph validate --quick [--only couette,stability] [--out DIR]
+//! sph compare scenes/dam_break.toml --b solver.precision='"f32"' [--threads 2]
 //! ```
 
 use clap::{Parser, Subcommand};
-use sph::scene_file::{check, run, RunOptions, SceneFile};
+use sph::scene_file::{check, compare, run, RunOptions, SceneFile};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -61,6 +62,25 @@ enum Command {
         /// Worker threads.
         #[arg(long)]
         threads: Option<usize>,
+    },
+    /// Times two variants of a scene in one process, alternating blocks of
+    /// the run, and prints their wall-time ratio: A is the file (with
+    /// `--set`), B the same with the `--b` values too.
+    Compare {
+        /// The scene file (TOML).
+        scene: PathBuf,
+        /// Overrides a value in both runs, as for `run`.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+        /// Overrides a value in run B only (for instance `solver.precision="f32"`).
+        #[arg(long = "b", value_name = "KEY=VALUE", required = true)]
+        b_sets: Vec<String>,
+        /// Worker threads (both runs share them).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Slices of the run the two alternate over.
+        #[arg(long, default_value_t = 20)]
+        blocks: usize,
     },
     /// Writes the validation report: every case with a reference at three
     /// resolutions, with its error against its run time (sph::validation).
@@ -184,6 +204,29 @@ fn dispatch(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 1e3 * r.seconds_per_step,
                 r.estimate.0,
                 r.estimate.1
+            );
+            Ok(())
+        }
+        Command::Compare {
+            scene,
+            sets,
+            b_sets,
+            threads,
+            blocks,
+        } => {
+            let a = SceneFile::load(&scene, &sets)?;
+            let all: Vec<String> = sets.iter().chain(&b_sets).cloned().collect();
+            let b = SceneFile::load(&scene, &all)?;
+            sph::threads::init_global_pool(threads.or(a.run.threads))?;
+            let r = compare(&a, &b, &scene, blocks)?;
+            println!("A: {}", r.summaries[0]);
+            println!("B ({}): {}", b_sets.join(" "), r.summaries[1]);
+            let [q1, med, q3] = r.quartiles();
+            println!(
+                "wall B/A {:.3} over the run ({:.1} s against {:.1} s); per block: median {med:.3}, quartiles {q1:.3}–{q3:.3} over {blocks} blocks",
+                r.ratio(),
+                r.walls[1],
+                r.walls[0]
             );
             Ok(())
         }

@@ -964,3 +964,92 @@ fn check_typed<K: NewKernel<D>, R: SceneRheology, const D: usize>(
         memory,
     })
 }
+
+/// What [`compare`] measured: the two runs' summaries, their wall times in
+/// [`Solver::step`] (s) and the ratio `B/A` of each block's wall time.
+#[derive(Debug, Clone)]
+pub struct CompareReport {
+    /// The summary lines of run A and run B.
+    pub summaries: [String; 2],
+    /// Wall seconds of A and B over the whole run.
+    pub walls: [f64; 2],
+    /// Wall-time ratio B/A of each block, in time order.
+    pub block_ratios: Vec<f64>,
+}
+
+impl CompareReport {
+    /// B's whole-run wall time over A's.
+    pub fn ratio(&self) -> f64 {
+        self.walls[1] / self.walls[0]
+    }
+
+    /// The lower quartile, median and upper quartile of the block ratios.
+    pub fn quartiles(&self) -> [f64; 3] {
+        let mut r = self.block_ratios.clone();
+        r.sort_by(f64::total_cmp);
+        let at = |q: f64| r[((r.len() - 1) as f64 * q).round() as usize];
+        if r.is_empty() {
+            [f64::NAN; 3]
+        } else {
+            [at(0.25), at(0.5), at(0.75)]
+        }
+    }
+}
+
+/// Runs two variants of one scene in the same process, A (`a`) and B (`b`,
+/// the same file with other values), alternately through `blocks` equal
+/// slices of `run.t_end`, the one that goes first swapping each block, and
+/// times each in its steps. A host whose speed drifts (other work, clock
+/// changes) slows both alike, so their ratio is steadier than that of two
+/// runs one after the other. The two must share the dimension, the
+/// kernel and the rheology type (the numerics and parameters may differ).
+/// No outputs are written.
+pub fn compare(
+    a: &SceneFile,
+    b: &SceneFile,
+    path: &Path,
+    blocks: usize,
+) -> Result<CompareReport, Box<dyn std::error::Error>> {
+    let (case_a, case_b) = (Case::new(a, path)?, Case::new(b, path)?);
+    let models = |f: &SceneFile| {
+        let mut m: Vec<String> = f.material.iter().map(|m| m.rheology.model.clone()).collect();
+        m.sort();
+        m.dedup();
+        (f.scene.dimension, f.solver.kernel.clone(), m)
+    };
+    if models(a) != models(b) {
+        return Err(case_b
+            .err("compare: B must keep A's dimension, kernel and rheology models".to_string())
+            .into());
+    }
+    if blocks == 0 {
+        return Err(case_a.err("compare: blocks must be at least 1, got 0".to_string()).into());
+    }
+    dispatch!(case_a, compare_typed(&case_a, &case_b, blocks))
+}
+
+fn compare_typed<K: NewKernel<D>, R: SceneRheology, const D: usize>(
+    a: &Case,
+    b: &Case,
+    blocks: usize,
+) -> Result<CompareReport, Box<dyn std::error::Error>> {
+    let t_end = a.t_end()?;
+    let mut runs = [a.solver::<K, R, D>()?, b.solver::<K, R, D>()?];
+    let mut block_ratios = Vec::with_capacity(blocks);
+    for j in 1..=blocks {
+        let t = t_end * j as f64 / blocks as f64;
+        let mut took = [0.0; 2];
+        let order = if j % 2 == 1 { [0, 1] } else { [1, 0] };
+        for i in order {
+            let w0 = runs[i].wall_time();
+            runs[i].run_until(t, |_| {})?;
+            took[i] = runs[i].wall_time() - w0;
+        }
+        block_ratios.push(took[1] / took[0]);
+    }
+    Ok(CompareReport {
+        summaries: [runs[0].summary().to_string(), runs[1].summary().to_string()],
+        walls: [runs[0].wall_time(), runs[1].wall_time()],
+        block_ratios,
+    })
+}

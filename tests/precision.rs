@@ -68,7 +68,10 @@ fn single_precision_dam_break_front_follows_martin_and_moyce_as_f64_does() {
         .zip(&positions[1])
         .filter(|(a, b)| a != b)
         .count();
-    assert!(moved * 10 >= fluid * 9, "only {moved} of {fluid} fluid positions differ");
+    assert!(
+        moved * 10 >= fluid * 9,
+        "only {moved} of {fluid} fluid positions differ"
+    );
     let ((e64, b64), (e32, b32)) = (errors[0], errors[1]);
     assert!(e32 < 0.15, "f32 front error {e32} a");
     assert!((e32 - e64).abs() < 0.01, "f32 {e32} a against f64 {e64} a");
@@ -105,7 +108,10 @@ fn single_precision_tank_at_rest_stays_hydrostatic() {
         100.0 * speed / scale
     );
     assert!((p32 / exact - 1.0).abs() < 0.02, "bottom pressure {p32}");
-    assert!((p32 / p64 - 1.0).abs() < 1e-3, "f32 {p32} against f64 {p64}");
+    assert!(
+        (p32 / p64 - 1.0).abs() < 1e-3,
+        "f32 {p32} against f64 {p64}"
+    );
     assert!(speed < 0.01 * scale, "max speed {speed}");
 }
 

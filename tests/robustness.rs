@@ -14,8 +14,8 @@
 use proptest::prelude::*;
 use proptest::test_runner::RngSeed;
 use sph::core::{
-    BoundaryModel, Integrator, LinearMotion, Material, MemoryLimit, SceneBuilder, Slip, Solver,
-    Precision, SolverConfig, ViscousForm, ViscousStep,
+    BoundaryModel, Integrator, LinearMotion, Material, MemoryLimit, Precision, SceneBuilder, Slip,
+    Solver, SolverConfig, ViscousForm, ViscousStep,
 };
 use sph::eos::{Eos, Tait};
 use sph::kernels::{CubicSpline, Kernel, WendlandC2};

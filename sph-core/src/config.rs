@@ -161,7 +161,7 @@ pub enum Precision {
     /// Everything in `f64`, two lanes at a time. The default.
     #[default]
     F64,
-    /// The pair terms in `f32`, four lanes at a time, summed per particle in
+    /// The pair terms in `f32`, eight lanes at a time, summed per particle in
     /// `f32`; positions, the neighbour search, the strain rates, the
     /// boundaries, the time step and the integration stay in `f64`. The
     /// separation `r_ab` is formed in `f64` and rounded once, so its

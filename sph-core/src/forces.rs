@@ -88,9 +88,9 @@ pub(crate) struct Packed<const D: usize> {
     pub fluid_before: Vec<u32>,
 }
 
-/// Zeros after the positions: the single-precision sweep loads four at a
+/// Zeros after the positions: the single-precision sweep loads eight at a
 /// time (`sweep_f32`).
-pub(crate) const POS_PAD: usize = 4;
+pub(crate) const POS_PAD: usize = 8;
 
 impl<const D: usize> Packed<D> {
     pub fn new(n: usize) -> Self {

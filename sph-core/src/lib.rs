@@ -57,7 +57,9 @@ mod sweep;
 mod sweep_f32;
 mod wall_geometry;
 
-pub use config::{BoundaryModel, Integrator, Precision, Slip, SolverConfig, ViscousForm, ViscousStep};
+pub use config::{
+    BoundaryModel, Integrator, Precision, Slip, SolverConfig, ViscousForm, ViscousStep,
+};
 pub use cost_log::{CostWindow, STEPS_PER_CHUNK};
 pub use error::{CheckpointError, SceneError, SolverError};
 pub use filter::{DensityFilter, FilterOutcome, FilterSample, Mls, NoFilter, Shepard};

@@ -1,6 +1,6 @@
 //! The pair sweep in single precision ([`Precision::F32`](crate::Precision)):
 //! the same pairs, bands, terms and order as `sweep.rs`, with the pair
-//! arithmetic in `f32`, four candidates at a time ([`f32x4`]).
+//! arithmetic in `f32`, eight candidates at a time ([`f32x8`]).
 //!
 //! - **What is `f32`.** The packed neighbour arrays the sweep reads
 //!   (velocities, volume, pressure, density, mass, viscosity, α c₀, phase
@@ -25,6 +25,15 @@
 //!   in fixed lanes, and the bands are those of the `f64` sweep: the results
 //!   are the same on any number of threads, as in `f64`.
 //!
+//! - **Eight lanes, not four.** Measured with `sph compare` (the two
+//!   precisions alternating in one process) on an AMD EPYC host, two
+//!   threads: four `f32` lanes ran the DualSPHysics 2-D preset 1.16× and
+//!   one thread 1.07× *slower* than two `f64` lanes, the runs of a few
+//!   candidates leaving the extra lanes idle while the loads, stores and
+//!   loop overhead per chunk stayed; eight lanes (256-bit, one instruction
+//!   per operation on this CPU) ran it 0.94×, the 3-D preset 0.76× and
+//!   `dam_break_bed` 0.86× of the `f64` wall time.
+//!
 //! Written by hand because it is the `f64` pair loop (`sweep::pair_sums`)
 //! at another width: a generic lane type would have to abstract `wide`'s
 //! two vector types and their masks, for two instantiations.
@@ -33,46 +42,46 @@ use crate::forces::{FluidParams, Packed, PackedRun};
 use crate::grid::Runs;
 use crate::parts::{part_len, run_parts};
 use crate::sweep::{plan_bands, sweep_bands, Band, BandLoad, BandView, Sums, SweepInput};
-use sph_kernels::{f32x4, Kernel};
+use sph_kernels::{f32x8, Kernel};
 
 /// SIMD width of the single-precision pair loop.
-const LANES: usize = 4;
+const LANES: usize = 8;
 
 /// Array `k`'s lanes `k..k + 4` (the arrays are padded by [`LANES`]).
 #[inline(always)]
-fn load(s: &[f32], k: usize) -> f32x4 {
+fn load(s: &[f32], k: usize) -> f32x8 {
     let a: [f32; LANES] = s[k..k + LANES].try_into().expect("padded array");
-    f32x4::new(a)
+    f32x8::new(a)
 }
 
 /// Lanes `0..rem` set (all when `rem ≥ 4`).
 #[inline(always)]
-fn lane_mask(rem: usize) -> f32x4 {
-    f32x4::new([0.0, 1.0, 2.0, 3.0]).simd_lt(f32x4::splat(rem as f32))
+fn lane_mask(rem: usize) -> f32x8 {
+    f32x8::new([0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0]).simd_lt(f32x8::splat(rem as f32))
 }
 
 /// Sum of the lanes, in a fixed order.
 #[inline(always)]
-fn hsum(v: f32x4) -> f32 {
+fn hsum(v: f32x8) -> f32 {
     let a = v.to_array();
-    (a[0] + a[1]) + (a[2] + a[3])
+    ((a[0] + a[1]) + (a[2] + a[3])) + ((a[4] + a[5]) + (a[6] + a[7]))
 }
 
 /// Smallest lane.
 #[inline(always)]
-fn hmin(v: f32x4) -> f32 {
+fn hmin(v: f32x8) -> f32 {
     let a = v.to_array();
-    a[0].min(a[1]).min(a[2].min(a[3]))
+    a.iter().fold(f32::INFINITY, |m, &x| m.min(x))
 }
 
-/// Adds lanes `v` to `s[i..i + rem]` (all four when `rem ≥ 4`). The
+/// Adds lanes `v` to `s[i..i + rem]` (all eight when `rem ≥ 8`). The
 /// lanes past a run's end hold exact zeros (their kernel factor is
 /// selected to 0 and multiplies every contribution), so they are added
-/// too, four at a time, wherever the view extends that far (`full`): a run of one
-/// to three candidates then costs one vector add instead of that many
-/// scalar ones.
+/// too, eight at a time, wherever the view extends that far (`full`): a
+/// run of one to seven candidates then costs one vector add instead of
+/// that many scalar ones.
 #[inline(always)]
-fn add_lanes(s: &mut [f32], i: usize, rem: usize, full: bool, v: f32x4) {
+fn add_lanes(s: &mut [f32], i: usize, rem: usize, full: bool, v: f32x8) {
     if full {
         let cur = load(s, i);
         s[i..i + LANES].copy_from_slice((cur + v).as_array());
@@ -85,7 +94,7 @@ fn add_lanes(s: &mut [f32], i: usize, rem: usize, full: bool, v: f32x4) {
 }
 
 /// The `f32` copies of the packed arrays the sweep reads, in cell order,
-/// padded by four zeros.
+/// padded by eight zeros.
 #[derive(Debug, Clone)]
 pub(crate) struct Packed32<const D: usize> {
     vel: [Vec<f32>; D],
@@ -490,7 +499,7 @@ fn pair_sums<
 ) {
     let kernel = *inp.kernel;
     let prm: &FluidParams<D> = inp.prm;
-    let s = f32x4::splat;
+    let s = f32x8::splat;
     let z = D - 1;
     let support2 = inp.grid.support_squared();
     let tag_a = p.tag[ka];
@@ -512,18 +521,18 @@ fn pair_sums<
             s((rho0 * prm.gravity[z].abs() / (c0a * c0a)) as f32),
         )
     } else {
-        (f32x4::ZERO, f32x4::ZERO)
+        (f32x8::ZERO, f32x8::ZERO)
     };
     let tag_av = s(tag_a);
     let pos_a: [f64; D] = std::array::from_fn(|d| p.pos[d][ka]);
-    let va: [f32x4; D] = std::array::from_fn(|d| s(p.vel[d][ka]));
-    let vva: [f32x4; D] = std::array::from_fn(|d| s(p.visc_vel[d][ka]));
-    let support2v = f32x4::splat(support2 as f32);
+    let va: [f32x8; D] = std::array::from_fn(|d| s(p.vel[d][ka]));
+    let vva: [f32x8; D] = std::array::from_fn(|d| s(p.visc_vel[d][ka]));
+    let support2v = f32x8::splat(support2 as f32);
     let mut nb_a = 0u32;
-    let mut acc_a = [f32x4::ZERO; D];
-    let mut drho_a = f32x4::ZERO;
-    let mut xs_a = [f32x4::ZERO; D];
-    let mut mu_a = f32x4::ZERO;
+    let mut acc_a = [f32x8::ZERO; D];
+    let mut drho_a = f32x8::ZERO;
+    let mut xs_a = [f32x8::ZERO; D];
+    let mut mu_a = f32x8::ZERO;
     for &(k0, k1, shift) in own.as_slice().iter().chain(rows.as_slice()) {
         let (k0, k1) = (k0 as usize, k1 as usize);
         if !fa && fluid.dry(k0, k1) {
@@ -535,11 +544,11 @@ fn pair_sums<
             let i = k - base;
             let full = rem >= LANES || i + LANES <= o.drho.len();
             // r_ab in f64, rounded once (see the module doc).
-            let mut r = [f32x4::ZERO; D];
+            let mut r = [f32x8::ZERO; D];
             for d in 0..D {
                 let xb: [f64; LANES] = p.pos[d][k..k + LANES].try_into().expect("padded");
                 let sh = if d == 0 { shift } else { 0.0 };
-                r[d] = f32x4::new(xb.map(|x| (pos_a[d] - x + sh) as f32));
+                r[d] = f32x8::new(xb.map(|x| (pos_a[d] - x + sh) as f32));
             }
             let mut r2 = r[0] * r[0];
             for d in 1..D {
@@ -550,36 +559,36 @@ fn pair_sums<
                 active &= lane_mask(rem);
             }
             let tag_b = load(p.tag, k);
-            let fb = tag_b.simd_ge(f32x4::ZERO);
+            let fb = tag_b.simd_ge(f32x8::ZERO);
             if !fa {
                 active &= fb;
             }
             if active.any() {
                 nb_a += active.to_bitmask().count_ones();
-                add_lanes(o.nb, i, rem, full, active & f32x4::ONE);
+                add_lanes(o.nb, i, rem, full, active & f32x8::ONE);
                 let rr = r2.sqrt();
-                let f = active.select(kernel.f_lanes_f32(rr), f32x4::ZERO);
+                let f = active.select(kernel.f_lanes_f32(rr), f32x8::ZERO);
                 let volb = load(p.volume, k);
                 let rhob = load(p.density, k);
                 let massb = load(p.mass, k);
-                let mut vab = [f32x4::ZERO; D];
-                let mut vdotr = f32x4::ZERO;
+                let mut vab = [f32x8::ZERO; D];
+                let mut vdotr = f32x8::ZERO;
                 for d in 0..D {
                     vab[d] = va[d] - load(p.vel[d], k);
                     vdotr += vab[d] * r[d];
                 }
                 let r2e = r2 + eta2;
                 let rho_sum = rhoa + rhob;
-                let inv = f32x4::ONE / (r2e * rho_sum);
+                let inv = f32x8::ONE / (r2e * rho_sum);
                 let inv_r2e = inv * rho_sum;
-                let mu_ab = h * vdotr.fast_min(f32x4::ZERO) * inv_r2e;
-                mu_a = mu_a.fast_min(active.select(mu_ab, f32x4::ZERO));
+                let mu_ab = h * vdotr.fast_min(f32x8::ZERO) * inv_r2e;
+                mu_a = mu_a.fast_min(active.select(mu_ab, f32x8::ZERO));
                 let cv = (alpha_c0a + load(p.alpha_c, k)) * mu_ab * (inv * r2e);
                 let inv_rhob = load(p.inv_density, k);
                 let g = (cv - (pra + load(p.pressure, k)) * inv_rhob * inv_rhoa) * f;
                 let ca = massb * g;
                 let cb = neg_massa * g;
-                let mut acc_b = [f32x4::ZERO; D];
+                let mut acc_b = [f32x8::ZERO; D];
                 for d in 0..D {
                     if FA {
                         acc_a[d] += r[d] * ca;
@@ -611,12 +620,12 @@ fn pair_sums<
                     let same = tag_b.simd_eq(tag_av);
                     if use_delta {
                         let u =
-                            same.select(diff_coef * ((rhob - rhoa) - hydro * r[z]), f32x4::ZERO);
+                            same.select(diff_coef * ((rhob - rhoa) - hydro * r[z]), f32x8::ZERO);
                         dpa += u;
                         dpb -= u;
                     }
                     if use_xsph {
-                        let w = (same & active).select(kernel.w_lanes_f32(rr), f32x4::ZERO);
+                        let w = (same & active).select(kernel.w_lanes_f32(rr), f32x8::ZERO);
                         let cx = s(2.0) * (inv * r2e) * w;
                         for d in 0..D {
                             xs_a[d] -= vab[d] * (massb * cx);

@@ -1,6 +1,6 @@
 //! Cubic B-spline kernel (Monaghan & Lattanzio 1985).
 
-use crate::{check_dimension, check_smoothing_length, f32x4, f64x2, Kernel, KernelError};
+use crate::{check_dimension, check_smoothing_length, f32x8, f64x2, Kernel, KernelError};
 use std::f64::consts::PI;
 
 /// Cubic spline: `W = σ_D (1 − 1.5q² + 0.75q³)` for `q < 1`,
@@ -110,30 +110,30 @@ impl<const D: usize> Kernel<D> for CubicSpline<D> {
     }
 
     #[inline(always)]
-    fn w_lanes_f32(&self, r: f32x4) -> f32x4 {
-        let s = f32x4::splat;
+    fn w_lanes_f32(&self, r: f32x8) -> f32x8 {
+        let s = f32x8::splat;
         let q = r * s(self.inv_h as f32);
         let outside = r.simd_ge(s((2.0 * self.h) as f32));
-        let outer = q.simd_ge(f32x4::ONE);
-        let t = (s(2.0) - q).fast_max(f32x4::ZERO);
+        let outer = q.simd_ge(f32x8::ONE);
+        let t = (s(2.0) - q).fast_max(f32x8::ZERO);
         let sigma = s(self.sigma as f32);
         let w_outer = s(0.25) * sigma * t * t * t;
-        let w_inner = sigma * (f32x4::ONE - s(1.5) * q * q + s(0.75) * q * q * q);
-        outside.select(f32x4::ZERO, outer.select(w_outer, w_inner))
+        let w_inner = sigma * (f32x8::ONE - s(1.5) * q * q + s(0.75) * q * q * q);
+        outside.select(f32x8::ZERO, outer.select(w_outer, w_inner))
     }
 
     #[inline(always)]
-    fn f_lanes_f32(&self, r: f32x4) -> f32x4 {
-        let s = f32x4::splat;
+    fn f_lanes_f32(&self, r: f32x8) -> f32x8 {
+        let s = f32x8::splat;
         let q = r * s(self.inv_h as f32);
         let ih2 = s((self.inv_h * self.inv_h) as f32);
         let outside = r.simd_ge(s((2.0 * self.h) as f32));
-        let outer = q.simd_ge(f32x4::ONE);
-        let t = (s(2.0) - q).fast_max(f32x4::ZERO);
+        let outer = q.simd_ge(f32x8::ONE);
+        let t = (s(2.0) - q).fast_max(f32x8::ZERO);
         let sigma = s(self.sigma as f32);
         // q is at least 1 in the lanes that keep the quotient.
         let f_outer = s(-0.75) * sigma * t * t * ih2 / q;
         let f_inner = sigma * (s(-3.0) + s(2.25) * q) * ih2;
-        outside.select(f32x4::ZERO, outer.select(f_outer, f_inner))
+        outside.select(f32x8::ZERO, outer.select(f_outer, f_inner))
     }
 }

@@ -45,12 +45,12 @@ mod wendland;
 pub use cubic_spline::CubicSpline;
 pub use error::KernelError;
 pub use wendland::WendlandC2;
+/// Eight `f32` lanes, the SIMD width of the single-precision pair sweep
+/// (re-exported from the `wide` crate).
+pub use wide::f32x8;
 /// Two `f64` lanes, the SIMD width of the solver's pair loops
 /// (re-exported from the `wide` crate).
 pub use wide::f64x2;
-/// Four `f32` lanes, the SIMD width of the single-precision pair sweep
-/// (re-exported from the `wide` crate).
-pub use wide::f32x4;
 
 use nalgebra::SVector;
 
@@ -87,19 +87,19 @@ pub trait Kernel<const D: usize>: Copy + Send + Sync + std::fmt::Debug {
         let r = r.to_array();
         f64x2::new([self.f(r[0]), self.f(r[1])])
     }
-    /// `W` at four distances in single precision, for the `f32` pair sweep.
+    /// `W` at eight distances in single precision, for the `f32` pair sweep.
     /// The default rounds [`Kernel::w`] lane by lane; implementations
     /// override it with the same formula in `f32` lane arithmetic (relative
     /// error of a few `f32` ulps, about 10⁻⁷).
     #[inline(always)]
-    fn w_lanes_f32(&self, r: f32x4) -> f32x4 {
-        f32x4::new(r.to_array().map(|x| self.w(x as f64) as f32))
+    fn w_lanes_f32(&self, r: f32x8) -> f32x8 {
+        f32x8::new(r.to_array().map(|x| self.w(x as f64) as f32))
     }
-    /// `F = (1/r) dW/dr` at four distances in single precision (see
+    /// `F = (1/r) dW/dr` at eight distances in single precision (see
     /// [`Kernel::w_lanes_f32`]).
     #[inline(always)]
-    fn f_lanes_f32(&self, r: f32x4) -> f32x4 {
-        f32x4::new(r.to_array().map(|x| self.f(x as f64) as f32))
+    fn f_lanes_f32(&self, r: f32x8) -> f32x8 {
+        f32x8::new(r.to_array().map(|x| self.f(x as f64) as f32))
     }
     /// Gradient `∇_a W(r_a − r_b) = F(|r_ab|) r_ab` for `r_ab = r_a − r_b`.
     #[inline(always)]

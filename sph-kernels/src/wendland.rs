@@ -1,7 +1,7 @@
 //! Wendland C2 kernel (Wendland 1995), the "quintic" kernel of SPHysics and
 //! DualSPHysics.
 
-use crate::{check_dimension, check_smoothing_length, f32x4, f64x2, Kernel, KernelError};
+use crate::{check_dimension, check_smoothing_length, f32x8, f64x2, Kernel, KernelError};
 use std::f64::consts::PI;
 
 /// Wendland C2 kernel: `W(q) = σ_D (1 − q/2)⁴ (2q + 1)` for `q = r/h < 2`,
@@ -111,21 +111,21 @@ impl<const D: usize> Kernel<D> for WendlandC2<D> {
     }
 
     #[inline(always)]
-    fn w_lanes_f32(&self, r: f32x4) -> f32x4 {
-        let s = f32x4::splat;
+    fn w_lanes_f32(&self, r: f32x8) -> f32x8 {
+        let s = f32x8::splat;
         let outside = r.simd_ge(s((2.0 * self.h) as f32));
         let q = r * s(self.inv_h as f32);
-        let t = (f32x4::ONE - s(0.5) * q).fast_max(f32x4::ZERO);
+        let t = (f32x8::ONE - s(0.5) * q).fast_max(f32x8::ZERO);
         let t2 = t * t;
-        let w = s(self.sigma as f32) * t2 * t2 * (s(2.0) * q + f32x4::ONE);
-        outside.select(f32x4::ZERO, w)
+        let w = s(self.sigma as f32) * t2 * t2 * (s(2.0) * q + f32x8::ONE);
+        outside.select(f32x8::ZERO, w)
     }
 
     #[inline(always)]
-    fn f_lanes_f32(&self, r: f32x4) -> f32x4 {
-        let s = f32x4::splat;
+    fn f_lanes_f32(&self, r: f32x8) -> f32x8 {
+        let s = f32x8::splat;
         let outside = r.simd_ge(s((2.0 * self.h) as f32));
-        let t = (f32x4::ONE - r * s(self.half_inv_h as f32)).fast_max(f32x4::ZERO);
-        outside.select(f32x4::ZERO, s(self.f_coef as f32) * t * (t * t))
+        let t = (f32x8::ONE - r * s(self.half_inv_h as f32)).fast_max(f32x8::ZERO);
+        outside.select(f32x8::ZERO, s(self.f_coef as f32) * t * (t * t))
     }
 }

@@ -404,11 +404,11 @@ fn simd_lanes_equal_scalar_kernels() {
 fn f32_lanes_match_f64<const D: usize, K: Kernel<D>>(k: K) {
     let s = k.support_radius();
     let (w0, f0) = (k.w(0.0), k.f(0.0).abs());
-    let rs: Vec<f64> = (0..=4000).map(|i| 1.25 * s * i as f64 / 4000.0).collect();
-    for c in rs.chunks_exact(4) {
-        let r = sph_kernels::f32x4::new(std::array::from_fn(|l| c[l] as f32));
+    let rs: Vec<f64> = (0..4000).map(|i| 1.25 * s * i as f64 / 3999.0).collect();
+    for c in rs.chunks_exact(8) {
+        let r = sph_kernels::f32x8::new(std::array::from_fn(|l| c[l] as f32));
         let (w, f) = (k.w_lanes_f32(r).to_array(), k.f_lanes_f32(r).to_array());
-        for l in 0..4 {
+        for l in 0..8 {
             // The distance the lane saw, rounded to f32.
             let x = c[l] as f32 as f64;
             assert!(

@@ -4,8 +4,8 @@
 
 use super::{GeometrySpec, Num, Params, SceneFile, SceneFileError};
 use crate::core::{
-    BoundaryModel, Integrator, LinearMotion, Material, MemoryLimit, Mls, SceneBuilder, Shepard,
-    Precision, Solver, SolverConfig, ViscousForm, ViscousStep,
+    BoundaryModel, Integrator, LinearMotion, Material, MemoryLimit, Mls, Precision, SceneBuilder,
+    Shepard, Solver, SolverConfig, ViscousForm, ViscousStep,
 };
 use crate::eos::Tait;
 use crate::kernels::{CubicSpline, Kernel, KernelError, WendlandC2};
@@ -1012,7 +1012,11 @@ pub fn compare(
 ) -> Result<CompareReport, Box<dyn std::error::Error>> {
     let (case_a, case_b) = (Case::new(a, path)?, Case::new(b, path)?);
     let models = |f: &SceneFile| {
-        let mut m: Vec<String> = f.material.iter().map(|m| m.rheology.model.clone()).collect();
+        let mut m: Vec<String> = f
+            .material
+            .iter()
+            .map(|m| m.rheology.model.clone())
+            .collect();
         m.sort();
         m.dedup();
         (f.scene.dimension, f.solver.kernel.clone(), m)
@@ -1023,7 +1027,9 @@ pub fn compare(
             .into());
     }
     if blocks == 0 {
-        return Err(case_a.err("compare: blocks must be at least 1, got 0".to_string()).into());
+        return Err(case_a
+            .err("compare: blocks must be at least 1, got 0".to_string())
+            .into());
     }
     dispatch!(case_a, compare_typed(&case_a, &case_b, blocks))
 }

@@ -13,7 +13,9 @@ mod build;
 mod expr;
 mod isolation;
 
-pub use build::{check, compare, run, Case, CheckReport, CompareReport, NewKernel, RunOptions, RunReport};
+pub use build::{
+    check, compare, run, Case, CheckReport, CompareReport, NewKernel, RunOptions, RunReport,
+};
 pub use expr::{Num, Params};
 
 use serde::Deserialize;

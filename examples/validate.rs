@@ -24,6 +24,9 @@ struct Args {
     /// Comma-separated case names to run (default: all).
     #[arg(long, value_name = "CASES", value_delimiter = ',')]
     only: Vec<String>,
+    /// Arithmetic of the pair sweep in every run: `f64` or `f32`.
+    #[arg(long, default_value = "f64", value_parser = ["f64", "f32"])]
+    precision: String,
 }
 
 fn main() {
@@ -42,6 +45,7 @@ fn main() {
             quick: args.common.quick,
             out,
             only: args.only,
+            precision: sph::core::Precision::parse(&args.precision).unwrap_or_default(),
         })?;
         println!(
             "validation report: {} (total {:.0} s)",

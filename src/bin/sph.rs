@@ -97,6 +97,9 @@ enum Command {
         /// Worker threads.
         #[arg(long)]
         threads: Option<usize>,
+        /// Arithmetic of the pair sweep in every run: `f64` or `f32`.
+        #[arg(long, default_value = "f64", value_parser = ["f64", "f32"])]
+        precision: String,
     },
 }
 
@@ -252,12 +255,14 @@ fn dispatch(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             only,
             out,
             threads,
+            precision,
         } => {
             sph::threads::init_global_pool(threads)?;
             let summary = sph::validation::write_report(&sph::validation::ValidationOptions {
                 quick,
                 out: out.unwrap_or_else(|| PathBuf::from("out/validate")),
                 only,
+                precision: sph::core::Precision::parse(&precision).unwrap_or_default(),
             })?;
             println!(
                 "validation report: {} (total {:.0} s)",

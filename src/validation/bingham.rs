@@ -2,7 +2,6 @@
 //! shallow limit.
 
 use super::{config, row, BoxErr, Case};
-use crate::core::Solver;
 use crate::kernels::WendlandC2;
 use crate::rheology::Bingham;
 use crate::scenes::BinghamColumn;
@@ -14,7 +13,7 @@ pub(super) fn bingham_runout(quick: bool) -> Result<Case, BoxErr> {
         col.dx = 0.1 / n as f64;
         col.tank_length = col.default_tank_length();
         let reference = col.arrested_runout();
-        let mut s = Solver::new(
+        let mut s = super::new_solver(
             col.build::<Bingham>()?,
             WendlandC2::new(1.5 * col.dx)?,
             config(),

@@ -64,7 +64,7 @@ pub(super) fn poiseuille(quick: bool) -> Result<Case, BoxErr> {
             vec![10, 20, 30]
         } {
             let ch = Channel::morris_poiseuille(n);
-            let mut s = Solver::new(
+            let mut s = super::new_solver(
                 ch.build::<Newtonian>()?,
                 WendlandC2::new(1.5 * ch.dx())?,
                 SolverConfig {
@@ -100,7 +100,7 @@ pub(super) fn couette(quick: bool) -> Result<Case, BoxErr> {
         vec![10, 20, 30]
     } {
         let ch = Channel::morris_couette(n);
-        let mut s = Solver::new(
+        let mut s = super::new_solver(
             ch.build::<Newtonian>()?,
             WendlandC2::new(1.5 * ch.dx())?,
             channel_config(),
@@ -140,7 +140,7 @@ pub(super) fn bingham_poiseuille(quick: bool) -> Result<Case, BoxErr> {
             drive: ChannelDrive::BodyForce(gdrive / rho),
             sound_speed: 10.0,
         };
-        let mut s = Solver::new(
+        let mut s = super::new_solver(
             ch.build::<Bingham>()?,
             WendlandC2::new(1.5 * ch.dx())?,
             channel_config(),

@@ -2,7 +2,7 @@
 //! ρ0 g (H − Δx/2), with DBC and mDBC walls.
 
 use super::{config, mdbc, row, BoxErr, Case};
-use crate::core::{BoundaryModel, Solver, SolverConfig};
+use crate::core::{BoundaryModel, SolverConfig};
 use crate::kernels::WendlandC2;
 use crate::rheology::Newtonian;
 use crate::scenes::{HydrostaticTank, G};
@@ -26,7 +26,7 @@ pub(super) fn hydrostatic(quick: bool, notes: &mut String) -> Result<Case, BoxEr
                 depth: 0.2,
                 width: 0.1,
             };
-            let mut s = Solver::new(
+            let mut s = super::new_solver(
                 tank.build::<Newtonian>()?,
                 WendlandC2::new(1.5 * tank.dx)?,
                 SolverConfig {

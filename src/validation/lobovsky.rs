@@ -2,7 +2,7 @@
 //! the experiment, and a plot of the pressure series.
 
 use super::{config, mdbc, row, BoxErr, Case};
-use crate::core::{BoundaryModel, Solver, SolverConfig};
+use crate::core::{BoundaryModel, SolverConfig};
 use crate::io::image::{line_plot, PlotOptions, Series, SeriesStyle};
 use crate::kernels::WendlandC2;
 use crate::reference::{lobovsky_pressure, Impact};
@@ -50,7 +50,7 @@ pub(super) fn lobovsky(
     ] {
         for &n in &ns {
             let case = Lobovsky { dx: h / n as f64 };
-            let mut s = Solver::new(
+            let mut s = super::new_solver(
                 case.build::<Newtonian>()?,
                 WendlandC2::new(1.5 * case.dx)?,
                 SolverConfig {

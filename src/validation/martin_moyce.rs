@@ -19,7 +19,7 @@ fn martin_moyce_run<K: Kernel<2>>(
     cfg: SolverConfig,
     mls: bool,
 ) -> Result<(Row, f64), BoxErr> {
-    let mut s = Solver::new(scene, kernel, cfg)?;
+    let mut s = super::new_solver(scene, kernel, cfg)?;
     if mls {
         s = s.with_density_filter(Box::new(Mls::new(30)?));
     }

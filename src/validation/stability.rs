@@ -14,7 +14,7 @@ pub(super) fn stability(steps: usize) -> Result<String, BoxErr> {
     let dx = 0.005;
     for ratio in [1.0, 1.5, 2.5, 10.0] {
         for mls in [true, false] {
-            let mut s = Solver::new(
+            let mut s = super::new_solver(
                 TwoLayerTank { dx, ratio }.build::<Newtonian>()?,
                 WendlandC2::new(1.5 * dx)?,
                 config(),

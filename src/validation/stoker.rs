@@ -1,7 +1,7 @@
 //! Dam break over a wet bed: the bore front against Stoker's solution.
 
 use super::{config, mdbc, row, BoxErr, Case};
-use crate::core::{Integrator, Solver, SolverConfig};
+use crate::core::{Integrator, SolverConfig};
 use crate::kernels::WendlandC2;
 use crate::reference::Stoker;
 use crate::rheology::Newtonian;
@@ -47,7 +47,7 @@ pub(super) fn stoker(quick: bool, notes: &mut String) -> Result<Case, BoxErr> {
             (true, true) => "PEO layer 0.018 m, verlet, mDBC",
             (false, true) => "PEO layer 0.018 m, symplectic, mDBC",
         };
-        let mut s = Solver::new(
+        let mut s = super::new_solver(
             case.build::<Newtonian>()?,
             WendlandC2::new(1.5 * case.dx)?,
             cfg,

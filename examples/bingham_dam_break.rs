@@ -73,6 +73,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     case.tank_length = args.tank_length.unwrap_or(case.default_tank_length());
     let t_end = args.common.t_end_or(1.0, 0.8);
     let config = SolverConfig {
+        precision: args.common.precision(),
         integrator: Integrator::Symplectic,
         artificial_viscosity: 0.01,
         density_diffusion: Some(0.1),

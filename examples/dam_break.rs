@@ -82,6 +82,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         IntegratorChoice::Symplectic
     });
     let config = SolverConfig {
+        precision: args.common.precision(),
         integrator: integrator.integrator(),
         cfl: 0.2,
         artificial_viscosity: args.alpha,

@@ -48,6 +48,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     let case = SphericTest2::new(dx);
     let h = args.h_factor.unwrap_or(1.3) * dx;
     let config = SolverConfig {
+        precision: args.common.precision(),
         cfl: 0.2,
         artificial_viscosity: 0.02,
         density_diffusion: Some(0.1),
@@ -91,6 +92,7 @@ fn dualsphysics(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
     let t_end = args.common.t_end_or(DsphDamBreak3d::TIME_MAX, 0.2);
     let h = args.h_factor.unwrap_or(3f64.sqrt()) * case.dx;
     let config = SolverConfig {
+        precision: args.common.precision(),
         boundary: args.common.boundary_or(BoundaryModel::Dbc),
         ..DsphDamBreak3d::config()
     };

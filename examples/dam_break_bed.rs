@@ -54,6 +54,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     let t_end = args.common.t_end_or(1.0, 0.3);
     case.bed = args.bed.bed();
     let config = SolverConfig {
+        precision: args.common.precision(),
         integrator: args.integrator.integrator(),
         artificial_viscosity: 0.02,
         density_diffusion: Some(0.1),

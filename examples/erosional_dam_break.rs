@@ -53,6 +53,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     case.suspension = !args.no_suspension;
     let t_end = args.common.t_end_or(1.25, 0.25);
     let config = SolverConfig {
+        precision: args.common.precision(),
         artificial_viscosity: 0.02,
         density_diffusion: Some(0.1),
         boundary: args.common.boundary_or(BoundaryModel::Dbc),

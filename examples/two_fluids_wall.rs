@@ -73,6 +73,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     let h = 1.5 * case.dx;
     let common_dt = (args.dt == "common").then(|| case.common_time_step(h));
     let config = SolverConfig {
+        precision: args.common.precision(),
         integrator: Integrator::Symplectic,
         artificial_viscosity: args.artificial_viscosity,
         density_diffusion: Some(0.1),

@@ -28,10 +28,10 @@
 //! The common options: `--dx <m>`, `--t-end <s>`, `--out <dir>` (default
 //! `out/<example>`), `--kernel wendland|cubic`, `--quick`, `--threads N`,
 //! `--boundary dbc|mdbc|mdbc-freeslip`, `--memory-limit 8GB|none|available`,
-//! `--frames N`, `--no-vtk`, `--gif`, `--gif-every <ms>`. Unknown options and malformed values are
+//! `--f32`, `--frames N`, `--no-vtk`, `--gif`, `--gif-every <ms>`. Unknown options and malformed values are
 //! refused by clap with the option's name and the value.
 
-use crate::core::{BoundaryModel, DensityFilter, Integrator, MemoryLimit, Mls, Shepard};
+use crate::core::{BoundaryModel, DensityFilter, Integrator, MemoryLimit, Mls, Precision, Shepard};
 use crate::runner::{GifOptions, Runner};
 use crate::threads::{init_global_pool, ThreadSetupError};
 use std::path::PathBuf;
@@ -121,6 +121,10 @@ pub struct CommonArgs {
     /// Memory the scene may use: a size (8GB, 512MiB), none, or available.
     #[arg(long, value_name = "SIZE")]
     pub memory_limit: Option<MemoryLimit>,
+    /// The pair sweep in single precision (`Precision::F32`; positions and
+    /// integration stay `f64`).
+    #[arg(long)]
+    pub f32: bool,
     /// Number of VTK frames.
     #[arg(
         long,
@@ -172,6 +176,15 @@ impl CommonArgs {
     pub fn apply(&self, runner: &mut Runner) {
         runner.frames = self.vtk_frames();
         runner.gif = self.gif.then(|| GifOptions::every(1e-3 * self.gif_every));
+    }
+
+    /// `--f32`: the pair sweep's arithmetic.
+    pub fn precision(&self) -> Precision {
+        if self.f32 {
+            Precision::F32
+        } else {
+            Precision::F64
+        }
     }
 
     /// `--boundary`, or `default`.

@@ -688,6 +688,11 @@ fn malformed_files_are_refused_with_the_place_named() {
             vec!["solver.viscous_form", "\"full_stress\"", "stress"],
         ),
         (
+            "unknown precision",
+            format!("{BASE}\n[solver]\nprecision = \"f16\"\n"),
+            vec!["solver.precision", "\"f32\"", "f16"],
+        ),
+        (
             "full-stress form under the explicit step",
             format!("{BASE}\n[solver]\nviscous_form = \"full_stress\"\n"),
             vec!["[solver]", "viscous_form", "implicit"],

@@ -1,7 +1,7 @@
 //! Observables: per-phase front, height, energy and mass; level and
 //! pressure probes; CSV gauge files; the one-line run summary.
 
-use crate::config::{BoundaryModel, Integrator};
+use crate::config::{BoundaryModel, Integrator, Precision};
 use crate::solver::Solver;
 use nalgebra::SVector;
 use sph_eos::Eos;
@@ -283,6 +283,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             threads: self.threads(),
             evaluations_per_step: self.evaluations_per_step(),
             integrator: self.config().integrator,
+            precision: self.config().precision,
         }
     }
 }
@@ -304,6 +305,8 @@ pub struct RunSummary {
     pub evaluations_per_step: usize,
     /// Time integration scheme.
     pub integrator: Integrator,
+    /// The pair sweep's arithmetic (named in the line when `f32`).
+    pub precision: Precision,
 }
 
 impl RunSummary {
@@ -320,7 +323,7 @@ impl fmt::Display for RunSummary {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
-            "particles {}, steps {}, simulated {:.4} s, wall {:.2} s, {:.0} ns/particle/step ({}, {} force evaluations/step), threads {}",
+            "particles {}, steps {}, simulated {:.4} s, wall {:.2} s, {:.0} ns/particle/step ({}, {} force evaluations/step{}), threads {}",
             self.particles,
             self.steps,
             self.simulated_time,
@@ -332,6 +335,10 @@ impl fmt::Display for RunSummary {
                     format!("Verlet, Euler every {euler_interval} steps"),
             },
             self.evaluations_per_step,
+            match self.precision {
+                Precision::F64 => "",
+                Precision::F32 => ", pair sweep in f32",
+            },
             self.threads
         )
     }

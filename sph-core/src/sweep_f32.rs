@@ -31,8 +31,9 @@
 //!   one thread 1.07× *slower* than two `f64` lanes, the runs of a few
 //!   candidates leaving the extra lanes idle while the loads, stores and
 //!   loop overhead per chunk stayed; eight lanes (256-bit, one instruction
-//!   per operation on this CPU) ran it 0.94×, the 3-D preset 0.76× and
-//!   `dam_break_bed` 0.86× of the `f64` wall time.
+//!   per operation on this CPU) ran it in 0.78× the `f64` wall time over
+//!   its whole 0.5 s, `dam_break_bed` (1 s) in 0.78× and the 3-D
+//!   `CaseDambreak` (1.6 s) in 0.75× (`docs/performance.md`).
 //!
 //! Written by hand because it is the `f64` pair loop (`sweep::pair_sums`)
 //! at another width: a generic lane type would have to abstract `wide`'s
@@ -102,6 +103,8 @@ pub(crate) struct Packed32<const D: usize> {
     volume: Vec<f32>,
     pressure: Vec<f32>,
     density: Vec<f32>,
+    /// `ρ − ρ0` of the particle's phase (0 on walls), for the δ-SPH term.
+    excess: Vec<f32>,
     inv_density: Vec<f32>,
     mass: Vec<f32>,
     viscosity: Vec<f32>,
@@ -149,6 +152,7 @@ impl<const D: usize> SinglePrecision<D> {
                 volume: v(),
                 pressure: v(),
                 density: v(),
+                excess: v(),
                 inv_density: v(),
                 mass: v(),
                 viscosity: v(),
@@ -166,18 +170,31 @@ impl<const D: usize> SinglePrecision<D> {
     }
 
     /// Number of `f32` arrays (for the memory report).
-    pub const ARRAYS: usize = 2 * D + 8 + 2 * D + 3;
+    pub const ARRAYS: usize = 2 * D + 9 + 2 * D + 3;
 }
 
 /// Rounds every array of `pk` the sweep reads into `out` (first `n`
 /// entries), in the parts of the other passes (see `parts`).
-fn round_packed<const D: usize>(pk: &Packed<D>, out: &mut Packed32<D>, n: usize, visc: bool) {
+/// With `rest` (the phases' rest densities, when δ-SPH is on), also each
+/// fluid particle's `ρ − ρ0`, rounded from its `f64` value: the δ-SPH term
+/// reads `ρ_b − ρ_a`, whose hydrostatic part over one spacing
+/// (`ρ0 g Δx/c0²`, 0.01 kg/m³ in a tank 0.1 m deep) is a few `f32` ulps of
+/// ρ itself, so the difference of the rounded densities would miss it by
+/// several per cent; the difference of the rounded excesses does not.
+fn round_packed<const D: usize>(
+    pk: &Packed<D>,
+    out: &mut Packed32<D>,
+    n: usize,
+    visc: bool,
+    rest: Option<&[f64]>,
+) {
     let Packed32 {
         vel,
         visc_vel,
         volume,
         pressure,
         density,
+        excess,
         inv_density,
         mass,
         viscosity,
@@ -202,6 +219,20 @@ fn round_packed<const D: usize>(pk: &Packed<D>, out: &mut Packed32<D>, n: usize,
     pairs.push((&mut alpha_c[..n], &pk.alpha_c[..n]));
     pairs.push((&mut tag[..n], &pk.tag[..n]));
     convert_in_parts(pairs, n, |o: &mut f32, &x: &f64| *o = x as f32);
+    if let Some(rest) = rest {
+        let len = part_len(n);
+        run_parts(excess[..n].chunks_mut(len).enumerate(), |(c, chunk)| {
+            for (j, o) in chunk.iter_mut().enumerate() {
+                let k = c * len + j;
+                let tag = pk.tag[k];
+                *o = if tag >= 0.0 {
+                    (pk.density[k] - rest[tag as usize]) as f32
+                } else {
+                    0.0
+                };
+            }
+        });
+    }
 }
 
 /// Runs `f(out[k], src[k])` over every pair of arrays, cut into the parts
@@ -322,6 +353,7 @@ struct Run32<'a, const D: usize> {
     volume: &'a [f32],
     pressure: &'a [f32],
     density: &'a [f32],
+    excess: &'a [f32],
     inv_density: &'a [f32],
     mass: &'a [f32],
     viscosity: &'a [f32],
@@ -339,6 +371,7 @@ impl<'a, const D: usize> Run32<'a, D> {
             volume: &p.volume[..e],
             pressure: &p.pressure[..e],
             density: &p.density[..e],
+            excess: &p.excess[..e],
             inv_density: &p.inv_density[..e],
             mass: &p.mass[..e],
             viscosity: &p.viscosity[..e],
@@ -361,7 +394,13 @@ pub(crate) fn sweep_f32<K: Kernel<D>, const D: usize>(
         inp.prm.delta > 0.0,
         inp.prm.xsph > 0.0,
     );
-    round_packed(inp.pk, &mut sp.packed, n, visc);
+    round_packed(
+        inp.pk,
+        &mut sp.packed,
+        n,
+        visc,
+        delta.then_some(inp.rest_density),
+    );
     let SinglePrecision { packed, sums: s32 } = sp;
     let run = Run32::new(inp.pk, packed, n);
     let load = {
@@ -524,6 +563,7 @@ fn pair_sums<
         (f32x8::ZERO, f32x8::ZERO)
     };
     let tag_av = s(tag_a);
+    let excess_a = s(p.excess[ka]);
     let pos_a: [f64; D] = std::array::from_fn(|d| p.pos[d][ka]);
     let va: [f32x8; D] = std::array::from_fn(|d| s(p.vel[d][ka]));
     let vva: [f32x8; D] = std::array::from_fn(|d| s(p.visc_vel[d][ka]));
@@ -619,8 +659,10 @@ fn pair_sums<
                 if use_delta || use_xsph {
                     let same = tag_b.simd_eq(tag_av);
                     if use_delta {
-                        let u =
-                            same.select(diff_coef * ((rhob - rhoa) - hydro * r[z]), f32x8::ZERO);
+                        let u = same.select(
+                            diff_coef * ((load(p.excess, k) - excess_a) - hydro * r[z]),
+                            f32x8::ZERO,
+                        );
                         dpa += u;
                         dpb -= u;
                     }

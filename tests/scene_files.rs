@@ -9,7 +9,7 @@ use sph::eos::Tait;
 use sph::kernels::{Kernel, WendlandC2};
 use sph::rheology::{Bingham, Newtonian, Rheology};
 use sph::runner::Runner;
-use sph::scene_file::{check, run, RunOptions, SceneFile};
+use sph::scene_file::{check, compare, run, RunOptions, SceneFile};
 use sph::scenes::{BedKind, BinghamColumn, DamBreakBed, MartinMoyce};
 use std::path::{Path, PathBuf};
 
@@ -938,4 +938,34 @@ fn a_failing_file_run_checkpoints_its_last_good_state() {
         .clone();
     assert_eq!(first.to_string(), second.to_string());
     std::fs::remove_dir_all(&out).unwrap();
+}
+
+/// `compare` runs A and B over the same simulated time: with B in `f32`
+/// both take the same number of steps here and both summaries name their
+/// arithmetic; a B of another rheology type is refused by name, and so
+/// are zero blocks.
+#[test]
+fn compare_times_two_variants_over_the_same_run() {
+    let path = Path::new("base.toml");
+    let a = SceneFile::parse(BASE, path, &[]).unwrap();
+    let b = SceneFile::parse(BASE, path, &["solver.precision=\"f32\"".to_string()]).unwrap();
+    let r = compare(&a, &b, path, 4).unwrap();
+    assert_eq!(r.block_ratios.len(), 4);
+    assert!(r.walls.iter().all(|w| *w > 0.0), "{:?}", r.walls);
+    assert!(r.ratio().is_finite() && r.ratio() > 0.0);
+    let [q1, med, q3] = r.quartiles();
+    assert!(q1 <= med && med <= q3, "{q1} {med} {q3}");
+    assert!(!r.summaries[0].contains("f32"), "{}", r.summaries[0]);
+    assert!(r.summaries[1].contains("pair sweep in f32"), "{}", r.summaries[1]);
+    let steps = |s: &str| s.split("steps ").nth(1).unwrap().split(',').next().unwrap().to_string();
+    assert_eq!(steps(&r.summaries[0]), steps(&r.summaries[1]));
+    let bingham = BASE.replace(
+        "rheology = { model = \"newtonian\", viscosity = 1e-3 }",
+        "rheology = { model = \"bingham\", viscosity = 1e-3, yield_stress = 1.0 }",
+    );
+    let c = SceneFile::parse(&bingham, path, &[]).unwrap();
+    let e = compare(&a, &c, path, 4).unwrap_err().to_string();
+    assert!(e.contains("rheology"), "{e}");
+    let e = compare(&a, &b, path, 0).unwrap_err().to_string();
+    assert!(e.contains("blocks") && e.contains('0'), "{e}");
 }

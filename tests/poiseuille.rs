@@ -6,19 +6,8 @@ use sph::eos::Tait;
 use sph::kernels::WendlandC2;
 use sph::rheology::Newtonian;
 use sph::scenes::Channel;
-use std::f64::consts::PI;
 
-/// u(y, t) for plates at y = 0 and y = L, body force F, from rest.
-fn analytic(y: f64, t: f64, f: f64, nu: f64, l: f64) -> f64 {
-    let mut u = f / (2.0 * nu) * y * (l - y);
-    for n in 0..200 {
-        let k = (2 * n + 1) as f64;
-        u -= 4.0 * f * l * l / (nu * PI.powi(3) * k.powi(3))
-            * (k * PI * y / l).sin()
-            * (-k * k * PI * PI * nu * t / (l * l)).exp();
-    }
-    u
-}
+use crate::common::poiseuille_u as analytic;
 
 /// L2 error of the row-averaged x velocity against the analytic profile,
 /// relative to `scale`.

@@ -4,7 +4,7 @@
 //! rounding), the Poiseuille start-up (the laminar term), and the same
 //! bits on one and two threads.
 
-use crate::common::{assert_same_state, A};
+use crate::common::{assert_same_state, poiseuille_u as analytic, A};
 use nalgebra::Vector2;
 use sph::core::{Precision, Solver, SolverConfig};
 use sph::eos::Tait;
@@ -144,19 +144,6 @@ fn tank_at_rest(precision: Precision) -> (f64, f64) {
         .map(|i| p.velocity[i].norm())
         .fold(0.0, f64::max);
     (p_sum / p_n as f64, speed)
-}
-
-/// u(y, t) of the start-up Poiseuille flow (as in `poiseuille.rs`).
-fn analytic(y: f64, t: f64, f: f64, nu: f64, l: f64) -> f64 {
-    use std::f64::consts::PI;
-    let mut u = f / (2.0 * nu) * y * (l - y);
-    for n in 0..200 {
-        let k = (2 * n + 1) as f64;
-        u -= 4.0 * f * l * l / (nu * PI.powi(3) * k.powi(3))
-            * (k * PI * y / l).sin()
-            * (-k * k * PI * PI * nu * t / (l * l)).exp();
-    }
-    u
 }
 
 /// The laminar term in `f32`: the start-up profile of Morris et al. (1997)

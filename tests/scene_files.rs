@@ -956,8 +956,20 @@ fn compare_times_two_variants_over_the_same_run() {
     let [q1, med, q3] = r.quartiles();
     assert!(q1 <= med && med <= q3, "{q1} {med} {q3}");
     assert!(!r.summaries[0].contains("f32"), "{}", r.summaries[0]);
-    assert!(r.summaries[1].contains("pair sweep in f32"), "{}", r.summaries[1]);
-    let steps = |s: &str| s.split("steps ").nth(1).unwrap().split(',').next().unwrap().to_string();
+    assert!(
+        r.summaries[1].contains("pair sweep in f32"),
+        "{}",
+        r.summaries[1]
+    );
+    let steps = |s: &str| {
+        s.split("steps ")
+            .nth(1)
+            .unwrap()
+            .split(',')
+            .next()
+            .unwrap()
+            .to_string()
+    };
     assert_eq!(steps(&r.summaries[0]), steps(&r.summaries[1]));
     let bingham = BASE.replace(
         "rheology = { model = \"newtonian\", viscosity = 1e-3 }",

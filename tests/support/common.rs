@@ -58,3 +58,16 @@ pub fn assert_same_state<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
         );
     }
 }
+
+/// u(y, t) for plates at y = 0 and y = L, body force F, from rest.
+#[allow(dead_code)] // used by the integration binary, not by `threads`
+pub fn poiseuille_u(y: f64, t: f64, f: f64, nu: f64, l: f64) -> f64 {
+    let mut u = f / (2.0 * nu) * y * (l - y);
+    for n in 0..200 {
+        let k = (2 * n + 1) as f64;
+        u -= 4.0 * f * l * l / (nu * std::f64::consts::PI.powi(3) * k.powi(3))
+            * (k * std::f64::consts::PI * y / l).sin()
+            * (-k * k * std::f64::consts::PI * std::f64::consts::PI * nu * t / (l * l)).exp();
+    }
+    u
+}

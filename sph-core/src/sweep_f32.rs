@@ -218,12 +218,27 @@ fn round_packed<const D: usize>(
     pairs.push((&mut mass[..n], &pk.mass[..n]));
     pairs.push((&mut alpha_c[..n], &pk.alpha_c[..n]));
     pairs.push((&mut tag[..n], &pk.tag[..n]));
-    convert_in_parts(pairs, n, |o: &mut f32, &x: &f64| *o = x as f32);
-    if let Some(rest) = rest {
-        let len = part_len(n);
-        run_parts(excess[..n].chunks_mut(len).enumerate(), |(c, chunk)| {
-            for (j, o) in chunk.iter_mut().enumerate() {
-                let k = c * len + j;
+    // One pass with the conversions (no second wake-up of the pool).
+    let len = part_len(n);
+    let mut parts: Vec<(usize, Vec<(&mut [f32], &[f64])>, &mut [f32])> = excess[..n]
+        .chunks_mut(len)
+        .enumerate()
+        .map(|(c, e)| (c * len, Vec::new(), e))
+        .collect();
+    for (out, src) in pairs {
+        for (c, (o, s)) in out.chunks_mut(len).zip(src.chunks(len)).enumerate() {
+            parts[c].1.push((o, s));
+        }
+    }
+    run_parts(parts.into_iter(), |(k0, pairs, excess)| {
+        for (o, s) in pairs {
+            for (o, &s) in o.iter_mut().zip(s.iter()) {
+                *o = s as f32;
+            }
+        }
+        if let Some(rest) = rest {
+            for (j, o) in excess.iter_mut().enumerate() {
+                let k = k0 + j;
                 let tag = pk.tag[k];
                 *o = if tag >= 0.0 {
                     (pk.density[k] - rest[tag as usize]) as f32
@@ -231,8 +246,8 @@ fn round_packed<const D: usize>(
                     0.0
                 };
             }
-        });
-    }
+        }
+    });
 }
 
 /// Runs `f(out[k], src[k])` over every pair of arrays, cut into the parts

@@ -220,7 +220,7 @@ fn round_packed<const D: usize>(
     pairs.push((&mut tag[..n], &pk.tag[..n]));
     // One pass with the conversions (no second wake-up of the pool).
     let len = part_len(n);
-    let mut parts: Vec<(usize, Vec<(&mut [f32], &[f64])>, &mut [f32])> = excess[..n]
+    let mut parts: Vec<RoundPart<'_>> = excess[..n]
         .chunks_mut(len)
         .enumerate()
         .map(|(c, e)| (c * len, Vec::new(), e))
@@ -249,6 +249,10 @@ fn round_packed<const D: usize>(
         }
     });
 }
+
+/// One part of [`round_packed`]'s pass: its first index, its pieces of the
+/// arrays to round, and its piece of the excesses.
+type RoundPart<'a> = (usize, Vec<(&'a mut [f32], &'a [f64])>, &'a mut [f32]);
 
 /// Runs `f(out[k], src[k])` over every pair of arrays, cut into the parts
 /// of the other passes (one part per thread, every array at once).

@@ -32,7 +32,7 @@
 //!   candidates leaving the extra lanes idle while the loads, stores and
 //!   loop overhead per chunk stayed; eight lanes (256-bit, one instruction
 //!   per operation on this CPU) ran it in 0.78× the `f64` wall time over
-//!   its whole 0.5 s, `dam_break_bed` (1 s) in 0.78× and the 3-D
+//!   its whole 0.5 s, `dam_break_bed` (1 s) in 0.84× and the 3-D
 //!   `CaseDambreak` (1.6 s) in 0.75× (`docs/performance.md`).
 //!
 //! Written by hand because it is the `f64` pair loop (`sweep::pair_sums`)

@@ -57,8 +57,10 @@ fn single_precision_dam_break_front_follows_martin_and_moyce_as_f64_does() {
     }
     // The option is not a no-op: the rounding shows in every fluid
     // particle's position (walls do not move).
-    let fluid = dam_break(A / 20.0, None, Precision::F64)
-        .particles()
+    let fluid = MartinMoyce { dx: A / 20.0, a: A }
+        .build::<Newtonian>()
+        .unwrap()
+        .particles
         .kind
         .iter()
         .filter(|k| k.is_fluid())

@@ -175,6 +175,7 @@ impl<const D: usize> SinglePrecision<D> {
 
 /// Rounds every array of `pk` the sweep reads into `out` (first `n`
 /// entries), in the parts of the other passes (see `parts`).
+///
 /// With `rest` (the phases' rest densities, when δ-SPH is on), also each
 /// fluid particle's `ρ − ρ0`, rounded from its `f64` value: the δ-SPH term
 /// reads `ρ_b − ρ_a`, whose hydrostatic part over one spacing

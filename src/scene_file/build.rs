@@ -1019,7 +1019,8 @@ pub fn compare(
             .collect();
         m.sort();
         m.dedup();
-        (f.scene.dimension, f.solver.kernel.clone(), m)
+        let kernel = f.solver.kernel.clone().unwrap_or_else(|| "wendland".into());
+        (f.scene.dimension, kernel, m)
     };
     if models(a) != models(b) {
         return Err(case_b

@@ -191,6 +191,20 @@ impl Precision {
     }
 }
 
+/// The order of particles inside a cell when storage is reordered.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum CellOrder {
+    /// The previous storage order (a stable sort by cell). The default.
+    #[default]
+    Storage,
+    /// By particle id. The order, and so every sum of a step, then depends
+    /// only on which particles are present and where, not on the history
+    /// of the storage order: a subdomain that holds every particle within
+    /// reach of its own sums them in the same order as the whole domain
+    /// does (the distributed driver, `sph-mpi`, relies on it).
+    Id,
+}
+
 /// Numerical options of the solver. Physical parameters live in the
 /// materials; this holds what is numerics.
 #[derive(Debug, Clone, PartialEq)]
@@ -235,6 +249,9 @@ pub struct SolverConfig {
     pub viscous_form: ViscousForm,
     /// The arithmetic of the pair sweep ([`Precision::F64`] by default).
     pub precision: Precision,
+    /// The order inside a cell at a reorder ([`CellOrder::Storage`] by
+    /// default).
+    pub cell_order: CellOrder,
 }
 
 impl Default for SolverConfig {
@@ -257,6 +274,7 @@ impl Default for SolverConfig {
             viscous_step: ViscousStep::Explicit,
             viscous_form: ViscousForm::Morris,
             precision: Precision::F64,
+            cell_order: CellOrder::Storage,
         }
     }
 }

@@ -114,6 +114,29 @@ impl<const D: usize> Packed<D> {
     /// Number of `f64` arrays (for the memory report).
     pub const ARRAYS: usize = 3 * D + 8;
 
+    /// As [`new`](Self::new)`(n)`, keeping the allocations (see `refit`).
+    pub fn resize(&mut self, n: usize) {
+        use crate::parts::refit;
+        for d in 0..D {
+            refit(&mut self.pos[d], n, POS_PAD);
+            refit(&mut self.vel[d], n, LANES);
+            refit(&mut self.visc_vel[d], n, LANES);
+        }
+        for v in [
+            &mut self.volume,
+            &mut self.pressure,
+            &mut self.density,
+            &mut self.inv_density,
+            &mut self.mass,
+            &mut self.viscosity,
+            &mut self.alpha_c,
+            &mut self.tag,
+        ] {
+            refit(v, n, LANES);
+        }
+        refit(&mut self.fluid_before, n, 1);
+    }
+
     /// Every array over its first `n + LANES − 1` entries (one common
     /// length), so that loops load lanes with one bounds check per chunk
     /// for all arrays.

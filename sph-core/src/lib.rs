@@ -58,7 +58,7 @@ mod sweep_f32;
 mod wall_geometry;
 
 pub use config::{
-    BoundaryModel, Integrator, Precision, Slip, SolverConfig, ViscousForm, ViscousStep,
+    BoundaryModel, CellOrder, Integrator, Precision, Slip, SolverConfig, ViscousForm, ViscousStep,
 };
 pub use cost_log::{CostWindow, STEPS_PER_CHUNK};
 pub use error::{CheckpointError, SceneError, SolverError};

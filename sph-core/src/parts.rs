@@ -23,6 +23,16 @@
 
 use std::sync::Mutex;
 
+/// Resizes a padded per-particle array (`n` entries, then `pad` zeros)
+/// to `n_new` entries: the first entries keep their values (scratch the
+/// next pass overwrites), new entries and the padding are zero, as in an
+/// array allocated for `n_new` particles, and the allocation is kept.
+pub(crate) fn refit<T: Copy + Default>(v: &mut Vec<T>, n_new: usize, pad: usize) {
+    let keep = v.len().saturating_sub(pad).min(n_new);
+    v.truncate(keep);
+    v.resize(n_new + pad, T::default());
+}
+
 /// Most parts a pass is cut into.
 pub(crate) const MAX_PARTS: usize = 8;
 

@@ -39,7 +39,7 @@
 mod checkpoint;
 pub use checkpoint::CHECKPOINT_VERSION;
 
-use crate::config::{BoundaryModel, Integrator, Precision, SolverConfig, ViscousStep};
+use crate::config::{BoundaryModel, CellOrder, Integrator, Precision, SolverConfig, ViscousStep};
 use crate::cost_log::{CostLog, CostWindow};
 use crate::error::SolverError;
 use crate::filter::{DensityFilter, FilterOutcome, FilterSample, NoFilter};
@@ -221,6 +221,9 @@ struct Ctx<'a, K, E, R, const D: usize> {
     id: &'a [u32],
     /// Ghost offsets by particle id (empty without mDBC).
     wall_ghost: &'a [SVector<f64, D>],
+    /// Halo particles (storage order; empty: none): their rates are
+    /// computed, but they do not count for the time step.
+    halo: &'a [bool],
     gravity: SVector<f64, D>,
     any_viscosity: bool,
 }
@@ -306,6 +309,13 @@ pub struct Solver<K, E, R, const D: usize> {
     mdbc: MdbcState<D>,
     /// The implicit viscous step's system and counters.
     implicit: ImplicitViscosity<D>,
+    /// Halo particles in storage order ([`replace_particles`](Self::replace_particles);
+    /// empty: none).
+    halo: Vec<bool>,
+    /// The time step a [`begin_step`](Self::begin_step) found, its wall
+    /// time and the band counters before it, until its
+    /// [`finish_step`](Self::finish_step).
+    pending: Option<Pending>,
 }
 
 impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
@@ -314,6 +324,26 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         scene: Scene<D, E, R>,
         kernel: K,
         config: SolverConfig,
+    ) -> Result<Self, SolverError> {
+        let (mut fluid_lo, mut fluid_hi) = (scene.domain_max, scene.domain_min);
+        for (x, kind) in scene.particles.position.iter().zip(&scene.particles.kind) {
+            if kind.is_fluid() {
+                fluid_lo = fluid_lo.inf(x);
+                fluid_hi = fluid_hi.sup(x);
+            }
+        }
+        Self::with_fluid_extent(scene, kernel, config, (fluid_lo, fluid_hi))
+    }
+
+    /// As [`new`](Self::new), with the box the fluid spans given rather
+    /// than found in `scene` (it picks the axis the sweep's bands cut; see
+    /// the grid's module doc). A subdomain of a distributed run passes the
+    /// whole domain's, so that every subdomain cuts its bands alike.
+    pub fn with_fluid_extent(
+        scene: Scene<D, E, R>,
+        kernel: K,
+        config: SolverConfig,
+        (fluid_lo, fluid_hi): (SVector<f64, D>, SVector<f64, D>),
     ) -> Result<Self, SolverError> {
         config.validate()?;
         let support = kernel.support_radius();
@@ -422,13 +452,6 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             .any(|m| m.rheology.max_viscosity() > 0.0);
         // The sweep's bands cut the axis the fluid spans the most cells of
         // (3-D; see the grid's module doc).
-        let (mut fluid_lo, mut fluid_hi) = (scene.domain_max, scene.domain_min);
-        for (x, kind) in scene.particles.position.iter().zip(&scene.particles.kind) {
-            if kind.is_fluid() {
-                fluid_lo = fluid_lo.inf(x);
-                fluid_hi = fluid_hi.sup(x);
-            }
-        }
         let slow = NeighbourGrid::widest_axis(&fluid_lo, &fluid_hi, support);
         let mut s = Self {
             kernel,
@@ -488,12 +511,15 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             cost: CostLog::default(),
             mdbc: MdbcState::default(),
             implicit: ImplicitViscosity::default(),
+            halo: Vec::new(),
+            pending: None,
         };
         if matches!(s.config.boundary, BoundaryModel::Mdbc { .. }) {
-            if scene.wall_ghost.len() != n {
+            let ids = s.particles.id.iter().map(|&i| i as usize + 1).max();
+            if scene.wall_ghost.len() < ids.unwrap_or(0) {
                 return Err(SolverError::InvalidConfig {
                     name: "scene.wall_ghost",
-                    requirement: "one ghost offset per particle (as the scene builder makes)",
+                    requirement: "one ghost offset per particle id (as the scene builder makes)",
                     value: scene.wall_ghost.len() as f64,
                 });
             }
@@ -541,6 +567,114 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         self.update_overburden();
         self.in_pool(|s| s.evaluate_state(false, true))
             .map_err(crate::error::CheckpointError::Solver)
+    }
+
+    /// Replaces the particles between two steps: a distributed run's
+    /// subdomain takes its own particles and the halo it received each
+    /// step. `halo` marks the halo particles (empty: none), whose rates are
+    /// computed but do not count for the time step; `neighbours` is each
+    /// particle's neighbour count at the last evaluation (read by the
+    /// modified dynamic boundaries to skip dry walls). Every per-particle
+    /// array is resized keeping its allocation; the time, the step count
+    /// and the counters stay. With [`CellOrder::Id`] and a reorder every
+    /// step, the next step does not depend on the order given.
+    pub fn replace_particles(
+        &mut self,
+        particles: Particles<D>,
+        halo: Vec<bool>,
+        neighbours: &[u32],
+    ) -> Result<(), SolverError> {
+        let n = particles.len();
+        let p = &particles;
+        let lengths = [
+            p.velocity.len(),
+            p.density.len(),
+            p.mass.len(),
+            p.phase.len(),
+            p.kind.len(),
+            p.motion.len(),
+            p.id.len(),
+            p.velocity_prev.len(),
+            p.density_prev.len(),
+            neighbours.len(),
+        ];
+        let bad = |name: &'static str, requirement: &'static str, value: f64| {
+            Err(SolverError::InvalidConfig {
+                name,
+                requirement,
+                value,
+            })
+        };
+        if let Some(&l) = lengths.iter().find(|&&l| l != n) {
+            return bad(
+                "particles",
+                "arrays of one length (positions, velocities, ..., neighbour counts)",
+                l as f64,
+            );
+        }
+        if !halo.is_empty() && halo.len() != n {
+            return bad("halo", "empty or one flag per particle", halo.len() as f64);
+        }
+        if let Some(&ph) = p
+            .phase
+            .iter()
+            .find(|&&ph| ph as usize >= self.materials.len())
+        {
+            return bad("particle phase", "a material of the scene", ph as f64);
+        }
+        for i in 0..n {
+            if p.kind[i] == ParticleKind::MovingWall && p.motion[i] as usize >= self.motions.len() {
+                return bad(
+                    "particle motion",
+                    "a motion of the scene",
+                    p.motion[i] as f64,
+                );
+            }
+            if !self.mdbc.ghost.is_empty() && p.id[i] as usize >= self.mdbc.ghost.len() {
+                return bad(
+                    "particle id",
+                    "below the number of ghost offsets (mDBC)",
+                    p.id[i] as f64,
+                );
+            }
+        }
+        self.particles = particles;
+        self.halo = halo;
+        self.pending = None;
+        for v in [
+            &mut self.pressure,
+            &mut self.overburden,
+            &mut self.viscosity,
+        ] {
+            v.resize(n, 0.0);
+        }
+        for v in &mut self.visc_scratch {
+            crate::parts::refit(v, n, LANES);
+        }
+        self.packed.resize(n);
+        self.sums.resize(n);
+        self.single.resize(n);
+        if R::NEEDS_STRAIN_RATE {
+            self.gradients.resize(n);
+        }
+        self.rates.clear();
+        self.rates.extend(neighbours.iter().map(|&nb| Rates {
+            neighbours: nb,
+            ..Rates::default()
+        }));
+        self.rates_half.resize(n, Rates::default());
+        self.half.resize(n);
+        self.next.resize(n);
+        if !self.mdbc.ghost.is_empty() {
+            self.mdbc.cell_density.resize(n, 0.0);
+        }
+        self.set_fixed_viscosity();
+        Ok(())
+    }
+
+    /// Halo flags in storage order (empty: no halo).
+    pub fn halo(&self) -> &[bool] {
+        &self.halo
     }
 
     /// Replaces the density filter (default [`NoFilter`]).
@@ -814,7 +948,65 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
     }
 
     fn step_inner(&mut self) -> Result<f64, SolverError> {
-        let n = self.particles.len();
+        let dt = self.begin_inner()?;
+        self.finish_inner(dt)
+    }
+
+    /// The first part of a step, up to its time step: reorder, filter,
+    /// the evaluation of the current state and the time step its rates
+    /// allow (s). A distributed run takes the smallest over its subdomains
+    /// and passes it to [`finish_step`](Self::finish_step); with one
+    /// domain, `begin_step` then `finish_step(dt)` is [`step`](Self::step).
+    pub fn begin_step(&mut self) -> Result<f64, SolverError> {
+        let start = Instant::now();
+        let (busy, capacity) = (self.profile.band_busy, self.profile.band_capacity);
+        let r = self.in_pool(Self::begin_inner);
+        let wall = start.elapsed().as_secs_f64();
+        self.wall_time += wall;
+        self.pending = r.as_ref().ok().map(|&dt| Pending {
+            dt,
+            wall,
+            busy,
+            capacity,
+        });
+        r
+    }
+
+    /// The rest of the step that [`begin_step`](Self::begin_step) began,
+    /// with the time step `dt` (s): at most the one it returned, and above
+    /// zero.
+    pub fn finish_step(&mut self, dt: f64) -> Result<f64, SolverError> {
+        let Some(begun) = self.pending.take() else {
+            return Err(SolverError::InvalidConfig {
+                name: "finish_step",
+                requirement: "called once after a successful begin_step",
+                value: dt,
+            });
+        };
+        if !(dt > 0.0 && dt <= begun.dt) {
+            return Err(SolverError::InvalidConfig {
+                name: "dt",
+                requirement: "above 0 and at most the time step begin_step returned (s)",
+                value: dt,
+            });
+        }
+        self.limits.dt = dt;
+        let start = Instant::now();
+        let result = self.in_pool(|s| s.finish_inner(dt));
+        let wall = start.elapsed().as_secs_f64();
+        self.wall_time += wall;
+        if result.is_ok() {
+            self.cost.record(
+                self.time,
+                begun.wall + wall,
+                self.profile.band_busy - begun.busy,
+                self.profile.band_capacity - begun.capacity,
+            );
+        }
+        result
+    }
+
+    fn begin_inner(&mut self) -> Result<f64, SolverError> {
         if self.config.reorder_interval > 0 && self.step % self.config.reorder_interval as u64 == 0
         {
             self.reorder()?;
@@ -825,7 +1017,11 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             }
         }
         self.evaluate_current(true)?;
-        let dt = self.time_step()?;
+        self.time_step()
+    }
+
+    fn finish_inner(&mut self, dt: f64) -> Result<f64, SolverError> {
+        let n = self.particles.len();
         self.half.resize(n);
         self.next.resize(n);
         match self.config.integrator {
@@ -879,6 +1075,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             gravity,
             any_viscosity,
             mdbc,
+            halo,
             ..
         } = self;
         let ctx = Ctx {
@@ -891,6 +1088,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             kind: &particles.kind,
             id: &particles.id,
             wall_ghost: &mdbc.ghost,
+            halo,
             gravity: *gravity,
             any_viscosity: *any_viscosity,
         };
@@ -1380,8 +1578,15 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             .map_err(|e| self.left_domain(e.particle, &self.particles.position))?;
         // Serial (see `keep_pool_awake`).
         keep_pool_awake(|| {
-            let order = self.grid.cell_order().to_vec();
+            let mut order = self.grid.cell_order().to_vec();
+            if self.config.cell_order == CellOrder::Id {
+                let (cell, id) = (self.grid.cell_of(), &self.particles.id);
+                order.sort_unstable_by_key(|&i| (cell[i as usize], id[i as usize]));
+            }
             self.particles.permute(&order);
+            if !self.halo.is_empty() {
+                self.halo = order.iter().map(|&i| self.halo[i as usize]).collect();
+            }
             self.grid.storage_now_in_cell_order();
             // Derived arrays follow the particles (a fixed viscosity is not
             // recomputed; the others are).
@@ -1450,6 +1655,16 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         self.filter_stats = stats;
         Ok(())
     }
+}
+
+/// A step begun by [`Solver::begin_step`]: its time step (s), the wall
+/// time it took (s) and the band counters before it.
+#[derive(Debug, Clone, Copy)]
+struct Pending {
+    dt: f64,
+    wall: f64,
+    busy: f64,
+    capacity: f64,
 }
 
 /// What the time step and the finiteness check need from an evaluation,
@@ -1880,6 +2095,10 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
     let gravity = ctx.gravity;
     let len = part_len(n);
     let parts = rates.chunks_mut(len).zip(pressure.chunks_mut(len));
+    // Halo particles (a subdomain's copies of its neighbours' particles)
+    // do not count for the time step: their owners' do.
+    let halo = ctx.halo;
+    let counted = |a: usize| halo.is_empty() || !halo[a];
     let stats = run_parts(parts.enumerate(), |(c, (chunk, pressure))| {
         let mut st = RateStats::NONE;
         for (j, (out, p)) in chunk.iter_mut().zip(pressure).enumerate() {
@@ -1904,18 +2123,22 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
                 // |a|² here (no square root per particle); the root of
                 // the largest is taken once, after the merge.
                 let a2 = r.acceleration.norm_squared();
-                if a2 > st.max_acceleration || st.max_acceleration_particle == usize::MAX {
-                    st.max_acceleration = a2;
-                    st.max_acceleration_particle = a;
+                if counted(a) {
+                    if a2 > st.max_acceleration || st.max_acceleration_particle == usize::MAX {
+                        st.max_acceleration = a2;
+                        st.max_acceleration_particle = a;
+                    }
+                    st.max_mu = st.max_mu.max(r.max_mu);
+                    st.max_nu = st.max_nu.max(viscosity[a] / rho[a]);
                 }
-                st.max_mu = st.max_mu.max(r.max_mu);
-                st.max_nu = st.max_nu.max(viscosity[a] / rho[a]);
                 r
             } else {
                 finite = sums.drho[k].is_finite();
                 // Wall–fluid pairs evaluated from the wall count for
                 // the acoustic time step too.
-                st.max_mu = st.max_mu.max(sums.mu[k]);
+                if counted(a) {
+                    st.max_mu = st.max_mu.max(sums.mu[k]);
+                }
                 Rates {
                     // Under mDBC the density comes from the ghost node,
                     // not from the continuity equation.

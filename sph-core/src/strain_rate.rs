@@ -43,6 +43,13 @@ impl<const D: usize> GradientSums<D> {
     /// Number of `f64` arrays (for the memory report).
     pub const ARRAYS: usize = D * (D + 1) / 2;
 
+    /// As [`new`](Self::new)`(n)`, keeping the allocations (see `refit`).
+    pub fn resize(&mut self, n: usize) {
+        for v in &mut self.g {
+            crate::parts::refit(v, n, LANES);
+        }
+    }
+
     /// The strain-rate tensor `D = ½(∇v + ∇vᵀ)` of the particle at sorted
     /// index `k`.
     #[inline(always)]

@@ -72,6 +72,19 @@ impl<const D: usize> Sums<D> {
     /// Number of `f64` arrays (for the memory report).
     pub const ARRAYS: usize = 2 * D + 3;
 
+    /// As [`new`](Self::new)`(n)`, keeping the allocations and the bands'
+    /// timings (see `refit`).
+    pub fn resize(&mut self, n: usize) {
+        use crate::parts::refit;
+        for d in 0..D {
+            refit(&mut self.acc[d], n, LANES);
+            refit(&mut self.xs[d], n, LANES);
+        }
+        for v in [&mut self.drho, &mut self.mu, &mut self.nb] {
+            refit(v, n, LANES);
+        }
+    }
+
     /// The bands and their timing, for a sweep that writes other sums
     /// (`sweep_f32`).
     pub(crate) fn band_scratch(&mut self) -> (&mut [Vec<Band>; 2], &mut Vec<AtomicU64>) {

@@ -171,6 +171,38 @@ impl<const D: usize> SinglePrecision<D> {
 
     /// Number of `f32` arrays (for the memory report).
     pub const ARRAYS: usize = 2 * D + 9 + 2 * D + 3;
+
+    /// As [`new`](Self::new)`(n)` when it holds arrays (`f32`), keeping the
+    /// allocations (see `refit`); empty stays empty.
+    pub fn resize(&mut self, n: usize) {
+        use crate::parts::refit;
+        if self.packed.mass.is_empty() {
+            return;
+        }
+        let (p, s) = (&mut self.packed, &mut self.sums);
+        for d in 0..D {
+            refit(&mut p.vel[d], n, LANES);
+            refit(&mut p.visc_vel[d], n, LANES);
+            refit(&mut s.acc[d], n, LANES);
+            refit(&mut s.xs[d], n, LANES);
+        }
+        for v in [
+            &mut p.volume,
+            &mut p.pressure,
+            &mut p.density,
+            &mut p.excess,
+            &mut p.inv_density,
+            &mut p.mass,
+            &mut p.viscosity,
+            &mut p.alpha_c,
+            &mut p.tag,
+            &mut s.drho,
+            &mut s.mu,
+            &mut s.nb,
+        ] {
+            refit(v, n, LANES);
+        }
+    }
 }
 
 /// Rounds every array of `pk` the sweep reads into `out` (first `n`

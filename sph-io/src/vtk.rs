@@ -277,6 +277,64 @@ pub fn write_vtu(path: &Path, positions: &[[f64; 3]], data: &[PointData]) -> Res
     write_atomic(path, |w| write_vtu_body(w, positions, data))
 }
 
+/// Writes a parallel `.pvtu` file that ties the `.vtu` pieces of one
+/// frame (one per process of a distributed run, written with
+/// [`write_vtu`] and the same arrays) into one data set: ParaView opens it
+/// as a whole. `pieces` are file names relative to the `.pvtu`'s
+/// directory; `data` gives the arrays' names, types and components (their
+/// values are not read).
+///
+/// # Errors
+/// [`IoError::InvalidParameter`] for no pieces or for empty or duplicate
+/// array names, [`IoError::Io`] when the file cannot be written.
+pub fn write_pvtu(path: &Path, pieces: &[String], data: &[PointData]) -> Result<(), IoError> {
+    if pieces.is_empty() {
+        return Err(IoError::InvalidParameter(
+            "a .pvtu needs at least one piece".into(),
+        ));
+    }
+    let mut seen = HashSet::new();
+    for d in data {
+        if d.name().trim().is_empty() || !seen.insert(d.name()) {
+            return Err(IoError::InvalidParameter(format!(
+                "array name {:?} is empty or repeated",
+                d.name()
+            )));
+        }
+    }
+    write_atomic(path, |out| {
+        writeln!(out, "<?xml version=\"1.0\"?>")?;
+        writeln!(
+            out,
+            "<VTKFile type=\"PUnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">"
+        )?;
+        writeln!(out, "  <PUnstructuredGrid GhostLevel=\"0\">")?;
+        writeln!(out, "    <PPointData>")?;
+        for d in data {
+            writeln!(
+                out,
+                "      <PDataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\"/>",
+                d.vtk_type(),
+                xml_escape(d.name()),
+                d.components()
+            )?;
+        }
+        writeln!(out, "    </PPointData>")?;
+        writeln!(out, "    <PPoints>")?;
+        writeln!(
+            out,
+            "      <PDataArray type=\"Float64\" Name=\"Points\" NumberOfComponents=\"3\"/>"
+        )?;
+        writeln!(out, "    </PPoints>")?;
+        for piece in pieces {
+            writeln!(out, "    <Piece Source=\"{}\"/>", xml_escape(piece))?;
+        }
+        writeln!(out, "  </PUnstructuredGrid>")?;
+        writeln!(out, "</VTKFile>")?;
+        Ok(())
+    })
+}
+
 /// A ParaView time series: numbered `.vtu` frames plus a `.pvd` collection
 /// that lists them with their times.
 ///
@@ -400,6 +458,32 @@ impl PvdSeries {
             return Err(e);
         }
         Ok(path)
+    }
+
+    /// Adds a frame written by other means (a `.pvtu` of a distributed
+    /// run, say) at simulation time `time`, `file` relative to the series'
+    /// directory, and rewrites the `.pvd` file.
+    ///
+    /// # Errors
+    /// [`IoError::InvalidParameter`] for a non-finite `time`; [`IoError::Io`]
+    /// when the `.pvd` cannot be written (the frame is then not counted).
+    pub fn add_frame_file(&mut self, time: f64, file: &str) -> Result<(), IoError> {
+        if !time.is_finite() {
+            return Err(IoError::InvalidParameter(format!(
+                "frame time must be finite, got {time}"
+            )));
+        }
+        self.entries.push((time, file.to_string()));
+        if let Err(e) = self.write_pvd() {
+            self.entries.pop();
+            return Err(e);
+        }
+        Ok(())
+    }
+
+    /// The base name of the series' files.
+    pub fn base_name(&self) -> &str {
+        &self.base_name
     }
 
     /// Number of frames written so far.

@@ -453,3 +453,56 @@ fn xml_parser_rejects_malformed_documents() {
     assert!(parse_xml("<a x=\"1\"y=\"2\"/>").is_err());
     assert!(parse_xml("<?xml version=\"1.0\"?>\n<a x=\"&lt;\"><b/>t</a>\n").is_ok());
 }
+
+#[test]
+fn pvtu_lists_its_pieces_and_the_arrays_of_the_pieces() {
+    let dir = tmp_dir("pvtu");
+    let rho = [1000.0];
+    let data = [
+        PointData::Scalar {
+            name: "density",
+            values: &rho,
+        },
+        PointData::Vector {
+            name: "velocity",
+            values: &[[0.0; 3]],
+        },
+    ];
+    let pieces = vec!["a_0.vtu".to_string(), "a_1.vtu".to_string()];
+    let path = dir.join("a.pvtu");
+    write_pvtu(&path, &pieces, &data).unwrap();
+    let root = parse_xml(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    assert_eq!(root.attr("type"), Some("PUnstructuredGrid"));
+    let grid = root.child("PUnstructuredGrid");
+    let sources: Vec<_> = grid
+        .children
+        .iter()
+        .filter(|c| c.name == "Piece")
+        .map(|c| c.attr("Source").unwrap().to_string())
+        .collect();
+    assert_eq!(sources, pieces);
+    let arrays: Vec<_> = grid
+        .child("PPointData")
+        .children
+        .iter()
+        .map(|c| {
+            (
+                c.attr("Name").unwrap().to_string(),
+                c.attr("NumberOfComponents").unwrap().to_string(),
+            )
+        })
+        .collect();
+    assert_eq!(
+        arrays,
+        [
+            ("density".into(), "1".into()),
+            ("velocity".into(), "3".into())
+        ]
+    );
+    assert!(write_pvtu(&path, &[], &data).is_err());
+    let mut series = PvdSeries::new(&dir, "a").unwrap();
+    series.add_frame_file(0.5, "a.pvtu").unwrap();
+    let pvd = std::fs::read_to_string(series.pvd_path()).unwrap();
+    assert!(pvd.contains("file=\"a.pvtu\""), "{pvd}");
+    std::fs::remove_dir_all(&dir).ok();
+}

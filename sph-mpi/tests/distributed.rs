@@ -1,0 +1,308 @@
+//! A distributed run on 1, 2 and 3 ranks (threads) gives the same bits as
+//! the plain solver with the same cell order, loses and duplicates no
+//! particle, and stops every rank when one fails.
+
+use nalgebra::{SVector, Vector2};
+use sph_core::{
+    BoundaryModel, CellOrder, Integrator, Material, Particles, Scene, SceneBuilder, Slip, Solver,
+    SolverConfig,
+};
+use sph_eos::Tait;
+use sph_kernels::WendlandC2;
+use sph_mpi::{run_ranks, Comm, Distributed, DistributedError, DistributedOptions};
+use sph_rheology::Newtonian;
+
+/// A water column 0.1 × 0.2 m against the left wall of a 0.4 m tank.
+fn dam_break_2d(dx: f64) -> Scene<2, Tait, Newtonian> {
+    let m = 4.0 * dx;
+    let mut b = SceneBuilder::<2, Tait, Newtonian>::new(dx, [-m, -m], [0.4 + m, 0.3 + m]).unwrap();
+    let c0 = 10.0 * (2.0 * 9.81 * 0.2f64).sqrt();
+    let water = b
+        .add_material(Material::new(
+            "water",
+            Tait::new(1000.0, c0).unwrap(),
+            Newtonian::new(1e-3).unwrap(),
+        ))
+        .unwrap();
+    b.fill_box("column", water, [0.0, 0.0], [0.1, 0.2]).unwrap();
+    b.add_tank("tank", water, [0.0, 0.0], [0.4, 0.3], 3)
+        .unwrap();
+    b.build().unwrap()
+}
+
+/// A water block 0.1 × 0.08 × 0.1 m in a 0.3 × 0.08 × 0.15 m tank.
+fn dam_break_3d(dx: f64) -> Scene<3, Tait, Newtonian> {
+    let m = 4.0 * dx;
+    let mut b =
+        SceneBuilder::<3, Tait, Newtonian>::new(dx, [-m, -m, -m], [0.3 + m, 0.08 + m, 0.15 + m])
+            .unwrap();
+    let c0 = 10.0 * (2.0 * 9.81 * 0.1f64).sqrt();
+    let water = b
+        .add_material(Material::new(
+            "water",
+            Tait::new(1000.0, c0).unwrap(),
+            Newtonian::inviscid(),
+        ))
+        .unwrap();
+    b.fill_box("block", water, [0.0, 0.0, 0.0], [0.1, 0.08, 0.1])
+        .unwrap();
+    b.add_tank("tank", water, [0.0, 0.0, 0.0], [0.3, 0.08, 0.15], 2)
+        .unwrap();
+    b.build().unwrap()
+}
+
+fn config(integrator: Integrator, boundary: BoundaryModel) -> SolverConfig {
+    SolverConfig {
+        integrator,
+        boundary,
+        density_diffusion: Some(0.1),
+        threads: Some(1),
+        ..SolverConfig::default()
+    }
+}
+
+/// The plain solver's particles after `steps` steps with the driver's
+/// order settings, sorted by id.
+fn reference<const D: usize>(
+    scene: Scene<D, Tait, Newtonian>,
+    h: f64,
+    mut config: SolverConfig,
+    steps: usize,
+) -> (Particles<D>, f64) {
+    config.cell_order = CellOrder::Id;
+    config.reorder_interval = 1;
+    let mut s = Solver::new(scene, WendlandC2::<D>::new(h).unwrap(), config).unwrap();
+    for _ in 0..steps {
+        s.step().unwrap();
+    }
+    let mut p = s.particles().clone();
+    let mut order: Vec<u32> = (0..p.len() as u32).collect();
+    order.sort_unstable_by_key(|&i| p.id[i as usize]);
+    p.permute(&order);
+    (p, s.time())
+}
+
+fn assert_same_bits<const D: usize>(a: &Particles<D>, b: &Particles<D>, what: &str) {
+    assert_eq!(a.len(), b.len(), "{what}: particle count");
+    assert_eq!(a.id, b.id, "{what}: ids");
+    let mut moved = 0;
+    for i in 0..a.len() {
+        for d in 0..D {
+            assert_eq!(
+                a.position[i][d].to_bits(),
+                b.position[i][d].to_bits(),
+                "{what}: position of id {} axis {d}",
+                a.id[i]
+            );
+            assert_eq!(
+                a.velocity[i][d].to_bits(),
+                b.velocity[i][d].to_bits(),
+                "{what}: velocity of id {}",
+                a.id[i]
+            );
+        }
+        assert_eq!(
+            a.density[i].to_bits(),
+            b.density[i].to_bits(),
+            "{what}: density of id {}",
+            a.id[i]
+        );
+        assert_eq!(a.mass[i].to_bits(), b.mass[i].to_bits(), "{what}: mass");
+        moved += (a.velocity[i].norm() > 1e-3) as usize;
+    }
+    let fluid = a.kind.iter().filter(|k| k.is_fluid()).count();
+    assert!(
+        moved > fluid / 2,
+        "{what}: the flow moved ({moved} of {fluid} particles)"
+    );
+}
+
+fn distributed<const D: usize>(
+    ranks: usize,
+    scene: impl Fn() -> Scene<D, Tait, Newtonian> + Sync,
+    h: f64,
+    config: &SolverConfig,
+    options: &DistributedOptions,
+    steps: usize,
+) -> Vec<(Particles<D>, f64, u64, usize, u64)> {
+    run_ranks(ranks, |comm| {
+        let kernel = WendlandC2::<D>::new(h).unwrap();
+        let mut run =
+            Distributed::new(scene(), kernel, config.clone(), None, comm, options.clone()).unwrap();
+        let own0 = run.own_len();
+        for _ in 0..steps {
+            run.step().unwrap();
+        }
+        let state = run.global_state();
+        (
+            state.particles,
+            run.time(),
+            run.steps(),
+            own0,
+            run.stats().rebalances,
+        )
+    })
+}
+
+#[test]
+fn two_d_dam_break_on_1_2_and_3_ranks_gives_the_plain_solvers_bits() {
+    let dx = 0.01;
+    let h = 1.5 * dx;
+    let steps = 120;
+    for (integrator, boundary) in [
+        (Integrator::Symplectic, BoundaryModel::Dbc),
+        (
+            Integrator::Verlet { euler_interval: 40 },
+            BoundaryModel::Mdbc { slip: Slip::NoSlip },
+        ),
+    ] {
+        let cfg = config(integrator, boundary);
+        let (want, t) = reference(dam_break_2d(dx), h, cfg.clone(), steps);
+        let options = DistributedOptions {
+            check_ownership: true,
+            ..DistributedOptions::default()
+        };
+        for ranks in 1..=3 {
+            let what = format!("{integrator:?}, {boundary:?}, {ranks} ranks");
+            let out = distributed(ranks, || dam_break_2d(dx), h, &cfg, &options, steps);
+            for (p, time, n, own0, _) in &out {
+                assert_eq!(*n, steps as u64);
+                assert_eq!(time.to_bits(), t.to_bits(), "{what}: time");
+                assert!(*own0 < want.len() || ranks == 1, "{what}: split");
+                assert_same_bits(p, &want, &what);
+            }
+        }
+    }
+}
+
+#[test]
+fn three_d_dam_break_on_2_and_3_ranks_gives_the_plain_solvers_bits() {
+    let dx = 0.01;
+    let h = 3f64.sqrt() * dx;
+    let steps = 40;
+    let cfg = config(Integrator::Symplectic, BoundaryModel::Dbc);
+    let (want, t) = reference(dam_break_3d(dx), h, cfg.clone(), steps);
+    let options = DistributedOptions {
+        check_ownership: true,
+        ..DistributedOptions::default()
+    };
+    for ranks in [2, 3] {
+        let out = distributed(ranks, || dam_break_3d(dx), h, &cfg, &options, steps);
+        for (p, time, ..) in &out {
+            assert_eq!(time.to_bits(), t.to_bits());
+            assert_same_bits(p, &want, &format!("3-D, {ranks} ranks"));
+        }
+    }
+}
+
+#[test]
+fn a_halo_narrower_than_the_steps_reach_changes_the_bits() {
+    let dx = 0.01;
+    let h = 1.5 * dx;
+    let steps = 60;
+    let cfg = config(Integrator::Symplectic, BoundaryModel::Dbc);
+    let (want, _) = reference(dam_break_2d(dx), h, cfg.clone(), steps);
+    let options = DistributedOptions {
+        halo_width: Some(2.0 * h),
+        ..DistributedOptions::default()
+    };
+    let out = distributed(2, || dam_break_2d(dx), h, &cfg, &options, steps);
+    let p = &out[0].0;
+    let differ = (0..p.len())
+        .filter(|&i| p.position[i] != want.position[i])
+        .count();
+    assert!(
+        differ > 0,
+        "one support radius of halo for two evaluations shows"
+    );
+}
+
+#[test]
+fn re_cut_slabs_follow_the_flow_and_keep_the_bits() {
+    let dx = 0.01;
+    let h = 1.5 * dx;
+    let steps = 150;
+    let cfg = config(Integrator::Symplectic, BoundaryModel::Dbc);
+    let (want, _) = reference(dam_break_2d(dx), h, cfg.clone(), steps);
+    let options = DistributedOptions {
+        check_ownership: true,
+        rebalance_interval: 5,
+        imbalance: 0.0,
+        ..DistributedOptions::default()
+    };
+    let out = distributed(3, || dam_break_2d(dx), h, &cfg, &options, steps);
+    for (p, _, _, _, rebalances) in &out {
+        assert!(*rebalances > 0, "the slabs were cut again");
+        assert_same_bits(p, &want, "3 ranks, re-cut every 5 steps");
+    }
+}
+
+#[test]
+fn a_blow_up_on_one_rank_stops_every_rank_with_its_last_good_state() {
+    let dx = 0.01;
+    let h = 1.5 * dx;
+    let dir = std::env::temp_dir().join(format!("sph-mpi-blow-up-{}", std::process::id()));
+    let options = DistributedOptions {
+        failure_dir: Some(dir.clone()),
+        ..DistributedOptions::default()
+    };
+    let cfg = config(Integrator::Symplectic, BoundaryModel::Dbc);
+    let out = run_ranks(3, |comm| {
+        let kernel = WendlandC2::<2>::new(h).unwrap();
+        let rank = comm.rank();
+        let mut run = Distributed::new(
+            dam_break_2d(dx),
+            kernel,
+            cfg.clone(),
+            None,
+            comm,
+            options.clone(),
+        )
+        .unwrap();
+        for _ in 0..10 {
+            run.step().unwrap();
+        }
+        // The fluid particle of highest id sits at the column's top right,
+        // owned by a rank to the left of the last.
+        let id = (0..run.total() as u32)
+            .filter(|&i| {
+                let s = run.global_state();
+                s.particles.kind[i as usize].is_fluid()
+            })
+            .max()
+            .unwrap();
+        let owner = run.set_velocity(id, SVector::<f64, 2>::new(f64::NAN, 0.0));
+        let own = run.own_len();
+        (rank, owner, own, run.step(), run.steps())
+    });
+    let failing: Vec<usize> = out.iter().filter(|o| o.1).map(|o| o.0).collect();
+    assert_eq!(failing.len(), 1);
+    for (_, _, own, result, steps) in &out {
+        assert_eq!(*steps, 10, "no rank took the failed step");
+        match result {
+            Err(DistributedError::Stopped {
+                step,
+                rank,
+                message,
+                ..
+            }) => {
+                assert_eq!(*step, 10);
+                assert_eq!(*rank, failing[0]);
+                assert!(
+                    message.contains("non-finite") || message.contains("NaN"),
+                    "{message}"
+                );
+            }
+            other => panic!("expected a stop, got {other:?}"),
+        }
+        assert!(*own > 0);
+    }
+    let pvtu = std::fs::read_to_string(dir.join("last_good.pvtu")).unwrap();
+    for r in 0..3 {
+        let piece = format!("last_good_{r:04}.vtu");
+        assert!(pvtu.contains(&piece));
+        assert!(dir.join(&piece).is_file());
+    }
+    std::fs::remove_dir_all(&dir).ok();
+    let _ = Vector2::<f64>::zeros();
+}

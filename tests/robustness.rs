@@ -14,8 +14,8 @@
 use proptest::prelude::*;
 use proptest::test_runner::RngSeed;
 use sph::core::{
-    BoundaryModel, Integrator, LinearMotion, Material, MemoryLimit, Precision, SceneBuilder, Slip,
-    Solver, SolverConfig, ViscousForm, ViscousStep,
+    BoundaryModel, CellOrder, Integrator, LinearMotion, Material, MemoryLimit, Precision,
+    SceneBuilder, Slip, Solver, SolverConfig, ViscousForm, ViscousStep,
 };
 use sph::eos::{Eos, Tait};
 use sph::kernels::{CubicSpline, Kernel, WendlandC2};
@@ -437,6 +437,7 @@ proptest! {
         viscous in viscous_step(),
         full_stress in any::<bool>(),
         single in any::<bool>(),
+        by_id in any::<bool>(),
     ) {
         let dx = 0.01;
         let config = SolverConfig {
@@ -457,6 +458,7 @@ proptest! {
             viscous_step: viscous,
             viscous_form: if full_stress { ViscousForm::FullStress } else { ViscousForm::Morris },
             precision: if single { Precision::F32 } else { Precision::F64 },
+            cell_order: if by_id { CellOrder::Id } else { CellOrder::Storage },
         };
         let h = h_over_dx * dx;
         let scene = small_scene(dx);

@@ -267,6 +267,12 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, C: Comm, const D: usize> Distributed<K, 
         Ok(dt)
     }
 
+    /// One step, shortened if needed so as not to pass the time `t` (s),
+    /// as [`Solver::run_until`] shortens its last step.
+    pub fn step_towards(&mut self, t: f64) -> Result<f64, DistributedError> {
+        self.step_capped(t - self.time())
+    }
+
     /// Steps until `t_end` (s), the last step shortened to land on it.
     pub fn run_until(&mut self, t_end: f64) -> Result<(), DistributedError> {
         while self.time() < t_end * (1.0 - 1e-12) {

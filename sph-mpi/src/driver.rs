@@ -6,8 +6,8 @@ use crate::record::{self, Set};
 use crate::slabs::Slabs;
 use nalgebra::SVector;
 use sph_core::{
-    BoundaryModel, CellOrder, DensityFilter, Integrator, Particles, Scene, Solver, SolverConfig,
-    ViscousStep,
+    BoundaryModel, CellOrder, DensityFilter, Integrator, Particles, PhaseGauges, Scene, Solver,
+    SolverConfig, ViscousStep,
 };
 use sph_eos::Eos;
 use sph_io::vtk::{write_pvtu, write_vtu, PointData, PvdSeries};
@@ -474,16 +474,122 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, C: Comm, const D: usize> Distributed<K, 
         self.comm.max_f64(local)
     }
 
-    /// The fluid's height at `x` (m): the highest fluid particle within half
-    /// a spacing of `x` along the first axis, over the ranks (exact).
+    /// `f` of the solver on the rank that owns the coordinate `x` along
+    /// the slabs' axis, on every rank. A gauge that reads the particles
+    /// within a support radius of a point on that rank's slab sees them
+    /// all, in the whole domain's order (the halo reaches one support
+    /// radius beyond what the step needs): the same bits as on one domain.
+    pub fn probe(&self, x: f64, f: impl FnOnce(&Solver<K, E, R, D>) -> f64) -> f64 {
+        let owner = self.slabs.owner(x);
+        let mine = if owner == self.comm.rank() {
+            f(&self.solver)
+        } else {
+            f64::NAN
+        };
+        self.comm.gather_f64(mine)[owner]
+    }
+
+    /// The water level at `x` (m, first axis), as
+    /// [`Solver::level_at`] reads it on one domain (a wave probe).
     pub fn level_at(&self, x: f64) -> f64 {
+        let point_axis = if self.slabs.axis == 0 {
+            x
+        } else {
+            0.5 * (self.domain.0[self.slabs.axis] + self.domain.1[self.slabs.axis])
+        };
+        self.probe(point_axis, |s| s.level_at(x))
+    }
+
+    /// The pressure at `point` (Pa), as [`Solver::pressure_at`] reads it
+    /// (Shepard mean of the fluid around it; NaN where there is none).
+    pub fn pressure_at(&self, point: &SVector<f64, D>) -> f64 {
+        self.probe(point[self.slabs.axis], |s| {
+            s.pressure_at(point).unwrap_or(f64::NAN)
+        })
+    }
+
+    /// Gauges of every phase over the ranks: front and highest point of
+    /// the fluid with at least `gauge_min_neighbours` neighbours (maxima:
+    /// exact), particle count, and mass and kinetic energy summed exactly
+    /// ([`exact_sum`](Self::exact_sum)), so that they are the same bits on
+    /// any number of ranks. The masses are conserved exactly.
+    pub fn phase_gauges(&self) -> Vec<PhaseGauges> {
         let p = &self.own.particles;
-        let up = D - 1;
-        let local = (0..p.len())
-            .filter(|&i| p.kind[i].is_fluid() && (p.position[i][0] - x).abs() <= 0.5 * self.spacing)
-            .map(|i| p.position[i][up])
-            .fold(f64::NEG_INFINITY, f64::max);
-        self.comm.max_f64(local)
+        let phases = self.solver.materials().len();
+        let min_nb = self.solver.config().gauge_min_neighbours as u32;
+        let half = 0.5 * self.spacing;
+        let z = D - 1;
+        (0..phases)
+            .map(|phase| {
+                let mine: Vec<usize> = (0..p.len())
+                    .filter(|&i| p.kind[i].is_fluid() && p.phase[i] as usize == phase)
+                    .collect();
+                let counted = || {
+                    mine.iter()
+                        .copied()
+                        .filter(|&i| self.own.neighbours[i] >= min_nb)
+                };
+                let front = counted()
+                    .map(|i| p.position[i][0] + half)
+                    .fold(f64::NEG_INFINITY, f64::max);
+                let top = counted()
+                    .map(|i| p.position[i][z] + half)
+                    .fold(f64::NEG_INFINITY, f64::max);
+                let (front, top) = (self.comm.max_f64(front), self.comm.max_f64(top));
+                let mass: Vec<f64> = mine.iter().map(|&i| p.mass[i]).collect();
+                let energy: Vec<f64> = mine
+                    .iter()
+                    .map(|&i| 0.5 * p.mass[i] * p.velocity[i].norm_squared())
+                    .collect();
+                let none = front == f64::NEG_INFINITY;
+                PhaseGauges {
+                    front_x: if none { f64::NAN } else { front },
+                    max_height: if none { f64::NAN } else { top },
+                    kinetic_energy: self.exact_sum(&energy),
+                    mass: self.exact_sum(&mass),
+                    particles: self.comm.sum_u64(mine.len() as u64) as usize,
+                }
+            })
+            .collect()
+    }
+
+    /// The sum over the ranks of every rank's `values`, the same bits
+    /// whatever the ranks and the order: each value is rounded to a
+    /// multiple of 2^−S, with S set by the largest |value| over the ranks
+    /// so that the sum of all of them fits in 124 bits, and the integers
+    /// are summed (an integer sum does not depend on its order). The
+    /// rounding keeps at least 124 − log2(count) bits below the largest
+    /// value, so the result is the exact sum to about 2^−(124 − log2 N)
+    /// of it; then rounded once to `f64`. NaN when a value is not finite.
+    pub fn exact_sum(&self, values: &[f64]) -> f64 {
+        let local = values.iter().fold(0.0f64, |m, v| {
+            if m.is_nan() || !v.is_finite() {
+                f64::NAN
+            } else {
+                m.max(v.abs())
+            }
+        });
+        let maxima = self.comm.gather_f64(local);
+        let count = self.comm.sum_u64(values.len() as u64).max(1);
+        if maxima.iter().any(|m| m.is_nan()) {
+            return f64::NAN;
+        }
+        let largest = maxima.into_iter().fold(0.0, f64::max);
+        if largest == 0.0 {
+            return 0.0;
+        }
+        // 2^e > largest; the sum stays below 2^(e + log2 count) ≤ 2^124·2^−S.
+        let e = largest.log2().floor() as i32 + 1;
+        let bits = 64 - count.leading_zeros() as i32;
+        let scale_exp = 124 - e - bits;
+        let scale = 2f64.powi(scale_exp.clamp(-1000, 1000));
+        let local: i128 = values.iter().map(|&v| (v * scale).round() as i128).sum();
+        let all = self.comm.all_gather(&local.to_le_bytes());
+        let total: i128 = all
+            .iter()
+            .map(|b| i128::from_le_bytes(b[..16].try_into().expect("16 bytes")))
+            .sum();
+        total as f64 / scale
     }
 
     /// Writes this rank's own particles as `<base>_<rank>.vtu` in `dir`, and

@@ -4,8 +4,8 @@
 
 use nalgebra::{SVector, Vector2};
 use sph_core::{
-    BoundaryModel, CellOrder, Integrator, Material, Particles, Scene, SceneBuilder, Slip, Solver,
-    SolverConfig,
+    BoundaryModel, CellOrder, Integrator, LinearMotion, Material, Particles, Scene, SceneBuilder,
+    Slip, Solver, SolverConfig,
 };
 use sph_eos::Tait;
 use sph_kernels::WendlandC2;
@@ -27,7 +27,30 @@ fn dam_break_2d(dx: f64) -> Scene<2, Tait, Newtonian> {
     b.fill_box("column", water, [0.0, 0.0], [0.1, 0.2]).unwrap();
     b.add_tank("tank", water, [0.0, 0.0], [0.4, 0.3], 3)
         .unwrap();
+    // A paddle that moves left across the tank (and across slab cuts).
+    let paddle = b
+        .add_motion("paddle", LinearMotion::new(0.0, Vector2::new(-0.5, 0.0)))
+        .unwrap();
+    b.add_moving_box("paddle", water, [0.33, 0.0], [0.35, 0.08], paddle)
+        .unwrap();
     b.build().unwrap()
+}
+
+/// What the gauges read: level at x = 0.05 m, pressure at (0.05, 0.02) m,
+/// and the fluid's front, top, mass, kinetic energy and count.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Gauges {
+    level: f64,
+    pressure: f64,
+    front: f64,
+    top: f64,
+    mass: f64,
+    energy: f64,
+    particles: usize,
+}
+
+fn point<const D: usize>() -> SVector<f64, D> {
+    SVector::<f64, D>::from_fn(|d, _| if d == 0 { 0.05 } else { 0.02 })
 }
 
 /// A water block 0.1 × 0.08 × 0.1 m in a 0.3 × 0.08 × 0.15 m tank.
@@ -68,18 +91,48 @@ fn reference<const D: usize>(
     h: f64,
     mut config: SolverConfig,
     steps: usize,
-) -> (Particles<D>, f64) {
+) -> (Particles<D>, f64, Gauges) {
     config.cell_order = CellOrder::Id;
     config.reorder_interval = 1;
     let mut s = Solver::new(scene, WendlandC2::<D>::new(h).unwrap(), config).unwrap();
     for _ in 0..steps {
         s.step().unwrap();
     }
+    let g = s.phase_gauges()[0];
+    let gauges = Gauges {
+        level: s.level_at(0.05),
+        pressure: s.pressure_at(&point::<D>()).unwrap(),
+        front: g.front_x,
+        top: g.max_height,
+        mass: g.mass,
+        energy: g.kinetic_energy,
+        particles: g.particles,
+    };
     let mut p = s.particles().clone();
     let mut order: Vec<u32> = (0..p.len() as u32).collect();
     order.sort_unstable_by_key(|&i| p.id[i as usize]);
     p.permute(&order);
-    (p, s.time())
+    (p, s.time(), gauges)
+}
+
+/// The gauges agree with one domain's: probes and maxima bit for bit, the
+/// sums within 1e-14 (one domain sums in storage order, the ranks exactly).
+fn assert_gauges(got: &Gauges, want: &Gauges, what: &str) {
+    assert_eq!(got.level.to_bits(), want.level.to_bits(), "{what}: level");
+    assert_eq!(
+        got.pressure.to_bits(),
+        want.pressure.to_bits(),
+        "{what}: pressure"
+    );
+    assert_eq!(got.front.to_bits(), want.front.to_bits(), "{what}: front");
+    assert_eq!(got.top.to_bits(), want.top.to_bits(), "{what}: top");
+    assert_eq!(got.particles, want.particles, "{what}: count");
+    assert!((got.mass / want.mass - 1.0).abs() < 1e-14, "{what}: mass");
+    assert!(
+        (got.energy / want.energy - 1.0).abs() < 1e-12,
+        "{what}: energy"
+    );
+    assert!(want.energy > 0.0 && want.pressure > 0.0);
 }
 
 fn assert_same_bits<const D: usize>(a: &Particles<D>, b: &Particles<D>, what: &str) {
@@ -124,15 +177,27 @@ fn distributed<const D: usize>(
     config: &SolverConfig,
     options: &DistributedOptions,
     steps: usize,
-) -> Vec<(Particles<D>, f64, u64, usize, u64)> {
+) -> Vec<(Particles<D>, f64, u64, usize, u64, Gauges)> {
     run_ranks(ranks, |comm| {
         let kernel = WendlandC2::<D>::new(h).unwrap();
         let mut run =
             Distributed::new(scene(), kernel, config.clone(), None, comm, options.clone()).unwrap();
         let own0 = run.own_len();
+        let mass0 = run.phase_gauges()[0].mass;
         for _ in 0..steps {
             run.step().unwrap();
         }
+        let g = run.phase_gauges()[0];
+        assert_eq!(g.mass.to_bits(), mass0.to_bits(), "mass conserved exactly");
+        let gauges = Gauges {
+            level: run.level_at(0.05),
+            pressure: run.pressure_at(&point::<D>()),
+            front: g.front_x,
+            top: g.max_height,
+            mass: g.mass,
+            energy: g.kinetic_energy,
+            particles: g.particles,
+        };
         let state = run.global_state();
         (
             state.particles,
@@ -140,6 +205,7 @@ fn distributed<const D: usize>(
             run.steps(),
             own0,
             run.stats().rebalances,
+            gauges,
         )
     })
 }
@@ -157,21 +223,28 @@ fn two_d_dam_break_on_1_2_and_3_ranks_gives_the_plain_solvers_bits() {
         ),
     ] {
         let cfg = config(integrator, boundary);
-        let (want, t) = reference(dam_break_2d(dx), h, cfg.clone(), steps);
+        let (want, t, want_gauges) = reference(dam_break_2d(dx), h, cfg.clone(), steps);
         let options = DistributedOptions {
             check_ownership: true,
             ..DistributedOptions::default()
         };
+        let mut sums = Vec::new();
         for ranks in 1..=3 {
             let what = format!("{integrator:?}, {boundary:?}, {ranks} ranks");
             let out = distributed(ranks, || dam_break_2d(dx), h, &cfg, &options, steps);
-            for (p, time, n, own0, _) in &out {
+            for (p, time, n, own0, _, gauges) in &out {
                 assert_eq!(*n, steps as u64);
                 assert_eq!(time.to_bits(), t.to_bits(), "{what}: time");
                 assert!(*own0 < want.len() || ranks == 1, "{what}: split");
                 assert_same_bits(p, &want, &what);
+                assert_gauges(gauges, &want_gauges, &what);
+                sums.push((gauges.mass.to_bits(), gauges.energy.to_bits()));
             }
         }
+        assert!(
+            sums.iter().all(|s| *s == sums[0]),
+            "exact sums on any ranks"
+        );
     }
 }
 
@@ -181,16 +254,17 @@ fn three_d_dam_break_on_2_and_3_ranks_gives_the_plain_solvers_bits() {
     let h = 3f64.sqrt() * dx;
     let steps = 40;
     let cfg = config(Integrator::Symplectic, BoundaryModel::Dbc);
-    let (want, t) = reference(dam_break_3d(dx), h, cfg.clone(), steps);
+    let (want, t, want_gauges) = reference(dam_break_3d(dx), h, cfg.clone(), steps);
     let options = DistributedOptions {
         check_ownership: true,
         ..DistributedOptions::default()
     };
     for ranks in [2, 3] {
         let out = distributed(ranks, || dam_break_3d(dx), h, &cfg, &options, steps);
-        for (p, time, ..) in &out {
+        for (p, time, .., gauges) in &out {
             assert_eq!(time.to_bits(), t.to_bits());
             assert_same_bits(p, &want, &format!("3-D, {ranks} ranks"));
+            assert_gauges(gauges, &want_gauges, &format!("3-D, {ranks} ranks"));
         }
     }
 }
@@ -201,7 +275,7 @@ fn a_halo_narrower_than_the_steps_reach_changes_the_bits() {
     let h = 1.5 * dx;
     let steps = 60;
     let cfg = config(Integrator::Symplectic, BoundaryModel::Dbc);
-    let (want, _) = reference(dam_break_2d(dx), h, cfg.clone(), steps);
+    let (want, ..) = reference(dam_break_2d(dx), h, cfg.clone(), steps);
     let options = DistributedOptions {
         halo_width: Some(2.0 * h),
         ..DistributedOptions::default()
@@ -223,7 +297,7 @@ fn re_cut_slabs_follow_the_flow_and_keep_the_bits() {
     let h = 1.5 * dx;
     let steps = 150;
     let cfg = config(Integrator::Symplectic, BoundaryModel::Dbc);
-    let (want, _) = reference(dam_break_2d(dx), h, cfg.clone(), steps);
+    let (want, _, want_gauges) = reference(dam_break_2d(dx), h, cfg.clone(), steps);
     let options = DistributedOptions {
         check_ownership: true,
         rebalance_interval: 5,
@@ -231,9 +305,10 @@ fn re_cut_slabs_follow_the_flow_and_keep_the_bits() {
         ..DistributedOptions::default()
     };
     let out = distributed(3, || dam_break_2d(dx), h, &cfg, &options, steps);
-    for (p, _, _, _, rebalances) in &out {
+    for (p, _, _, _, rebalances, gauges) in &out {
         assert!(*rebalances > 0, "the slabs were cut again");
         assert_same_bits(p, &want, "3 ranks, re-cut every 5 steps");
+        assert_gauges(gauges, &want_gauges, "3 ranks, re-cut");
     }
 }
 

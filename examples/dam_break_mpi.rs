@@ -53,9 +53,17 @@ struct Args {
     /// Poison one fluid particle (velocity NaN) before this step.
     #[arg(long)]
     fail_at_step: Option<u64>,
+    /// A row of gauges every this many steps (each row is a few
+    /// collectives).
+    #[arg(long, default_value_t = 10)]
+    gauge_every: u64,
     /// Run the plain threaded solver instead (no driver, default order).
     #[arg(long)]
     plain: bool,
+    /// With `--plain`: the driver's order settings (by id, a reorder
+    /// every step).
+    #[arg(long)]
+    id_order: bool,
 }
 
 fn main() {
@@ -120,6 +128,10 @@ fn run<const D: usize>(
     let kernel = WendlandC2::<D>::new(h)?;
     if args.plain {
         if rank == 0 {
+            if args.id_order {
+                config.cell_order = CellOrder::Id;
+                config.reorder_interval = 1;
+            }
             let mut s = Solver::new(scene()?, kernel, config)?;
             let start = Instant::now();
             s.run_until(t_end, |_| {})?;
@@ -156,12 +168,23 @@ fn run<const D: usize>(
     std::fs::create_dir_all(&args.out)?;
     let mut gauges = if rank == 0 {
         let mut f = std::fs::File::create(args.out.join("gauges.csv"))?;
-        writeln!(f, "time_s,front_m,level_at_wall_m,own_min,own_max")?;
+        writeln!(
+            f,
+            "time_s,front_m,level_m,pressure_pa,mass,kinetic_energy_j,own_min,own_max"
+        )?;
         Some(f)
     } else {
         None
     };
-    let x_level = 0.5 * run.solver().particle_spacing();
+    // The gauges: level and bottom pressure at a tenth of the tank.
+    let (lo, hi) = run.solver().domain();
+    let dx = run.solver().particle_spacing();
+    let x_gauge = lo[0] + 0.1 * (hi[0] - lo[0]);
+    let probe = SVector::<f64, D>::from_fn(|d, _| match d {
+        0 => x_gauge,
+        d if d == D - 1 => 2.0 * dx,
+        _ => 0.5 * (lo[d] + hi[d]),
+    });
     let start = Instant::now();
     if args.frames > 0 {
         run.write_frame(&args.out, "dam_break_mpi")?;
@@ -172,14 +195,25 @@ fn run<const D: usize>(
                 run.set_velocity(poison, SVector::<f64, D>::from_element(f64::NAN));
             }
             run.step_towards(target)?;
-            let (front, level) = (run.front(), run.level_at(x_level));
+            if run.steps() % args.gauge_every.max(1) != 0 {
+                continue;
+            }
+            let g = run.phase_gauges()[0];
+            let (level, pressure) = (run.level_at(x_gauge), run.pressure_at(&probe));
             let own = run.comm().gather_u64(run.own_len() as u64);
             if let Some(f) = gauges.as_mut() {
                 let (lo, hi) = (
                     own.iter().min().unwrap_or(&0),
                     own.iter().max().unwrap_or(&0),
                 );
-                writeln!(f, "{:.6e},{front:.6e},{level:.6e},{lo},{hi}", run.time())?;
+                writeln!(
+                    f,
+                    "{:.6e},{:.6e},{level:.6e},{pressure:.6e},{:.9e},{:.6e},{lo},{hi}",
+                    run.time(),
+                    g.front_x,
+                    g.mass,
+                    g.kinetic_energy
+                )?;
             }
         }
         if args.frames > 0 {

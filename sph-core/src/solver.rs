@@ -1580,8 +1580,28 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         keep_pool_awake(|| {
             let mut order = self.grid.cell_order().to_vec();
             if self.config.cell_order == CellOrder::Id {
+                // Each cell's run by id: runs are short and mostly in id
+                // order already (the previous reorder left them so).
                 let (cell, id) = (self.grid.cell_of(), &self.particles.id);
-                order.sort_unstable_by_key(|&i| (cell[i as usize], id[i as usize]));
+                let mut start = 0;
+                while start < order.len() {
+                    let c = cell[order[start] as usize];
+                    let mut end = start + 1;
+                    while end < order.len() && cell[order[end] as usize] == c {
+                        end += 1;
+                    }
+                    let run = &mut order[start..end];
+                    for k in 1..run.len() {
+                        let x = run[k];
+                        let mut j = k;
+                        while j > 0 && id[run[j - 1] as usize] > id[x as usize] {
+                            run[j] = run[j - 1];
+                            j -= 1;
+                        }
+                        run[j] = x;
+                    }
+                    start = end;
+                }
             }
             self.particles.permute(&order);
             if !self.halo.is_empty() {

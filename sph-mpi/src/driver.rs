@@ -237,9 +237,13 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, C: Comm, const D: usize> Distributed<K, 
     /// As [`step`](Self::step), with the time step at most `cap` (s).
     fn step_capped(&mut self, cap: f64) -> Result<f64, DistributedError> {
         let (step, time) = (self.solver.steps(), self.solver.time());
-        let mut local = self.own.clone();
+        // The own set moves into the solver (no copy); on a failure the
+        // solver's own particles are still the state before the step.
+        let n_own = self.own.len();
+        let mut local = std::mem::take(&mut self.own);
+        local.reserve(self.halo.len());
         local.append(&self.halo);
-        let flags = (0..local.len()).map(|i| i >= self.own.len()).collect();
+        let flags = (0..local.len()).map(|i| i >= n_own).collect();
         let replaced = self
             .solver
             .replace_particles(local.particles, flags, &local.neighbours);
@@ -299,6 +303,9 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, C: Comm, const D: usize> Distributed<K, 
             .find(|(_, m)| !m.is_empty())
             .map(|(r, m)| (r, String::from_utf8_lossy(m).into_owned()))
             .unwrap_or((0, "unknown failure".into()));
+        // The solver's own particles: the state before the failed step (a
+        // step writes its new state only once every check passed).
+        self.extract_own();
         if let Some(dir) = self.options.failure_dir.clone() {
             if let Err(e) = self.write_own(&dir, "last_good") {
                 return e;
@@ -320,14 +327,13 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, C: Comm, const D: usize> Distributed<K, 
             self.solver.rates(),
             self.solver.pressure(),
         );
-        let mut own = Set::default();
+        let mine = |i: usize| halo.is_empty() || !halo[i];
+        let counts: Vec<u32> = rates.iter().map(|r| r.neighbours).collect();
+        let mut own = Set::with_capacity(self.own.len() + 64);
+        own.extend_where(p, &counts, mine);
         self.own_pressure.clear();
-        for i in 0..p.len() {
-            if halo.is_empty() || !halo[i] {
-                own.push_from(p, i, rates[i].neighbours);
-                self.own_pressure.push(pressure[i]);
-            }
-        }
+        self.own_pressure
+            .extend((0..p.len()).filter(|&i| mine(i)).map(|i| pressure[i]));
         self.own = own;
     }
 
@@ -336,8 +342,8 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, C: Comm, const D: usize> Distributed<K, 
         let (me, size) = (self.comm.rank(), self.comm.size());
         let (axis, w) = (self.slabs.axis, self.halo_width);
         let mut send = vec![Vec::new(); size];
-        let (mut own, mut halo) = (Set::<D>::default(), Set::<D>::default());
-        let mut pressure = Vec::new();
+        let mut halo = Set::<D>::with_capacity(self.halo.len() + 64);
+        let mut stays = vec![false; self.own.len()];
         for i in 0..self.own.len() {
             let x = self.own.particles.position[i][axis];
             let owner = self.slabs.owner(x);
@@ -345,32 +351,42 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, C: Comm, const D: usize> Distributed<K, 
             for s in first.min(owner)..=last.max(owner) {
                 if s == owner {
                     if s == me {
-                        own.push_from(&self.own.particles, i, self.own.neighbours[i]);
-                        pressure.push(self.own_pressure[i]);
+                        stays[i] = true;
                     } else {
-                        record::encode(&self.own, i, true, &mut send[s]);
+                        record::encode(&self.own, i, true, self.own_pressure[i], &mut send[s]);
                     }
                 } else if self.slabs.near(s, x, w) {
                     if s == me {
                         halo.push_from(&self.own.particles, i, self.own.neighbours[i]);
                     } else {
-                        record::encode(&self.own, i, false, &mut send[s]);
+                        record::encode(&self.own, i, false, 0.0, &mut send[s]);
                     }
                 }
             }
         }
+        // Most steps no particle leaves: the own set is kept as it is.
+        let (mut own, mut pressure) = if stays.iter().all(|&k| k) {
+            (
+                std::mem::take(&mut self.own),
+                std::mem::take(&mut self.own_pressure),
+            )
+        } else {
+            let mut own = Set::<D>::with_capacity(self.own.len() + 64);
+            own.extend_where(&self.own.particles, &self.own.neighbours, |i| stays[i]);
+            let pressure = (0..stays.len())
+                .filter(|&i| stays[i])
+                .map(|i| self.own_pressure[i])
+                .collect();
+            (own, pressure)
+        };
         let sent: usize = send.iter().map(Vec::len).sum();
         self.stats.bytes_sent += sent as u64;
         self.stats.records_sent += (sent / record::record_bytes(D)) as u64;
         let recv = self.timed(|c| c.all_to_all(send));
-        let kept = own.len();
         for bytes in &recv {
-            record::decode(bytes, &mut own, &mut halo);
+            record::decode(bytes, &mut own, &mut pressure, &mut halo);
         }
-        // A migrant's pressure is not carried (it is an output, recomputed
-        // at the next evaluation).
-        pressure.resize(own.len(), 0.0);
-        debug_assert!(kept <= own.len());
+        debug_assert_eq!(pressure.len(), own.len());
         self.own = own;
         self.own_pressure = pressure;
         self.halo = halo;
@@ -448,12 +464,12 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, C: Comm, const D: usize> Distributed<K, 
     pub fn global_state(&mut self) -> GlobalState<D> {
         let mut bytes = Vec::with_capacity(self.own.len() * record::record_bytes(D));
         for i in 0..self.own.len() {
-            record::encode(&self.own, i, true, &mut bytes);
+            record::encode(&self.own, i, true, self.own_pressure[i], &mut bytes);
         }
         let all = self.timed(|c| c.all_gather(&bytes));
         let (mut set, mut none) = (Set::<D>::default(), Set::<D>::default());
         for b in &all {
-            record::decode(b, &mut set, &mut none);
+            record::decode(b, &mut set, &mut Vec::new(), &mut none);
         }
         let mut order: Vec<u32> = (0..set.len() as u32).collect();
         order.sort_unstable_by_key(|&i| set.particles.id[i as usize]);

@@ -58,15 +58,21 @@ impl Comm for MpiComm {
     fn all_to_all(&self, send: Vec<Vec<u8>>) -> Vec<Vec<u8>> {
         let size = self.size();
         assert_eq!(send.len(), size, "one message per rank");
+        if size == 1 {
+            return send;
+        }
         let send_counts: Vec<Count> = send.iter().map(|m| count(m.len())).collect();
         let mut recv_counts = vec![0 as Count; size];
         self.world
             .all_to_all_into(&send_counts[..], &mut recv_counts[..]);
-        let flat: Vec<u8> = send.concat();
+        // MPI refuses the dangling pointer of an empty buffer: one byte
+        // more than the counts use.
+        let mut flat: Vec<u8> = send.concat();
+        flat.push(0);
         let send_displs = displacements(&send_counts);
         let recv_displs = displacements(&recv_counts);
         let total: usize = recv_counts.iter().map(|&c| c as usize).sum();
-        let mut buf = vec![0u8; total];
+        let mut buf = vec![0u8; total + 1];
         {
             let sp = Partition::new(&flat[..], &send_counts[..], &send_displs[..]);
             let mut rp = PartitionMut::new(&mut buf[..], &recv_counts[..], &recv_displs[..]);
@@ -81,15 +87,21 @@ impl Comm for MpiComm {
 
     fn all_gather(&self, bytes: &[u8]) -> Vec<Vec<u8>> {
         let size = self.size();
+        if size == 1 {
+            return vec![bytes.to_vec()];
+        }
         let mut counts = vec![0 as Count; size];
         self.world
             .all_gather_into(&count(bytes.len()), &mut counts[..]);
         let displs = displacements(&counts);
         let total: usize = counts.iter().map(|&c| c as usize).sum();
-        let mut buf = vec![0u8; total];
+        let mut buf = vec![0u8; total + 1];
+        let mut send = bytes.to_vec();
+        send.push(0);
         {
             let mut rp = PartitionMut::new(&mut buf[..], &counts[..], &displs[..]);
-            self.world.all_gather_varcount_into(bytes, &mut rp);
+            self.world
+                .all_gather_varcount_into(&send[..bytes.len()], &mut rp);
         }
         counts
             .iter()

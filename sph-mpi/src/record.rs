@@ -10,7 +10,8 @@
 //! | 2 | motion (`u16`) |
 //! | 1 | 1: the receiver owns it; 0: a halo copy |
 //! | 4 | neighbour count at the last evaluation (`u32`) |
-//! | 8 × 3 | mass, density, previous density (`f64`) |
+//! | 8 × 4 | mass, density, previous density, pressure (`f64`; the
+//! pressure is an output, carried for the frames) |
 //! | 8 × 3D | position, velocity, previous velocity (`f64`) |
 
 use nalgebra::SVector;
@@ -18,7 +19,7 @@ use sph_core::{ParticleKind, Particles};
 
 /// Bytes of one record in `D` dimensions.
 pub const fn record_bytes(d: usize) -> usize {
-    4 + 1 + 1 + 2 + 1 + 4 + 8 * 3 + 8 * 3 * d
+    4 + 1 + 1 + 2 + 1 + 4 + 8 * 4 + 8 * 3 * d
 }
 
 /// Particles with their neighbour counts: a rank's own set or its halo.
@@ -57,16 +58,74 @@ impl<const D: usize> Set<D> {
         self.neighbours.push(neighbours);
     }
 
+    /// An empty set with room for `n` particles.
+    pub fn with_capacity(n: usize) -> Self {
+        let mut s = Self::default();
+        s.reserve(n);
+        s
+    }
+
+    /// Room for `n` more particles in every array.
+    pub fn reserve(&mut self, n: usize) {
+        let q = &mut self.particles;
+        q.position.reserve(n);
+        q.velocity.reserve(n);
+        q.density.reserve(n);
+        q.mass.reserve(n);
+        q.phase.reserve(n);
+        q.kind.reserve(n);
+        q.motion.reserve(n);
+        q.id.reserve(n);
+        q.velocity_prev.reserve(n);
+        q.density_prev.reserve(n);
+        self.neighbours.reserve(n);
+    }
+
     /// Appends every particle of `other`.
     pub fn append(&mut self, other: &Set<D>) {
-        for i in 0..other.len() {
-            self.push_from(&other.particles, i, other.neighbours[i]);
+        self.extend_where(&other.particles, &other.neighbours, |_| true);
+    }
+
+    /// Appends the particles `i` of `p` (with counts `neighbours`) for
+    /// which `keep(i)`, array by array.
+    pub fn extend_where(
+        &mut self,
+        p: &Particles<D>,
+        neighbours: &[u32],
+        keep: impl Fn(usize) -> bool,
+    ) {
+        fn ext<T: Copy>(dst: &mut Vec<T>, src: &[T], keep: &impl Fn(usize) -> bool) {
+            dst.extend(
+                src.iter()
+                    .enumerate()
+                    .filter(|(i, _)| keep(*i))
+                    .map(|(_, v)| *v),
+            );
         }
+        let q = &mut self.particles;
+        ext(&mut q.position, &p.position, &keep);
+        ext(&mut q.velocity, &p.velocity, &keep);
+        ext(&mut q.density, &p.density, &keep);
+        ext(&mut q.mass, &p.mass, &keep);
+        ext(&mut q.phase, &p.phase, &keep);
+        ext(&mut q.kind, &p.kind, &keep);
+        ext(&mut q.motion, &p.motion, &keep);
+        ext(&mut q.id, &p.id, &keep);
+        ext(&mut q.velocity_prev, &p.velocity_prev, &keep);
+        ext(&mut q.density_prev, &p.density_prev, &keep);
+        ext(&mut self.neighbours, neighbours, &keep);
     }
 }
 
-/// Appends the record of particle `i` of `set` to `out`.
-pub fn encode<const D: usize>(set: &Set<D>, i: usize, owned: bool, out: &mut Vec<u8>) {
+/// Appends the record of particle `i` of `set`, at pressure `pressure`
+/// (Pa), to `out`.
+pub fn encode<const D: usize>(
+    set: &Set<D>,
+    i: usize,
+    owned: bool,
+    pressure: f64,
+    out: &mut Vec<u8>,
+) {
     let p = &set.particles;
     out.extend_from_slice(&p.id[i].to_le_bytes());
     out.push(p.kind[i] as u8);
@@ -74,7 +133,7 @@ pub fn encode<const D: usize>(set: &Set<D>, i: usize, owned: bool, out: &mut Vec
     out.extend_from_slice(&p.motion[i].to_le_bytes());
     out.push(owned as u8);
     out.extend_from_slice(&set.neighbours[i].to_le_bytes());
-    for v in [p.mass[i], p.density[i], p.density_prev[i]] {
+    for v in [p.mass[i], p.density[i], p.density_prev[i], pressure] {
         out.extend_from_slice(&v.to_le_bytes());
     }
     for v in [&p.position[i], &p.velocity[i], &p.velocity_prev[i]] {
@@ -84,12 +143,18 @@ pub fn encode<const D: usize>(set: &Set<D>, i: usize, owned: bool, out: &mut Vec
     }
 }
 
-/// Decodes the records of `bytes` into `own` (owned flag set) and `halo`.
+/// Decodes the records of `bytes` into `own` (owned flag set; their
+/// pressures into `own_pressure`) and `halo`.
 ///
 /// # Panics
 /// When `bytes` is not a whole number of records or holds an unknown kind:
 /// a message this module did not write, a bug, not an input.
-pub fn decode<const D: usize>(bytes: &[u8], own: &mut Set<D>, halo: &mut Set<D>) {
+pub fn decode<const D: usize>(
+    bytes: &[u8],
+    own: &mut Set<D>,
+    own_pressure: &mut Vec<f64>,
+    halo: &mut Set<D>,
+) {
     let size = record_bytes(D);
     assert_eq!(bytes.len() % size, 0, "a whole number of records");
     for r in bytes.chunks_exact(size) {
@@ -101,9 +166,14 @@ pub fn decode<const D: usize>(bytes: &[u8], own: &mut Set<D>, halo: &mut Set<D>)
             2 => ParticleKind::MovingWall,
             k => panic!("particle record with kind {k}"),
         };
-        let dst = if r[8] == 1 { &mut *own } else { &mut *halo };
+        let dst = if r[8] == 1 {
+            own_pressure.push(f64_at(37));
+            &mut *own
+        } else {
+            &mut *halo
+        };
         let vec_at = |at: usize| SVector::<f64, D>::from_fn(|d, _| f64_at(at + 8 * d));
-        let base = 13 + 24;
+        let base = 13 + 32;
         let q = &mut dst.particles;
         q.id.push(u32_at(0));
         q.kind.push(kind);
@@ -141,11 +211,13 @@ mod tests {
         set.particles.density_prev[0] = 999.5;
         set.neighbours.push(42);
         let mut bytes = Vec::new();
-        encode(&set, 0, true, &mut bytes);
-        encode(&set, 0, false, &mut bytes);
+        encode(&set, 0, true, 2.5e4, &mut bytes);
+        encode(&set, 0, false, -1.0, &mut bytes);
         assert_eq!(bytes.len(), 2 * record_bytes(3));
         let (mut own, mut halo) = (Set::<3>::default(), Set::<3>::default());
-        decode(&bytes, &mut own, &mut halo);
+        let mut pressure = Vec::new();
+        decode(&bytes, &mut own, &mut pressure, &mut halo);
+        assert_eq!(pressure, [2.5e4]);
         for got in [&own, &halo] {
             assert_eq!(got.len(), 1);
             let (p, q) = (&got.particles, &set.particles);

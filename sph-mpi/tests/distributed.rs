@@ -4,8 +4,8 @@
 
 use nalgebra::{SVector, Vector2};
 use sph_core::{
-    BoundaryModel, CellOrder, Integrator, LinearMotion, Material, Particles, Scene, SceneBuilder,
-    Slip, Solver, SolverConfig,
+    BoundaryModel, CellOrder, Integrator, LinearMotion, Material, ParticleKind, Particles, Scene,
+    SceneBuilder, Slip, Solver, SolverConfig,
 };
 use sph_eos::Tait;
 use sph_kernels::WendlandC2;
@@ -380,4 +380,76 @@ fn a_blow_up_on_one_rank_stops_every_rank_with_its_last_good_state() {
     }
     std::fs::remove_dir_all(&dir).ok();
     let _ = Vector2::<f64>::zeros();
+}
+
+#[test]
+fn a_moving_wall_that_crosses_a_cut_changes_rank_and_keeps_the_bits() {
+    let dx = 0.01;
+    let h = 1.5 * dx;
+    let steps = 100;
+    // Where the two slabs of the plain scene meet, then a paddle in the
+    // air above the column that straddles the cut and moves across it.
+    let cut = {
+        let s = dam_break_2d(dx);
+        let coords: Vec<f64> = s.particles.position.iter().map(|x| x[0]).collect();
+        sph_mpi::Slabs::balanced(0, 2, &coords).cuts[0]
+    };
+    let scene = || {
+        let mut s = dam_break_2d(dx);
+        let lo = cut - 0.0205;
+        let motion = s.motions.len() as u16;
+        s.motions
+            .push(LinearMotion::new(0.0, Vector2::new(8.0, 0.0)));
+        s.motion_names.push("flyer".into());
+        let wall = s.particles.kind.iter().position(|k| !k.is_fluid()).unwrap();
+        let (rho, mass, phase) = (
+            s.particles.density[wall],
+            s.particles.mass[wall],
+            s.particles.phase[wall],
+        );
+        for i in 0..3 {
+            for j in 0..2 {
+                let x = Vector2::new(lo + i as f64 * dx, 0.26 + j as f64 * dx);
+                s.particles
+                    .push(x, rho, mass, phase, ParticleKind::MovingWall, motion);
+            }
+        }
+        s
+    };
+    let cfg = config(Integrator::Symplectic, BoundaryModel::Dbc);
+    let (want, ..) = reference(scene(), h, cfg.clone(), steps);
+    let flyers: Vec<u32> = (0..want.len())
+        .filter(|&i| want.motion[i] as usize == 1)
+        .map(|i| want.id[i])
+        .collect();
+    assert!(!flyers.is_empty());
+    let options = DistributedOptions {
+        check_ownership: true,
+        ..DistributedOptions::default()
+    };
+    let out = run_ranks(2, |comm| {
+        let kernel = WendlandC2::<2>::new(h).unwrap();
+        let mut run =
+            Distributed::new(scene(), kernel, cfg.clone(), None, comm, options.clone()).unwrap();
+        let owned = |run: &Distributed<_, _, _, _, 2>| -> Vec<u32> {
+            let s = run.solver();
+            let p = s.particles();
+            (0..p.len())
+                .filter(|&i| !s.halo()[i] && p.motion[i] as usize == 1)
+                .map(|i| p.id[i])
+                .collect()
+        };
+        let before = owned(&run);
+        for _ in 0..steps {
+            run.step().unwrap();
+        }
+        let after = owned(&run);
+        (before, after, run.global_state().particles)
+    });
+    // Some flyer particles started on rank 0 and ended on rank 1.
+    let crossed = out[0].0.iter().filter(|id| out[1].1.contains(id)).count();
+    assert!(crossed > 0, "a moving-wall particle changed rank");
+    for (_, _, p) in &out {
+        assert_same_bits(p, &want, "2 ranks, a moving wall across the cut");
+    }
 }

@@ -194,7 +194,20 @@ fn run<const D: usize>(
             if args.fail_at_step == Some(run.steps()) {
                 run.set_velocity(poison, SVector::<f64, D>::from_element(f64::NAN));
             }
-            run.step_towards(target)?;
+            if let Err(e) = run.step_towards(target) {
+                // Every rank stopped at this step: each says so, then all
+                // wait for each other, so that none exits (and has mpirun
+                // abort the rest) before every message is out.
+                // The message also goes to a file per rank: mpirun may drop
+                // the output of the ranks it aborts.
+                eprintln!("dam_break_mpi (rank {rank}): {e}");
+                std::fs::write(
+                    args.out.join(format!("stopped_{rank}.txt")),
+                    format!("{e}\n"),
+                )?;
+                run.comm().gather_u64(0);
+                std::process::exit(1);
+            }
             if run.steps() % args.gauge_every.max(1) != 0 {
                 continue;
             }

@@ -95,3 +95,35 @@ pub fn init_global_pool(threads: Option<usize>) -> Result<PoolSetup, ThreadSetup
     }
     Ok(PoolSetup { threads: n, pinned })
 }
+
+/// A pool of its own with `threads` workers, each pinned to a core of its
+/// own when there are at least as many cores as workers (as
+/// [`init_global_pool`] pins its workers); the calling thread is not one of
+/// them. [`compare`](crate::scene_file::compare) steps each of its two runs
+/// inside one, so that the two may use different thread counts.
+///
+/// # Errors
+///
+/// Zero threads, or a pool the system cannot start.
+pub fn pinned_pool(threads: usize) -> Result<rayon::ThreadPool, ThreadSetupError> {
+    if threads == 0 {
+        return Err(ThreadSetupError {
+            threads,
+            reason: "at least one thread is needed".into(),
+        });
+    }
+    let cores = core_affinity::get_core_ids().unwrap_or_default();
+    let pinned = cores.len() >= threads;
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .start_handler(move |i| {
+            if pinned {
+                core_affinity::set_for_current(cores[i]);
+            }
+        })
+        .build()
+        .map_err(|e| ThreadSetupError {
+            threads,
+            reason: e.to_string(),
+        })
+}

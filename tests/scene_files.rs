@@ -981,3 +981,35 @@ fn compare_times_two_variants_over_the_same_run() {
     let e = compare(&a, &b, path, 0).unwrap_err().to_string();
     assert!(e.contains("blocks") && e.contains('0'), "{e}");
 }
+
+/// `compare` with B on fewer threads: both runs take the same steps (the
+/// same bits on any thread count), each summary names its own pool's
+/// threads, and the report turns the wall ratio into a parallel efficiency
+/// (block by block too); with equal thread counts there is none.
+#[test]
+fn compare_measures_the_parallel_efficiency_of_one_scene() {
+    let path = Path::new("base.toml");
+    let sets = ["run.threads=2".to_string()];
+    let a = SceneFile::parse(BASE, path, &sets).unwrap();
+    let b = SceneFile::parse(BASE, path, &[sets[0].clone(), "run.threads=1".to_string()]).unwrap();
+    let r = compare(&a, &b, path, 3).unwrap();
+    assert_eq!(r.threads, [2, 1]);
+    let tail = |s: &str| {
+        s.split("steps ")
+            .nth(1)
+            .unwrap()
+            .split(',')
+            .next()
+            .unwrap()
+            .to_string()
+    };
+    assert_eq!(tail(&r.summaries[0]), tail(&r.summaries[1]));
+    assert!(r.summaries[0].ends_with("threads 2"), "{}", r.summaries[0]);
+    assert!(r.summaries[1].ends_with("threads 1"), "{}", r.summaries[1]);
+    let e = r.efficiency().unwrap();
+    assert!((e - r.ratio() / 2.0).abs() < 1e-12 && e > 0.0, "{e}");
+    assert_eq!(r.block_efficiencies().len(), 3);
+    let same = compare(&a, &a, path, 2).unwrap();
+    assert_eq!(same.threads, [2, 2]);
+    assert!(same.efficiency().is_none() && same.block_efficiencies().is_empty());
+}

@@ -6,6 +6,7 @@
 //! sph resume out/dam_break/checkpoint.ckpt
 //! sph validate --quick [--only couette,stability] [--out DIR]
 //! sph compare scenes/dam_break.toml --b solver.precision='"f32"' [--threads 2]
+//! sph compare scenes/dam_break.toml --threads 2 --b run.threads=1 --blocks 10
 //! ```
 
 use clap::{Parser, Subcommand};
@@ -75,7 +76,8 @@ enum Command {
         /// Overrides a value in run B only (for instance `solver.precision="f32"`).
         #[arg(long = "b", value_name = "KEY=VALUE", required = true)]
         b_sets: Vec<String>,
-        /// Worker threads (both runs share them).
+        /// Worker threads of A, and of B unless `--b run.threads=N` gives
+        /// B its own (then the parallel efficiency is printed too).
         #[arg(long)]
         threads: Option<usize>,
         /// Slices of the run the two alternate over.
@@ -217,10 +219,14 @@ fn dispatch(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             threads,
             blocks,
         } => {
+            // `--threads` is A's (and B's, unless `--b run.threads=…`).
+            let mut sets = sets;
+            if let Some(n) = threads {
+                sets.push(format!("run.threads={n}"));
+            }
             let a = SceneFile::load(&scene, &sets)?;
             let all: Vec<String> = sets.iter().chain(&b_sets).cloned().collect();
             let b = SceneFile::load(&scene, &all)?;
-            sph::threads::init_global_pool(threads.or(a.run.threads))?;
             let r = compare(&a, &b, &scene, blocks)?;
             println!("A: {}", r.summaries[0]);
             println!("B ({}): {}", b_sets.join(" "), r.summaries[1]);
@@ -231,6 +237,19 @@ fn dispatch(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 r.walls[1],
                 r.walls[0]
             );
+            if let Some(e) = r.efficiency() {
+                let per: Vec<String> = r
+                    .block_efficiencies()
+                    .iter()
+                    .map(|e| format!("{e:.2}"))
+                    .collect();
+                println!(
+                    "parallel efficiency {e:.3} ({} against {} threads); per block: {}",
+                    r.threads[0].max(r.threads[1]),
+                    r.threads[0].min(r.threads[1]),
+                    per.join(" ")
+                );
+            }
             Ok(())
         }
         Command::Resume {

@@ -975,6 +975,9 @@ pub struct CompareReport {
     pub walls: [f64; 2],
     /// Wall-time ratio B/A of each block, in time order.
     pub block_ratios: Vec<f64>,
+    /// Worker threads of A and B (`run.threads` of each file; B's defaults
+    /// to A's, A's to the cores available).
+    pub threads: [usize; 2],
 }
 
 impl CompareReport {
@@ -994,6 +997,35 @@ impl CompareReport {
             [at(0.25), at(0.5), at(0.75)]
         }
     }
+
+    /// The parallel efficiency of the run with more threads, when A and B
+    /// differ only in their thread counts `n_A > n_B` (or the reverse):
+    /// `E = (n_small wall_small)/(n_big wall_big)`, 1 for a perfect
+    /// speed-up. `None` when both use the same number.
+    pub fn efficiency(&self) -> Option<f64> {
+        self.efficiency_of(self.ratio())
+    }
+
+    /// [`efficiency`](Self::efficiency) block by block, in time order
+    /// (with `blocks = 10`, the efficiency of each tenth of the run).
+    pub fn block_efficiencies(&self) -> Vec<f64> {
+        self.block_ratios
+            .iter()
+            .filter_map(|&r| self.efficiency_of(r))
+            .collect()
+    }
+
+    /// The efficiency that a wall ratio B/A stands for.
+    fn efficiency_of(&self, ratio_b_over_a: f64) -> Option<f64> {
+        let [na, nb] = self.threads.map(|n| n as f64);
+        if na > nb {
+            Some(ratio_b_over_a * nb / na)
+        } else if nb > na {
+            Some(na / (ratio_b_over_a * nb))
+        } else {
+            None
+        }
+    }
 }
 
 /// Runs two variants of one scene in the same process, A (`a`) and B (`b`,
@@ -1004,6 +1036,14 @@ impl CompareReport {
 /// runs one after the other. The two must share the dimension, the
 /// kernel and the rheology type (the numerics and parameters may differ).
 /// No outputs are written.
+///
+/// Each run steps inside a pool of its own
+/// ([`pinned_pool`](crate::threads::pinned_pool)) of `run.threads` workers
+/// (B's defaulting to A's, A's to the cores available), so that B may be
+/// A on fewer threads: every run gives the same bits on any thread count,
+/// so both take the same steps, and the ratio of their walls is the
+/// parallel efficiency ([`CompareReport::efficiency`]), measured with the
+/// host's drift shared between them.
 pub fn compare(
     a: &SceneFile,
     b: &SceneFile,
@@ -1041,22 +1081,42 @@ fn compare_typed<K: NewKernel<D>, R: SceneRheology, const D: usize>(
     blocks: usize,
 ) -> Result<CompareReport, Box<dyn std::error::Error>> {
     let t_end = a.t_end()?;
-    let mut runs = [a.solver::<K, R, D>()?, b.solver::<K, R, D>()?];
+    let na = a.file.run.threads.unwrap_or_else(|| {
+        std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get)
+    });
+    let nb = b.file.run.threads.unwrap_or(na);
+    let pools = [
+        crate::threads::pinned_pool(na).map_err(|e| a.err(format!("run.threads: {e}")))?,
+        crate::threads::pinned_pool(nb).map_err(|e| b.err(format!("run.threads: {e}")))?,
+    ];
+    // Built inside their pools too, so that their first evaluation runs
+    // there.
+    let mut runs = [
+        pools[0].install(|| a.solver::<K, R, D>())?,
+        pools[1].install(|| b.solver::<K, R, D>())?,
+    ];
     let mut block_ratios = Vec::with_capacity(blocks);
     for j in 1..=blocks {
         let t = t_end * j as f64 / blocks as f64;
         let mut took = [0.0; 2];
         let order = if j % 2 == 1 { [0, 1] } else { [1, 0] };
         for i in order {
-            let w0 = runs[i].wall_time();
-            runs[i].run_until(t, |_| {})?;
-            took[i] = runs[i].wall_time() - w0;
+            let run = &mut runs[i];
+            let w0 = run.wall_time();
+            pools[i].install(|| run.run_until(t, |_| {}))?;
+            took[i] = run.wall_time() - w0;
         }
         block_ratios.push(took[1] / took[0]);
     }
+    // The summaries name the threads of the pool they are made in.
+    let summaries = [0, 1].map(|i| {
+        let run = &runs[i];
+        pools[i].install(|| run.summary().to_string())
+    });
     Ok(CompareReport {
-        summaries: [runs[0].summary().to_string(), runs[1].summary().to_string()],
+        summaries,
         walls: [runs[0].wall_time(), runs[1].wall_time()],
         block_ratios,
+        threads: [na, nb],
     })
 }

@@ -37,7 +37,7 @@ impl fmt::Display for ThreadSetupError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
-            "cannot set up the global thread pool with {} threads: {}",
+            "cannot set up a thread pool of {} threads: {}",
             self.threads, self.reason
         )
     }
@@ -67,12 +67,7 @@ pub fn init_global_pool(threads: Option<usize>) -> Result<PoolSetup, ThreadSetup
     // The default honours a CPU quota (cgroups) as well as the affinity
     // mask, which the list of cores alone does not.
     let n = threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    if n == 0 {
-        return Err(ThreadSetupError {
-            threads: n,
-            reason: "at least one thread is needed".into(),
-        });
-    }
+    check_count(n)?;
     let pinned = cores.len() >= n;
     let worker_cores = cores.clone();
     rayon::ThreadPoolBuilder::new()
@@ -106,12 +101,7 @@ pub fn init_global_pool(threads: Option<usize>) -> Result<PoolSetup, ThreadSetup
 ///
 /// Zero threads, or a pool the system cannot start.
 pub fn pinned_pool(threads: usize) -> Result<rayon::ThreadPool, ThreadSetupError> {
-    if threads == 0 {
-        return Err(ThreadSetupError {
-            threads,
-            reason: "at least one thread is needed".into(),
-        });
-    }
+    check_count(threads)?;
     let cores = core_affinity::get_core_ids().unwrap_or_default();
     let pinned = cores.len() >= threads;
     rayon::ThreadPoolBuilder::new()
@@ -126,4 +116,19 @@ pub fn pinned_pool(threads: usize) -> Result<rayon::ThreadPool, ThreadSetupError
             threads,
             reason: e.to_string(),
         })
+}
+
+/// A thread count of at least one and at most
+/// [`MAX_THREADS`](crate::core::MAX_THREADS): a thread that cannot get its
+/// stack aborts the process, so an absurd count is refused before any
+/// thread starts.
+fn check_count(threads: usize) -> Result<(), ThreadSetupError> {
+    let reason = if threads == 0 {
+        "at least one thread is needed".to_string()
+    } else if threads > crate::core::MAX_THREADS {
+        format!("at most {} threads are allowed", crate::core::MAX_THREADS)
+    } else {
+        return Ok(());
+    };
+    Err(ThreadSetupError { threads, reason })
 }

@@ -227,3 +227,38 @@ fn a_frame_that_cannot_be_written_stops_the_run_and_keeps_its_state() {
     let _ = std::fs::remove_file(&vtk);
     let _ = std::fs::remove_dir_all(&elsewhere);
 }
+
+/// An absurd thread count is refused by name before any thread starts: a
+/// thread that cannot get its stack would abort the process (seen with
+/// `--threads 100000`), which no caller could handle.
+#[test]
+fn absurd_thread_counts_are_refused_before_any_thread_starts() {
+    let dx = 0.01;
+    let mut b = SceneBuilder::<2, Tait, Newtonian>::new(dx, [-0.05, -0.05], [0.45, 0.4]).unwrap();
+    let w = water(&mut b);
+    b.fill_box("column", w, [0.0, 0.0], [0.1, 0.2]).unwrap();
+    let scene = b.build().unwrap();
+    let kernel = WendlandC2::new(1.5 * dx).unwrap();
+    for t in [0, sph::core::MAX_THREADS + 1, 100_000] {
+        let config = SolverConfig {
+            threads: Some(t),
+            ..SolverConfig::default()
+        };
+        match Solver::new(scene.clone(), kernel, config) {
+            Err(SolverError::InvalidConfig { name, value, .. }) => {
+                assert_eq!(name, "threads");
+                assert_eq!(value, t as f64);
+            }
+            Err(e) => panic!("expected InvalidConfig for {t} threads, got {e}"),
+            Ok(_) => panic!("{t} threads must be refused"),
+        }
+        let e = sph::threads::pinned_pool(t).unwrap_err().to_string();
+        assert!(e.contains(&t.to_string()), "{e}");
+    }
+    let config = SolverConfig {
+        threads: Some(2),
+        ..SolverConfig::default()
+    };
+    assert!(Solver::new(scene, kernel, config).is_ok());
+    assert_eq!(sph::threads::pinned_pool(2).unwrap().current_num_threads(), 2);
+}

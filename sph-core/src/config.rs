@@ -279,6 +279,12 @@ impl Default for SolverConfig {
     }
 }
 
+/// The most worker threads a pool may have. Each thread reserves its own
+/// stack (2 MiB by default), and a thread that cannot get one aborts the
+/// process instead of returning an error, so an absurd count is refused
+/// up front.
+pub const MAX_THREADS: usize = 1024;
+
 fn bad(name: &'static str, requirement: &'static str, value: f64) -> SolverError {
     SolverError::InvalidConfig {
         name,
@@ -356,8 +362,10 @@ impl SolverConfig {
                 f64::NAN,
             ));
         }
-        if self.threads == Some(0) {
-            return Err(bad("threads", ">= 1", 0.0));
+        if let Some(t) = self.threads {
+            if t == 0 || t > MAX_THREADS {
+                return Err(bad("threads", "in 1..=1024 (MAX_THREADS)", t as f64));
+            }
         }
         let (lo, hi) = self.density_limits;
         if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && lo < 1.0 && hi > 1.0) {

@@ -260,5 +260,8 @@ fn absurd_thread_counts_are_refused_before_any_thread_starts() {
         ..SolverConfig::default()
     };
     assert!(Solver::new(scene, kernel, config).is_ok());
-    assert_eq!(sph::threads::pinned_pool(2).unwrap().current_num_threads(), 2);
+    assert_eq!(
+        sph::threads::pinned_pool(2).unwrap().current_num_threads(),
+        2
+    );
 }

@@ -63,21 +63,10 @@ pub struct PoolSetup {
 /// Call it once, before anything uses rayon; a second call, or one after
 /// the global pool started, is an error (the pool keeps its first set-up).
 pub fn init_global_pool(threads: Option<usize>) -> Result<PoolSetup, ThreadSetupError> {
-    let cores = core_affinity::get_core_ids().unwrap_or_default();
-    // The default honours a CPU quota (cgroups) as well as the affinity
-    // mask, which the list of cores alone does not.
-    let n = threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    check_count(n)?;
-    let pinned = cores.len() >= n;
-    let worker_cores = cores.clone();
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(n)
+    let n = threads.unwrap_or_else(default_threads);
+    let (builder, cores, pinned) = pinned_builder(n)?;
+    builder
         .use_current_thread()
-        .start_handler(move |i| {
-            if pinned {
-                core_affinity::set_for_current(worker_cores[i]);
-            }
-        })
         .build_global()
         .map_err(|e| ThreadSetupError {
             threads: n,
@@ -91,6 +80,33 @@ pub fn init_global_pool(threads: Option<usize>) -> Result<PoolSetup, ThreadSetup
     Ok(PoolSetup { threads: n, pinned })
 }
 
+/// The default thread count: the parallelism the standard library reports
+/// for this process, which honours a CPU quota (cgroups) as well as the
+/// affinity mask, which the list of cores alone does not.
+pub fn default_threads() -> usize {
+    std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get)
+}
+
+/// A builder of `threads` workers (count checked) whose worker `i` is
+/// pinned to core `i` when there are at least as many cores as workers;
+/// the cores and whether they are pinned.
+fn pinned_builder(
+    threads: usize,
+) -> Result<(rayon::ThreadPoolBuilder, Vec<core_affinity::CoreId>, bool), ThreadSetupError> {
+    check_count(threads)?;
+    let cores = core_affinity::get_core_ids().unwrap_or_default();
+    let pinned = cores.len() >= threads;
+    let worker_cores = cores.clone();
+    let builder = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .start_handler(move |i| {
+            if pinned {
+                core_affinity::set_for_current(worker_cores[i]);
+            }
+        });
+    Ok((builder, cores, pinned))
+}
+
 /// A pool of its own with `threads` workers, each pinned to a core of its
 /// own when there are at least as many cores as workers (as
 /// [`init_global_pool`] pins its workers); the calling thread is not one of
@@ -99,23 +115,14 @@ pub fn init_global_pool(threads: Option<usize>) -> Result<PoolSetup, ThreadSetup
 ///
 /// # Errors
 ///
-/// Zero threads, or a pool the system cannot start.
+/// Zero threads, more than [`MAX_THREADS`](crate::core::MAX_THREADS), or
+/// a pool the system cannot start.
 pub fn pinned_pool(threads: usize) -> Result<rayon::ThreadPool, ThreadSetupError> {
-    check_count(threads)?;
-    let cores = core_affinity::get_core_ids().unwrap_or_default();
-    let pinned = cores.len() >= threads;
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .start_handler(move |i| {
-            if pinned {
-                core_affinity::set_for_current(cores[i]);
-            }
-        })
-        .build()
-        .map_err(|e| ThreadSetupError {
-            threads,
-            reason: e.to_string(),
-        })
+    let (builder, ..) = pinned_builder(threads)?;
+    builder.build().map_err(|e| ThreadSetupError {
+        threads,
+        reason: e.to_string(),
+    })
 }
 
 /// A thread count of at least one and at most

@@ -940,6 +940,15 @@ fn a_failing_file_run_checkpoints_its_last_good_state() {
     std::fs::remove_dir_all(&out).unwrap();
 }
 
+/// The step count of a run summary line (`… steps N, …`).
+fn summary_steps(summary: &str) -> &str {
+    summary
+        .split("steps ")
+        .nth(1)
+        .and_then(|rest| rest.split(',').next())
+        .expect("a summary names its steps")
+}
+
 /// `compare` runs A and B over the same simulated time: with B in `f32`
 /// both take the same number of steps here and both summaries name their
 /// arithmetic; a B of another rheology type is refused by name, and so
@@ -961,16 +970,10 @@ fn compare_times_two_variants_over_the_same_run() {
         "{}",
         r.summaries[1]
     );
-    let steps = |s: &str| {
-        s.split("steps ")
-            .nth(1)
-            .unwrap()
-            .split(',')
-            .next()
-            .unwrap()
-            .to_string()
-    };
-    assert_eq!(steps(&r.summaries[0]), steps(&r.summaries[1]));
+    assert_eq!(
+        summary_steps(&r.summaries[0]),
+        summary_steps(&r.summaries[1])
+    );
     let bingham = BASE.replace(
         "rheology = { model = \"newtonian\", viscosity = 1e-3 }",
         "rheology = { model = \"bingham\", viscosity = 1e-3, yield_stress = 1.0 }",
@@ -994,16 +997,10 @@ fn compare_measures_the_parallel_efficiency_of_one_scene() {
     let b = SceneFile::parse(BASE, path, &[sets[0].clone(), "run.threads=1".to_string()]).unwrap();
     let r = compare(&a, &b, path, 3).unwrap();
     assert_eq!(r.threads, [2, 1]);
-    let tail = |s: &str| {
-        s.split("steps ")
-            .nth(1)
-            .unwrap()
-            .split(',')
-            .next()
-            .unwrap()
-            .to_string()
-    };
-    assert_eq!(tail(&r.summaries[0]), tail(&r.summaries[1]));
+    assert_eq!(
+        summary_steps(&r.summaries[0]),
+        summary_steps(&r.summaries[1])
+    );
     assert!(r.summaries[0].ends_with("threads 2"), "{}", r.summaries[0]);
     assert!(r.summaries[1].ends_with("threads 1"), "{}", r.summaries[1]);
     let e = r.efficiency().unwrap();

@@ -284,6 +284,8 @@ impl Default for SolverConfig {
 /// process instead of returning an error, so an absurd count is refused
 /// up front.
 pub const MAX_THREADS: usize = 1024;
+// The message of `validate` names the bound.
+const _: () = assert!(MAX_THREADS == 1024);
 
 fn bad(name: &'static str, requirement: &'static str, value: f64) -> SolverError {
     SolverError::InvalidConfig {

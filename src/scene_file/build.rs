@@ -1081,9 +1081,11 @@ fn compare_typed<K: NewKernel<D>, R: SceneRheology, const D: usize>(
     blocks: usize,
 ) -> Result<CompareReport, Box<dyn std::error::Error>> {
     let t_end = a.t_end()?;
-    let na = a.file.run.threads.unwrap_or_else(|| {
-        std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get)
-    });
+    let na = a
+        .file
+        .run
+        .threads
+        .unwrap_or_else(crate::threads::default_threads);
     let nb = b.file.run.threads.unwrap_or(na);
     let pools = [
         crate::threads::pinned_pool(na).map_err(|e| a.err(format!("run.threads: {e}")))?,

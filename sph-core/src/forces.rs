@@ -5,55 +5,60 @@
 //! evaluation into [`Packed`], a structure of arrays in the grid's cell
 //! order: the candidates of a particle then come in a few contiguous runs
 //! (one per row of cells, see [`NeighbourGrid::for_each_segment`]) that are
-//! loaded two lanes at a time ([`f64x2`]). A lane is masked out when it lies
+//! loaded [`LANES`] at a time ([`F64Lanes`]). A lane is masked out when it lies
 //! past the end of its run or outside the kernel support; masked lanes add
 //! exact zeros. Each particle accumulates its own sums (one partial sum per
 //! lane, added in a fixed order at the end), so the result does not depend
 //! on the number of threads.
 //!
-//! Two lanes rather than four: on the CPU this was tuned on (first
-//! generation Zen, whose 256-bit operations are two 128-bit halves) the
-//! pair arithmetic costs the same per lane either way, and the runs of a
-//! few candidates waste fewer lanes two at a time (DualSPHysics preset,
-//! one thread: 434 → 316 ns per particle and step).
+//! The width follows the CPU the build targets ([`sph_kernels::F64Lanes`]):
+//! - **Two lanes** without AVX-512. On the CPU this was tuned on (first
+//!   generation Zen, whose 256-bit operations are two 128-bit halves) the
+//!   pair arithmetic costs the same per lane with two or four, and the runs
+//!   of a few candidates waste fewer lanes two at a time (DualSPHysics
+//!   preset, one thread: 434 → 316 ns per particle and step).
+//! - **Eight lanes** with AVX-512 (Zen 5 here: 512-bit operations at the
+//!   issue rate of 128-bit ones). A run of a few candidates then takes one
+//!   or two chunks instead of three to six, with fewer branches that a
+//!   disordered flow mispredicts: the preset's last tenth, one thread,
+//!   104 → 82 ns per particle and step, its first 75 → 70 ns. Four lanes
+//!   gave 92 ns in the last tenth.
 
 use crate::grid::{NeighbourGrid, Runs};
 use crate::parts::{part_len, run_parts};
 use nalgebra::SVector;
 
-use sph_kernels::{f64x2, Kernel};
+use sph_kernels::{F64Lanes, Kernel};
 
 /// SIMD width of the pair loops.
-pub(crate) const LANES: usize = 2;
+pub(crate) const LANES: usize = sph_kernels::F64_LANES;
 
 /// Tag of a boundary particle in [`Packed::tag`] (fluids carry their phase).
 const WALL_TAG: f64 = -1.0;
 
-/// Loads lanes `k..k + 2` of `s` (which is padded by [`LANES`]).
+/// Loads lanes `k..k + LANES` of `s` (which is padded by [`LANES`]).
 #[inline(always)]
-pub(crate) fn load(s: &[f64], k: usize) -> f64x2 {
+pub(crate) fn load(s: &[f64], k: usize) -> F64Lanes {
     let a: [f64; LANES] = s[k..k + LANES].try_into().expect("padded array");
-    f64x2::new(a)
+    F64Lanes::new(a)
 }
 
-/// Lanes `0..rem` set (both when `rem ≥ 2`).
+/// Lanes `0..rem` set (all when `rem ≥ LANES`).
 #[inline(always)]
-fn lane_mask(rem: usize) -> f64x2 {
-    f64x2::new([0.0, 1.0]).simd_lt(f64x2::splat(rem as f64))
+fn lane_mask(rem: usize) -> F64Lanes {
+    F64Lanes::new(std::array::from_fn(|l| l as f64)).simd_lt(F64Lanes::splat(rem as f64))
 }
 
 /// Sum of the lanes.
 #[inline(always)]
-pub(crate) fn hsum(v: f64x2) -> f64 {
-    let a = v.to_array();
-    a[0] + a[1]
+pub(crate) fn hsum(v: F64Lanes) -> f64 {
+    v.to_array().iter().fold(0.0, |s, &x| s + x)
 }
 
 /// Smallest lane.
 #[inline(always)]
-pub(crate) fn hmin(v: f64x2) -> f64 {
-    let a = v.to_array();
-    a[0].min(a[1])
+pub(crate) fn hmin(v: F64Lanes) -> f64 {
+    v.to_array().iter().fold(f64::INFINITY, |s, &x| s.min(x))
 }
 
 /// What the pair loops read about a neighbour, one array per quantity, in
@@ -253,17 +258,17 @@ pub(crate) fn separation<const D: usize>(
     rem: usize,
     shift: f64,
     support2: f64,
-) -> ([f64x2; D], f64x2, f64x2) {
-    let mut r = [f64x2::ZERO; D];
+) -> ([F64Lanes; D], F64Lanes, F64Lanes) {
+    let mut r = [F64Lanes::ZERO; D];
     for d in 0..D {
-        r[d] = f64x2::splat(pos_a[d]) - load(pk.pos[d], k);
+        r[d] = F64Lanes::splat(pos_a[d]) - load(pk.pos[d], k);
     }
-    r[0] += f64x2::splat(shift);
+    r[0] += F64Lanes::splat(shift);
     let mut r2 = r[0] * r[0];
     for d in 1..D {
         r2 += r[d] * r[d];
     }
-    let inside = r2.simd_lt(f64x2::splat(support2));
+    let inside = r2.simd_lt(F64Lanes::splat(support2));
     // Only a run's last chunk can stick out of it.
     let inside = if rem < LANES {
         inside & lane_mask(rem)
@@ -289,7 +294,7 @@ pub(crate) fn chunks_in_runs<const D: usize, const FLUID_ONLY: bool, F>(
     s2: f64,
     mut body: F,
 ) where
-    F: FnMut(usize, &[f64x2; D], f64x2, f64x2),
+    F: FnMut(usize, &[F64Lanes; D], F64Lanes, F64Lanes),
 {
     for &(k0, k1, shift) in runs.as_slice() {
         let (k0, k1) = (k0 as usize, k1 as usize);
@@ -297,7 +302,7 @@ pub(crate) fn chunks_in_runs<const D: usize, const FLUID_ONLY: bool, F>(
         while k < k1 {
             let (r, r2, mut inside) = separation(pk, pos_a, k, k1 - k, shift, s2);
             if FLUID_ONLY {
-                inside &= load(pk.tag, k).simd_ge(f64x2::ZERO);
+                inside &= load(pk.tag, k).simd_ge(F64Lanes::ZERO);
             }
             if inside.any() {
                 body(k, &r, r2, inside);
@@ -382,10 +387,10 @@ fn viscous_velocity_range<K: Kernel<D>, const D: usize>(
                 });
             }
             let pos_a = SVector::<f64, D>::from_fn(|d, _| pk.pos[d][k]);
-            let mut vsum = [f64x2::ZERO; D];
-            let mut wsum = f64x2::ZERO;
+            let mut vsum = [F64Lanes::ZERO; D];
+            let mut wsum = F64Lanes::ZERO;
             chunks_in_runs::<D, true, _>(pk, &pos_a, &runs, s2, |kb, _r, r2, fluid_b| {
-                let w = fluid_b.select(kernel.w_lanes(r2.sqrt()), f64x2::ZERO);
+                let w = fluid_b.select(kernel.w_lanes(r2.sqrt()), F64Lanes::ZERO);
                 for d in 0..D {
                     vsum[d] += load(pk.vel[d], kb) * w;
                 }

@@ -41,7 +41,7 @@ use crate::forces::{chunks_in_runs, hsum, load, Packed, PackedRun, LANES};
 use crate::grid::{NeighbourGrid, Runs};
 use crate::parts::{part_count, run_parts};
 use nalgebra::SVector;
-use sph_kernels::{f64x2, Kernel};
+use sph_kernels::{F64Lanes, Kernel};
 
 /// Smallest kernel sum `Σ V W` at the ghost node for the linear fit; below
 /// it (a ghost near the free surface or under a thin front) the Shepard
@@ -163,35 +163,35 @@ const fn triangle(d: usize) -> &'static [(usize, usize)] {
     }
 }
 
-/// The sums of a linear fit, two lanes at a time: the upper triangle of
+/// The sums of a linear fit, [`LANES`] at a time: the upper triangle of
 /// `A`, the fitted field's and the velocity's right-hand sides.
 struct FitSums<const D: usize> {
-    am: [f64x2; 10],
-    rhs: [f64x2; 4],
-    vrhs: [[f64x2; 4]; D],
-    inv_h: f64x2,
+    am: [F64Lanes; 10],
+    rhs: [F64Lanes; 4],
+    vrhs: [[F64Lanes; 4]; D],
+    inv_h: F64Lanes,
 }
 
 impl<const D: usize> FitSums<D> {
     fn new(h: f64) -> Self {
         Self {
-            am: [f64x2::ZERO; 10],
-            rhs: [f64x2::ZERO; 4],
-            vrhs: [[f64x2::ZERO; 4]; D],
-            inv_h: f64x2::splat(1.0 / h),
+            am: [F64Lanes::ZERO; 10],
+            rhs: [F64Lanes::ZERO; 4],
+            vrhs: [[F64Lanes::ZERO; 4]; D],
+            inv_h: F64Lanes::splat(1.0 / h),
         }
     }
 
     /// Adds two samples at offsets `r = r_g − r_f` with weights `w = V W`
     /// (zero in masked lanes), field values `f` and velocities `v`.
     #[inline(always)]
-    fn add(&mut self, r: &[f64x2; D], w: f64x2, f: f64x2, v: Option<[f64x2; D]>) {
+    fn add(&mut self, r: &[F64Lanes; D], w: F64Lanes, f: F64Lanes, v: Option<[F64Lanes; D]>) {
         // Basis (1, (r_g − r_f)/h).
-        let mut p = [f64x2::ONE; 4];
+        let mut p = [F64Lanes::ONE; 4];
         for d in 0..D {
             p[d + 1] = r[d] * self.inv_h;
         }
-        let mut wp = [f64x2::ZERO; 4];
+        let mut wp = [F64Lanes::ZERO; 4];
         for i in 0..=D {
             wp[i] = p[i] * w;
         }
@@ -275,7 +275,7 @@ pub(crate) fn fit_at<K: Kernel<D>, const D: usize>(
     pk: &PackedRun<'_, D>,
     point: &SVector<f64, D>,
     runs: &mut Runs,
-    field: impl Fn(usize) -> f64x2,
+    field: impl Fn(usize) -> F64Lanes,
 ) -> GhostFit<D> {
     let kernel = *kernel;
     let h = kernel.smoothing_length();
@@ -292,7 +292,7 @@ pub(crate) fn fit_at<K: Kernel<D>, const D: usize>(
         runs,
         grid.support_squared(),
         |k, r, r2, fluid| {
-            let w = fluid.select(kernel.w_lanes(r2.sqrt()), f64x2::ZERO) * load(pk.volume, k);
+            let w = fluid.select(kernel.w_lanes(r2.sqrt()), F64Lanes::ZERO) * load(pk.volume, k);
             sums.add(r, w, field(k), None);
         },
     );
@@ -300,7 +300,7 @@ pub(crate) fn fit_at<K: Kernel<D>, const D: usize>(
 }
 
 /// The fluid particles alone, in cell order (index `fluid_before[k]` for
-/// the fluid particle at sorted index `k`), padded by two lanes: what the
+/// the fluid particle at sorted index `k`), padded by [`LANES`]: what the
 /// ghost-node fits read, without the boundary particles' lanes that a fit
 /// over the packed arrays masks out (about 40 % of the candidates of a
 /// floor particle's ghost).
@@ -407,7 +407,7 @@ impl<const D: usize> FluidArrays<D> {
     ) -> GhostFit<D> {
         let kernel = *kernel;
         let h = kernel.smoothing_length();
-        let s2 = f64x2::splat(grid.support_squared());
+        let s2 = F64Lanes::splat(grid.support_squared());
         let mut sums = FitSums::<D>::new(h);
         runs.clear();
         grid.for_each_segment(point, |k0, k1, shift| {
@@ -420,21 +420,22 @@ impl<const D: usize> FluidArrays<D> {
             let (k0, k1) = (k0 as usize, k1 as usize);
             let mut k = k0;
             while k < k1 {
-                let mut r = [f64x2::ZERO; D];
+                let mut r = [F64Lanes::ZERO; D];
                 for d in 0..D {
-                    r[d] = f64x2::splat(point[d]) - load(&self.pos[d], k);
+                    r[d] = F64Lanes::splat(point[d]) - load(&self.pos[d], k);
                 }
-                r[0] += f64x2::splat(shift);
+                r[0] += F64Lanes::splat(shift);
                 let mut r2 = r[0] * r[0];
                 for d in 1..D {
                     r2 += r[d] * r[d];
                 }
                 let mut inside = r2.simd_lt(s2);
                 if k1 - k < LANES {
-                    inside &= f64x2::new([0.0, 1.0]).simd_lt(f64x2::splat((k1 - k) as f64));
+                    inside &= F64Lanes::new(std::array::from_fn(|l| l as f64))
+                        .simd_lt(F64Lanes::splat((k1 - k) as f64));
                 }
                 if inside.any() {
-                    let w = inside.select(kernel.w_lanes(r2.sqrt()), f64x2::ZERO)
+                    let w = inside.select(kernel.w_lanes(r2.sqrt()), F64Lanes::ZERO)
                         * load(&self.volume, k);
                     let v = with_velocity.then(|| std::array::from_fn(|d| load(&self.vel[d], k)));
                     sums.add(&r, w, load(&self.relative, k), v);

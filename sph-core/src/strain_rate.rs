@@ -18,7 +18,7 @@ use crate::forces::{hsum, load, separation, Packed, PackedRun, LANES};
 use crate::grid::{NeighbourGrid, Runs};
 use crate::sweep::{add_lanes, plan_bands, sweep_bands, Band, BandLoad, BandView};
 use nalgebra::{SMatrix, SVector};
-use sph_kernels::{f64x2, Kernel};
+use sph_kernels::{F64Lanes, Kernel};
 use std::sync::atomic::AtomicU64;
 
 /// Strain-rate sums in the grid's cell order, padded by [`LANES`]: with
@@ -163,11 +163,11 @@ fn gradient_band<K: Kernel<D>, const D: usize>(
             grid.own_row_forward_into(ka, ca, &mut own);
             let fa = p.tag[ka] >= 0.0;
             let pos_a = SVector::<f64, D>::from_fn(|d, _| p.pos[d][ka]);
-            let va: [f64x2; D] = std::array::from_fn(|d| f64x2::splat(p.visc_vel[d][ka]));
-            let vola = f64x2::splat(p.volume[ka]);
+            let va: [F64Lanes; D] = std::array::from_fn(|d| F64Lanes::splat(p.visc_vel[d][ka]));
+            let vola = F64Lanes::splat(p.volume[ka]);
             // Room for the 3-D sums, the most there are.
             const { assert!(GradientSums::<D>::ARRAYS <= 6) };
-            let mut ga = [f64x2::ZERO; 6];
+            let mut ga = [F64Lanes::ZERO; 6];
             for &(r0, r1, shift) in own.as_slice().iter().chain(rows.as_slice()) {
                 let (r0, r1) = (r0 as usize, r1 as usize);
                 // A wall pairs with fluid only.
@@ -179,28 +179,29 @@ fn gradient_band<K: Kernel<D>, const D: usize>(
                     let rem = r1 - k;
                     let (r, r2, mut active) = separation(p, &pos_a, k, rem, shift, s2);
                     if !fa {
-                        active &= load(p.tag, k).simd_ge(f64x2::ZERO);
+                        active &= load(p.tag, k).simd_ge(F64Lanes::ZERO);
                     }
                     if active.any() {
-                        let f = active.select(kernel.f_lanes(r2.sqrt()), f64x2::ZERO);
+                        let f = active.select(kernel.f_lanes(r2.sqrt()), F64Lanes::ZERO);
                         let volb = load(p.volume, k);
-                        let dv: [f64x2; D] =
+                        let dv: [F64Lanes; D] =
                             std::array::from_fn(|i| load(p.visc_vel[i], k) - va[i]);
-                        let w: [f64x2; D] = std::array::from_fn(|j| r[j] * f);
+                        let w: [F64Lanes; D] = std::array::from_fn(|j| r[j] * f);
                         let i_b = k - base;
+                        let full = rem >= LANES || i_b + LANES <= g[0].len();
                         let mut c = D;
                         for i in 0..D {
                             let t = dv[i] * w[i];
                             if fa {
                                 ga[i] += t * volb;
                             }
-                            add_lanes(g[i], i_b, rem, t * vola);
+                            add_lanes(g[i], i_b, rem, full, t * vola);
                             for j in i + 1..D {
                                 let t = dv[i] * w[j] + dv[j] * w[i];
                                 if fa {
                                     ga[c] += t * volb;
                                 }
-                                add_lanes(g[c], i_b, rem, t * vola);
+                                add_lanes(g[c], i_b, rem, full, t * vola);
                                 c += 1;
                             }
                         }

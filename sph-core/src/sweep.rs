@@ -1,6 +1,6 @@
 //! The symmetric pair sweep: each pair of particles within the support is
 //! evaluated once and both of its contributions are added, the one to the
-//! forward neighbour `b` straight into its sums two lanes at a time.
+//! forward neighbour `b` straight into its sums, [`LANES`] at a time.
 //!
 //! Work is split into bands of two cell layers along the slowest axis
 //! (y in 2-D, z in 3-D). A particle's forward neighbours lie in its own
@@ -23,7 +23,7 @@ struct RunSums<'a, const D: usize> {
 }
 use crate::grid::{NeighbourGrid, Runs};
 use crate::parts::{lock, part_len};
-use sph_kernels::{f64x2, Kernel};
+use sph_kernels::{F64Lanes, Kernel};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Mutex;
 
@@ -189,15 +189,20 @@ impl<'a, const D: usize> View<'a, D> {
     }
 }
 
-/// Adds lanes `v` to `s[i..i + rem]` (both when `rem ≥ 2`).
+/// Adds lanes `v` to `s[i..i + rem]` (all of them when `full`). The lanes
+/// past a run's end hold exact zeros (their kernel factor is selected to 0
+/// and multiplies every contribution), so they are added too, a whole
+/// vector at a time, wherever the view extends that far (`full`): a run's
+/// last chunk then costs one vector add instead of up to `LANES − 1`
+/// scalar ones, each a branch of its own.
 #[inline(always)]
-pub(crate) fn add_lanes(s: &mut [f64], i: usize, rem: usize, v: f64x2) {
-    if rem >= LANES {
+pub(crate) fn add_lanes(s: &mut [f64], i: usize, rem: usize, full: bool, v: F64Lanes) {
+    if full {
         let cur = load(s, i);
         s[i..i + LANES].copy_from_slice((cur + v).as_array());
     } else {
         let v = v.to_array();
-        for l in 0..rem {
+        for l in 0..rem.min(LANES) {
             s[i + l] += v[l];
         }
     }
@@ -563,7 +568,7 @@ fn pair_sums<
     // alias the sums written in the loop).
     let kernel = *inp.kernel;
     let (pk, prm) = (p, inp.prm);
-    let s = f64x2::splat;
+    let s = F64Lanes::splat;
     let z = D - 1;
     let support2 = inp.grid.support_squared();
     let tag_a = pk.tag[ka];
@@ -585,18 +590,18 @@ fn pair_sums<
             s(rho0 * prm.gravity[z].abs() / (c0a * c0a)),
         )
     } else {
-        (f64x2::ZERO, f64x2::ZERO)
+        (F64Lanes::ZERO, F64Lanes::ZERO)
     };
     let tag_av = s(tag_a);
     let pos_a = SVector::<f64, D>::from_fn(|d, _| pk.pos[d][ka]);
-    let va: [f64x2; D] = std::array::from_fn(|d| s(pk.vel[d][ka]));
-    let vva: [f64x2; D] = std::array::from_fn(|d| s(pk.visc_vel[d][ka]));
+    let va: [F64Lanes; D] = std::array::from_fn(|d| s(pk.vel[d][ka]));
+    let vva: [F64Lanes; D] = std::array::from_fn(|d| s(pk.visc_vel[d][ka]));
     let mut nb_a = 0u32;
-    let mut acc_a = [f64x2::ZERO; D];
-    let mut drho_a = f64x2::ZERO;
-    let mut xs_a = [f64x2::ZERO; D];
+    let mut acc_a = [F64Lanes::ZERO; D];
+    let mut drho_a = F64Lanes::ZERO;
+    let mut xs_a = [F64Lanes::ZERO; D];
     // The most negative μ_ab (−max |μ_ab|).
-    let mut mu_a = f64x2::ZERO;
+    let mut mu_a = F64Lanes::ZERO;
     for &(k0, k1, shift) in own.as_slice().iter().chain(rows.as_slice()) {
         let (k0, k1) = (k0 as usize, k1 as usize);
         // A wall pairs with fluid only.
@@ -607,22 +612,23 @@ fn pair_sums<
         while k < k1 {
             let rem = k1 - k;
             let i = k - base;
+            let full = rem >= LANES || i + LANES <= o.drho.len();
             let (r, r2, mut active) = separation(p, &pos_a, k, rem, shift, support2);
             let tag_b = load(p.tag, k);
-            let fb = tag_b.simd_ge(f64x2::ZERO);
+            let fb = tag_b.simd_ge(F64Lanes::ZERO);
             if !fa {
                 active &= fb;
             }
             if active.any() {
                 nb_a += active.to_bitmask().count_ones();
-                add_lanes(o.nb, i, rem, active & f64x2::ONE);
+                add_lanes(o.nb, i, rem, full, active & F64Lanes::ONE);
                 let rr = r2.sqrt();
-                let f = active.select(kernel.f_lanes(rr), f64x2::ZERO);
+                let f = active.select(kernel.f_lanes(rr), F64Lanes::ZERO);
                 let volb = load(p.volume, k);
                 let rhob = load(p.density, k);
                 let massb = load(p.mass, k);
-                let mut vab = [f64x2::ZERO; D];
-                let mut vdotr = f64x2::ZERO;
+                let mut vab = [F64Lanes::ZERO; D];
+                let mut vdotr = F64Lanes::ZERO;
                 for d in 0..D {
                     vab[d] = va[d] - load(p.vel[d], k);
                     vdotr += vab[d] * r[d];
@@ -630,12 +636,12 @@ fn pair_sums<
                 // One division for 1/(r² + η²) and 1/(ρ_a + ρ_b).
                 let r2e = r2 + eta2;
                 let rho_sum = rhoa + rhob;
-                let inv = f64x2::ONE / (r2e * rho_sum);
+                let inv = F64Lanes::ONE / (r2e * rho_sum);
                 let inv_r2e = inv * rho_sum;
                 // Monaghan: m Π with μ_ab = h min(v·r, 0)/(r² + η²),
                 // α c̄ 2/(ρ_a + ρ_b) = α (c_a + c_b)/(ρ_a + ρ_b).
-                let mu_ab = h * vdotr.fast_min(f64x2::ZERO) * inv_r2e;
-                mu_a = mu_a.fast_min(active.select(mu_ab, f64x2::ZERO));
+                let mu_ab = h * vdotr.fast_min(F64Lanes::ZERO) * inv_r2e;
+                mu_a = mu_a.fast_min(active.select(mu_ab, F64Lanes::ZERO));
                 let cv = (alpha_c0a + load(p.alpha_c, k)) * mu_ab * (inv * r2e);
                 let inv_rhob = load(p.inv_density, k);
                 // Pressure and Π: with V = m/ρ, the ∇_a W coefficients are
@@ -644,7 +650,7 @@ fn pair_sums<
                 let g = (cv - (pra + load(p.pressure, k)) * inv_rhob * inv_rhoa) * f;
                 let ca = massb * g;
                 let cb = neg_massa * g;
-                let mut acc_b = [f64x2::ZERO; D];
+                let mut acc_b = [F64Lanes::ZERO; D];
                 for d in 0..D {
                     // A wall's own acceleration is not used.
                     if FA {
@@ -686,24 +692,24 @@ fn pair_sums<
                     let same = tag_b.simd_eq(tag_av);
                     if use_delta {
                         let u =
-                            same.select(diff_coef * ((rhob - rhoa) - hydro * r[z]), f64x2::ZERO);
+                            same.select(diff_coef * ((rhob - rhoa) - hydro * r[z]), F64Lanes::ZERO);
                         dpa += u;
                         dpb -= u;
                     }
                     if use_xsph {
-                        let w = (same & active).select(kernel.w_lanes(rr), f64x2::ZERO);
+                        let w = (same & active).select(kernel.w_lanes(rr), F64Lanes::ZERO);
                         let cx = s(2.0) * (inv * r2e) * w;
                         for d in 0..D {
                             xs_a[d] -= vab[d] * (massb * cx);
                             let xb = vab[d] * (massa * cx);
-                            add_lanes(o.xs[d], i, rem, xb);
+                            add_lanes(o.xs[d], i, rem, full, xb);
                         }
                     }
                 }
                 drho_a += dpa * f * volb;
-                add_lanes(o.drho, i, rem, dpb * f * vola);
+                add_lanes(o.drho, i, rem, full, dpb * f * vola);
                 for d in 0..D {
-                    add_lanes(o.acc[d], i, rem, acc_b[d]);
+                    add_lanes(o.acc[d], i, rem, full, acc_b[d]);
                 }
             }
             k += LANES;

@@ -1,6 +1,6 @@
 //! Cubic B-spline kernel (Monaghan & Lattanzio 1985).
 
-use crate::{check_dimension, check_smoothing_length, f32x8, f64x2, Kernel, KernelError};
+use crate::{check_dimension, check_smoothing_length, f32x8, F64Lanes, Kernel, KernelError};
 use std::f64::consts::PI;
 
 /// Cubic spline: `W = σ_D (1 − 1.5q² + 0.75q³)` for `q < 1`,
@@ -84,29 +84,29 @@ impl<const D: usize> Kernel<D> for CubicSpline<D> {
     }
 
     #[inline(always)]
-    fn w_lanes(&self, r: f64x2) -> f64x2 {
-        let s = f64x2::splat;
+    fn w_lanes(&self, r: F64Lanes) -> F64Lanes {
+        let s = F64Lanes::splat;
         let q = r * s(self.inv_h);
         let outside = r.simd_ge(s(2.0 * self.h));
-        let outer = q.simd_ge(f64x2::ONE);
-        let t = (s(2.0) - q).fast_max(f64x2::ZERO);
+        let outer = q.simd_ge(F64Lanes::ONE);
+        let t = (s(2.0) - q).fast_max(F64Lanes::ZERO);
         let w_outer = s(0.25) * s(self.sigma) * t * t * t;
-        let w_inner = s(self.sigma) * (f64x2::ONE - s(1.5) * q * q + s(0.75) * q * q * q);
-        outside.select(f64x2::ZERO, outer.select(w_outer, w_inner))
+        let w_inner = s(self.sigma) * (F64Lanes::ONE - s(1.5) * q * q + s(0.75) * q * q * q);
+        outside.select(F64Lanes::ZERO, outer.select(w_outer, w_inner))
     }
 
     #[inline(always)]
-    fn f_lanes(&self, r: f64x2) -> f64x2 {
-        let s = f64x2::splat;
+    fn f_lanes(&self, r: F64Lanes) -> F64Lanes {
+        let s = F64Lanes::splat;
         let q = r * s(self.inv_h);
         let ih2 = s(self.inv_h * self.inv_h);
         let outside = r.simd_ge(s(2.0 * self.h));
-        let outer = q.simd_ge(f64x2::ONE);
-        let t = (s(2.0) - q).fast_max(f64x2::ZERO);
+        let outer = q.simd_ge(F64Lanes::ONE);
+        let t = (s(2.0) - q).fast_max(F64Lanes::ZERO);
         // q is at least 1 in the lanes that keep the quotient.
         let f_outer = s(-0.75) * s(self.sigma) * t * t * ih2 / q;
         let f_inner = s(self.sigma) * (s(-3.0) + s(2.25) * q) * ih2;
-        outside.select(f64x2::ZERO, outer.select(f_outer, f_inner))
+        outside.select(F64Lanes::ZERO, outer.select(f_outer, f_inner))
     }
 
     #[inline(always)]

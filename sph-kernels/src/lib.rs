@@ -51,6 +51,24 @@ pub use wide::f32x8;
 /// Two `f64` lanes, the SIMD width of the solver's pair loops
 /// (re-exported from the `wide` crate).
 pub use wide::f64x2;
+/// The `f64` lanes of the pair loops: eight (one 512-bit register) where
+/// the build targets AVX-512, else two.
+///
+/// On an AVX-512 CPU (measured on AMD Zen 5) eight lanes make the pair
+/// sweep of the 2-D DualSPHysics preset 21 % cheaper per particle and step
+/// in its splashing last tenth and 7 % in its first; without AVX-512,
+/// `f64x8` is two or four narrower operations and the two lanes the loops
+/// were tuned with are kept (see `docs/performance.md`). The sums of a
+/// particle's pairs are added lane by lane, so results differ in their
+/// last bits between the two widths (not between thread counts).
+#[cfg(target_feature = "avx512f")]
+pub type F64Lanes = wide::f64x8;
+/// The `f64` lanes of the pair loops: eight (one 512-bit register) where
+/// the build targets AVX-512, else two (see the AVX-512 form's doc).
+#[cfg(not(target_feature = "avx512f"))]
+pub type F64Lanes = wide::f64x2;
+/// Number of [`F64Lanes`] lanes.
+pub const F64_LANES: usize = std::mem::size_of::<F64Lanes>() / std::mem::size_of::<f64>();
 
 use nalgebra::SVector;
 
@@ -72,20 +90,18 @@ pub trait Kernel<const D: usize>: Copy + Send + Sync + std::fmt::Debug {
     fn dw_dr(&self, r: f64) -> f64;
     /// `F(r) = (1/r) dW/dr` in 1/m^(D+2), finite at `r = 0`.
     fn f(&self, r: f64) -> f64;
-    /// `W` at two distances at once, for SIMD pair loops. Each lane equals
+    /// `W` at [`F64_LANES`] distances at once, for SIMD pair loops. Each lane equals
     /// [`Kernel::w`] bit for bit (the default evaluates lane by lane;
     /// implementations override it with branch-free lane arithmetic).
     #[inline(always)]
-    fn w_lanes(&self, r: f64x2) -> f64x2 {
-        let r = r.to_array();
-        f64x2::new([self.w(r[0]), self.w(r[1])])
+    fn w_lanes(&self, r: F64Lanes) -> F64Lanes {
+        F64Lanes::new(r.to_array().map(|x| self.w(x)))
     }
-    /// `F = (1/r) dW/dr` at two distances at once; each lane equals
+    /// `F = (1/r) dW/dr` at [`F64_LANES`] distances at once; each lane equals
     /// [`Kernel::f`] bit for bit.
     #[inline(always)]
-    fn f_lanes(&self, r: f64x2) -> f64x2 {
-        let r = r.to_array();
-        f64x2::new([self.f(r[0]), self.f(r[1])])
+    fn f_lanes(&self, r: F64Lanes) -> F64Lanes {
+        F64Lanes::new(r.to_array().map(|x| self.f(x)))
     }
     /// `W` at eight distances in single precision, for the `f32` pair sweep.
     /// The default rounds [`Kernel::w`] lane by lane; implementations

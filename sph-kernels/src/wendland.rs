@@ -1,7 +1,7 @@
 //! Wendland C2 kernel (Wendland 1995), the "quintic" kernel of SPHysics and
 //! DualSPHysics.
 
-use crate::{check_dimension, check_smoothing_length, f32x8, f64x2, Kernel, KernelError};
+use crate::{check_dimension, check_smoothing_length, f32x8, F64Lanes, Kernel, KernelError};
 use std::f64::consts::PI;
 
 /// Wendland C2 kernel: `W(q) = σ_D (1 − q/2)⁴ (2q + 1)` for `q = r/h < 2`,
@@ -94,20 +94,20 @@ impl<const D: usize> Kernel<D> for WendlandC2<D> {
     }
 
     #[inline(always)]
-    fn w_lanes(&self, r: f64x2) -> f64x2 {
-        let outside = r.simd_ge(f64x2::splat(2.0 * self.h));
-        let q = r * f64x2::splat(self.inv_h);
-        let t = (f64x2::ONE - f64x2::splat(0.5) * q).fast_max(f64x2::ZERO);
+    fn w_lanes(&self, r: F64Lanes) -> F64Lanes {
+        let outside = r.simd_ge(F64Lanes::splat(2.0 * self.h));
+        let q = r * F64Lanes::splat(self.inv_h);
+        let t = (F64Lanes::ONE - F64Lanes::splat(0.5) * q).fast_max(F64Lanes::ZERO);
         let t2 = t * t;
-        let w = f64x2::splat(self.sigma) * t2 * t2 * (f64x2::splat(2.0) * q + f64x2::ONE);
-        outside.select(f64x2::ZERO, w)
+        let w = F64Lanes::splat(self.sigma) * t2 * t2 * (F64Lanes::splat(2.0) * q + F64Lanes::ONE);
+        outside.select(F64Lanes::ZERO, w)
     }
 
     #[inline(always)]
-    fn f_lanes(&self, r: f64x2) -> f64x2 {
-        let outside = r.simd_ge(f64x2::splat(2.0 * self.h));
-        let t = (f64x2::ONE - r * f64x2::splat(self.half_inv_h)).fast_max(f64x2::ZERO);
-        outside.select(f64x2::ZERO, f64x2::splat(self.f_coef) * t * (t * t))
+    fn f_lanes(&self, r: F64Lanes) -> F64Lanes {
+        let outside = r.simd_ge(F64Lanes::splat(2.0 * self.h));
+        let t = (F64Lanes::ONE - r * F64Lanes::splat(self.half_inv_h)).fast_max(F64Lanes::ZERO);
+        outside.select(F64Lanes::ZERO, F64Lanes::splat(self.f_coef) * t * (t * t))
     }
 
     #[inline(always)]

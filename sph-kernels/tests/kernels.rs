@@ -361,13 +361,14 @@ fn lanes_match_scalar<const D: usize, K: Kernel<D>>(k: K) {
     let s = k.support_radius();
     let mut rs: Vec<f64> = (0..=2000).map(|i| 1.25 * s * i as f64 / 2000.0).collect();
     rs.extend([0.5 * s, s, s * (1.0 - 1e-15), s * (1.0 + 1e-15)]);
-    if rs.len() % 2 != 0 {
+    const L: usize = sph_kernels::F64_LANES;
+    while rs.len() % L != 0 {
         rs.push(0.0);
     }
-    for c in rs.chunks(2) {
-        let r = sph_kernels::f64x2::new([c[0], c[1]]);
+    for c in rs.chunks(L) {
+        let r = sph_kernels::F64Lanes::new(std::array::from_fn(|l| c[l]));
         let (w, f) = (k.w_lanes(r).to_array(), k.f_lanes(r).to_array());
-        for l in 0..2 {
+        for l in 0..L {
             assert_eq!(
                 w[l].to_bits(),
                 k.w(c[l]).to_bits(),

@@ -158,7 +158,8 @@ pub enum ViscousForm {
 /// laminar viscosity, δ-SPH and XSPH: the pass that takes most of a step).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Precision {
-    /// Everything in `f64`, two lanes at a time. The default.
+    /// Everything in `f64`, eight lanes at a time where the build targets
+    /// AVX-512 and two elsewhere ([`sph_kernels::F64Lanes`]). The default.
     #[default]
     F64,
     /// The pair terms in `f32`, eight lanes at a time, summed per particle in

@@ -1845,7 +1845,7 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
     let n = pos.len();
     let fluid = |i: usize| kind[i].is_fluid();
     // Gather what the pair loops read about a neighbour into arrays in cell
-    // order: the loops then stream through memory, two lanes at a time.
+    // order: the loops then stream through memory, several lanes at a time.
     let sorted = grid.sorted();
     let at = |k: usize| sorted[k] as usize;
     {

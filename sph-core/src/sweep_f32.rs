@@ -34,6 +34,11 @@
 //!   per operation on this CPU) ran it in 0.78× the `f64` wall time over
 //!   its whole 0.5 s, `dam_break_bed` (1 s) in 0.84× and the 3-D
 //!   `CaseDambreak` (1.6 s) in 0.75× (`docs/performance.md`).
+//! - **On AVX-512 hosts** the `f64` sweep runs eight lanes as well (one
+//!   512-bit register, [`sph_kernels::F64Lanes`]), and this sweep gains
+//!   nothing: 0.91–1.06× the `f64` wall time on the same three cases
+//!   (Zen 5). Sixteen `f32` lanes were slower still (`dam_break_bed`
+//!   1.107× the `f64` wall), so eight are kept.
 //!
 //! Written by hand because it is the `f64` pair loop (`sweep::pair_sums`)
 //! at another width: a generic lane type would have to abstract `wide`'s

@@ -45,7 +45,7 @@ pub(crate) fn load(s: &[f64], k: usize) -> F64Lanes {
 
 /// Lanes `0..rem` set (all when `rem ≥ LANES`).
 #[inline(always)]
-fn lane_mask(rem: usize) -> F64Lanes {
+pub(crate) fn lane_mask(rem: usize) -> F64Lanes {
     F64Lanes::new(std::array::from_fn(|l| l as f64)).simd_lt(F64Lanes::splat(rem as f64))
 }
 

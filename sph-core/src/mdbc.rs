@@ -37,7 +37,7 @@
 //! the artificial viscosity stays the wall's own.
 
 use crate::config::Slip;
-use crate::forces::{chunks_in_runs, hsum, load, Packed, PackedRun, LANES};
+use crate::forces::{chunks_in_runs, hsum, lane_mask, load, Packed, PackedRun, LANES};
 use crate::grid::{NeighbourGrid, Runs};
 use crate::parts::{part_count, run_parts};
 use nalgebra::SVector;
@@ -431,8 +431,7 @@ impl<const D: usize> FluidArrays<D> {
                 }
                 let mut inside = r2.simd_lt(s2);
                 if k1 - k < LANES {
-                    inside &= F64Lanes::new(std::array::from_fn(|l| l as f64))
-                        .simd_lt(F64Lanes::splat((k1 - k) as f64));
+                    inside &= lane_mask(k1 - k);
                 }
                 if inside.any() {
                     let w = inside.select(kernel.w_lanes(r2.sqrt()), F64Lanes::ZERO)

@@ -201,8 +201,10 @@ pub(crate) fn add_lanes(s: &mut [f64], i: usize, rem: usize, full: bool, v: F64L
         let cur = load(s, i);
         s[i..i + LANES].copy_from_slice((cur + v).as_array());
     } else {
+        // Not full: a run's last chunk, so rem < LANES.
+        debug_assert!(rem < LANES);
         let v = v.to_array();
-        for l in 0..rem.min(LANES) {
+        for l in 0..rem {
             s[i + l] += v[l];
         }
     }

@@ -48,15 +48,15 @@ pub use wendland::WendlandC2;
 /// Eight `f32` lanes, the SIMD width of the single-precision pair sweep
 /// (re-exported from the `wide` crate).
 pub use wide::f32x8;
-/// Two `f64` lanes, the SIMD width of the solver's pair loops
-/// (re-exported from the `wide` crate).
+/// Two `f64` lanes (re-exported from the `wide` crate): the [`F64Lanes`]
+/// of builds without AVX-512.
 pub use wide::f64x2;
 /// The `f64` lanes of the pair loops: eight (one 512-bit register) where
 /// the build targets AVX-512, else two.
 ///
-/// On an AVX-512 CPU (measured on AMD Zen 5) eight lanes make the pair
-/// sweep of the 2-D DualSPHysics preset 21 % cheaper per particle and step
-/// in its splashing last tenth and 7 % in its first; without AVX-512,
+/// On an AVX-512 CPU (measured on AMD Zen 5) eight lanes make a step of
+/// the 2-D DualSPHysics preset 21 % cheaper per particle in its splashing
+/// last tenth and 7 % in its first (one thread); without AVX-512,
 /// `f64x8` is two or four narrower operations and the two lanes the loops
 /// were tuned with are kept (see `docs/performance.md`). The sums of a
 /// particle's pairs are added lane by lane, so results differ in their

@@ -78,6 +78,7 @@ fn a_run_resumed_from_its_checkpoint_ends_in_the_same_bits() {
         assert!(first.steps() > 60, "{what}: {} steps", first.steps());
         first.write_checkpoint(&path).unwrap();
         let interrupted_at = first.steps();
+        let wall_then = first.wall_time();
         drop(first);
 
         // A new solver from the same scene, on another thread count.
@@ -87,6 +88,14 @@ fn a_run_resumed_from_its_checkpoint_ends_in_the_same_bits() {
         resumed.run_until(t_end, |_| {}).unwrap();
         assert_eq!(resumed.steps(), whole.steps(), "{what}: steps");
         assert_same_state(&whole, &resumed, what);
+        // The time shares are of the resumed steps only: their parts sum
+        // to the wall time taken since the restore, not to the whole run's.
+        let since = resumed.wall_time() - wall_then;
+        let parts = resumed.profile().total();
+        assert!(
+            wall_then > 0.0 && (parts - since).abs() <= 1e-9 * since.max(1.0),
+            "{what}: profile parts {parts} s against {since} s since the restore"
+        );
         assert_eq!(
             resumed.filter_stats(),
             whole.filter_stats(),

@@ -303,6 +303,9 @@ pub struct Solver<K, E, R, const D: usize> {
     filter_stats: FilterStats,
     pool: Option<rayon::ThreadPool>,
     wall_time: f64,
+    /// Of `wall_time`, the seconds taken before the checkpoint the solver
+    /// was restored from (not in `profile`).
+    wall_before: f64,
     profile: StepProfile,
     /// The steps' costs along the simulated time.
     cost: CostLog,
@@ -507,6 +510,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             filter_stats: FilterStats::default(),
             pool,
             wall_time: 0.0,
+            wall_before: 0.0,
             profile: StepProfile::default(),
             cost: CostLog::default(),
             mdbc: MdbcState::default(),
@@ -793,10 +797,11 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
     pub fn wall_time(&self) -> f64 {
         self.wall_time
     }
-    /// Wall time per part of the step so far.
+    /// Wall time per part of the steps this solver took (those before the
+    /// checkpoint it was restored from are not in it).
     pub fn profile(&self) -> StepProfile {
         let mut p = self.profile;
-        p.integration = (self.wall_time - p.total()).max(0.0);
+        p.integration = (self.wall_time - self.wall_before - p.total()).max(0.0);
         p
     }
     /// Bytes of per-particle storage held by the solver (particle arrays,

@@ -319,6 +319,9 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         self.step = step;
         self.time = time;
         self.wall_time = wall_time;
+        // The restored profile starts empty: its parts are this solver's.
+        self.profile = super::StepProfile::default();
+        self.wall_before = wall_time;
         self.filter_stats = super::FilterStats {
             applications: counters[0],
             filtered: counters[1],

@@ -9,7 +9,7 @@ use sph::eos::Tait;
 use sph::kernels::{Kernel, WendlandC2};
 use sph::rheology::{Bingham, Newtonian, Rheology};
 use sph::runner::Runner;
-use sph::scene_file::{check, compare, run, RunOptions, SceneFile};
+use sph::scene_file::{check, compare, compare_from, run, RunOptions, SceneFile};
 use sph::scenes::{BedKind, BinghamColumn, DamBreakBed, MartinMoyce};
 use std::path::{Path, PathBuf};
 
@@ -1009,4 +1009,57 @@ fn compare_measures_the_parallel_efficiency_of_one_scene() {
     let same = compare(&a, &a, path, 2).unwrap();
     assert_eq!(same.threads, [2, 2]);
     assert!(same.efficiency().is_none() && same.block_efficiencies().is_empty());
+}
+
+/// `compare_from` continues B from a checkpoint for A's span: B starts at
+/// the checkpoint's time and ends where an uninterrupted run to that time
+/// plus the span ends (the same step count), and the cost ratio is that of
+/// each run's own steps; a checkpoint that does not exist is refused by
+/// its option's name.
+#[test]
+fn compare_from_a_checkpoint_times_the_late_phase_beside_the_first() {
+    let path = Path::new("base.toml");
+    let dir = scratch("compare-from");
+    let sets = |t: &str| vec![format!("run.t_end={t}")];
+    let file = SceneFile::parse(BASE, path, &sets("0.01")).unwrap();
+    let err = run(
+        &file,
+        path,
+        &RunOptions {
+            out: Some(dir.clone()),
+            stop_at: Some(0.005),
+            ..RunOptions::default()
+        },
+    )
+    .unwrap_err();
+    let stopped = err.downcast_ref::<sph::runner::Interrupted>().unwrap().time;
+    let ckpt = dir.join("checkpoint.ckpt");
+    let span = 0.002;
+    let a = SceneFile::parse(BASE, path, &sets(&span.to_string())).unwrap();
+    let r = compare_from(&a, &a, path, 2, Some(&ckpt)).unwrap();
+    assert_eq!(r.starts, [0.0, stopped]);
+    assert!(r.steps.iter().all(|&n| n > 0), "{:?}", r.steps);
+    assert!(r.walls.iter().all(|&w| w > 0.0), "{:?}", r.walls);
+    let per = |i: usize| r.walls[i] / (r.steps[i] as f64 * r.particles[i] as f64);
+    assert!((r.cost_ratio() - per(1) / per(0)).abs() < 1e-12);
+    // The same steps as a straight run to the checkpoint's time + span.
+    let straight = SceneFile::parse(BASE, path, &sets(&(stopped + span).to_string())).unwrap();
+    let whole = run(
+        &straight,
+        path,
+        &RunOptions {
+            out: Some(dir.join("whole")),
+            ..RunOptions::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(
+        summary_steps(&r.summaries[1]),
+        summary_steps(&whole.summary)
+    );
+    let e = compare_from(&a, &a, path, 2, Some(&dir.join("none.ckpt")))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("--b-from") && e.contains("none.ckpt"), "{e}");
+    std::fs::remove_dir_all(&dir).unwrap();
 }

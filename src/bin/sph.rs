@@ -10,7 +10,7 @@
 //! ```
 
 use clap::{Parser, Subcommand};
-use sph::scene_file::{check, compare, run, RunOptions, SceneFile};
+use sph::scene_file::{check, compare_from, run, RunOptions, SceneFile};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -74,8 +74,18 @@ enum Command {
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
         /// Overrides a value in run B only (for instance `solver.precision="f32"`).
-        #[arg(long = "b", value_name = "KEY=VALUE", required = true)]
+        #[arg(
+            long = "b",
+            value_name = "KEY=VALUE",
+            required_unless_present = "b_from"
+        )]
         b_sets: Vec<String>,
+        /// Run B continues from this checkpoint (of the same scene, for
+        /// instance `sph run … --stop-at 0.45`) for the span A runs from 0:
+        /// with `--set run.t_end=…`, the late phase's cost per particle and
+        /// step against the first's, measured side by side.
+        #[arg(long = "b-from", value_name = "CHECKPOINT")]
+        b_from: Option<PathBuf>,
         /// Worker threads of A, and of B unless `--b run.threads=N` gives
         /// B its own (then the parallel efficiency is printed too).
         #[arg(long)]
@@ -216,6 +226,7 @@ fn dispatch(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             scene,
             sets,
             b_sets,
+            b_from,
             threads,
             blocks,
         } => {
@@ -227,9 +238,14 @@ fn dispatch(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             let a = SceneFile::load(&scene, &sets)?;
             let all: Vec<String> = sets.iter().chain(&b_sets).cloned().collect();
             let b = SceneFile::load(&scene, &all)?;
-            let r = compare(&a, &b, &scene, blocks)?;
+            let r = compare_from(&a, &b, &scene, blocks, b_from.as_deref())?;
             println!("A: {}", r.summaries[0]);
-            println!("B ({}): {}", b_sets.join(" "), r.summaries[1]);
+            let what = match (&b_from, b_sets.is_empty()) {
+                (Some(c), true) => format!("from {}", c.display()),
+                (Some(c), false) => format!("{}, from {}", b_sets.join(" "), c.display()),
+                (None, _) => b_sets.join(" "),
+            };
+            println!("B ({what}): {}", r.summaries[1]);
             let [q1, med, q3] = r.quartiles();
             println!(
                 "wall B/A {:.3} over the run ({:.1} s against {:.1} s); per block: median {med:.3}, quartiles {q1:.3}–{q3:.3} over {blocks} blocks",
@@ -237,6 +253,15 @@ fn dispatch(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 r.walls[1],
                 r.walls[0]
             );
+            if b_from.is_some() {
+                println!(
+                    "B from t = {:.4} s: {} steps against A's {} from t = 0; cost per particle and step B/A {:.3}",
+                    r.starts[1],
+                    r.steps[1],
+                    r.steps[0],
+                    r.cost_ratio()
+                );
+            }
             if let Some(e) = r.efficiency() {
                 let per: Vec<String> = r
                     .block_efficiencies()

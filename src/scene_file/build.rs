@@ -978,12 +978,27 @@ pub struct CompareReport {
     /// Worker threads of A and B (`run.threads` of each file; B's defaults
     /// to A's, A's to the cores available).
     pub threads: [usize; 2],
+    /// Steps A and B took in the comparison.
+    pub steps: [u64; 2],
+    /// Particles of A and B.
+    pub particles: [usize; 2],
+    /// Simulated time (s) at which each began: 0 for A, and for B the time
+    /// of the checkpoint it continued from (0 without one).
+    pub starts: [f64; 2],
 }
 
 impl CompareReport {
     /// B's whole-run wall time over A's.
     pub fn ratio(&self) -> f64 {
         self.walls[1] / self.walls[0]
+    }
+
+    /// B's wall time per particle and step over A's: with B continued from
+    /// a checkpoint late in the run and A from the start, the late phase's
+    /// cost over the early one's, both measured in the same minutes.
+    pub fn cost_ratio(&self) -> f64 {
+        let per = |i: usize| self.walls[i] / (self.steps[i] as f64 * self.particles[i] as f64);
+        per(1) / per(0)
     }
 
     /// The lower quartile, median and upper quartile of the block ratios.
@@ -1050,6 +1065,22 @@ pub fn compare(
     path: &Path,
     blocks: usize,
 ) -> Result<CompareReport, Box<dyn std::error::Error>> {
+    compare_from(a, b, path, blocks, None)
+}
+
+/// As [`compare`], with B continued from the checkpoint `b_from` (written
+/// by a run of B's scene, for instance `sph run … --stop-at T`) for the
+/// same span of simulated time as A, which starts at 0: with B the same
+/// scene as A, [`CompareReport::cost_ratio`] is then the cost per particle
+/// and step of the run's late phase over its first, free of the host's
+/// drift between two separate runs.
+pub fn compare_from(
+    a: &SceneFile,
+    b: &SceneFile,
+    path: &Path,
+    blocks: usize,
+    b_from: Option<&Path>,
+) -> Result<CompareReport, Box<dyn std::error::Error>> {
     let (case_a, case_b) = (Case::new(a, path)?, Case::new(b, path)?);
     let models = |f: &SceneFile| {
         let mut m: Vec<String> = f
@@ -1072,13 +1103,14 @@ pub fn compare(
             .err("compare: blocks must be at least 1, got 0".to_string())
             .into());
     }
-    dispatch!(case_a, compare_typed(&case_a, &case_b, blocks))
+    dispatch!(case_a, compare_typed(&case_a, &case_b, blocks, b_from))
 }
 
 fn compare_typed<K: NewKernel<D>, R: SceneRheology, const D: usize>(
     a: &Case,
     b: &Case,
     blocks: usize,
+    b_from: Option<&Path>,
 ) -> Result<CompareReport, Box<dyn std::error::Error>> {
     let t_end = a.t_end()?;
     let na = a
@@ -1097,12 +1129,22 @@ fn compare_typed<K: NewKernel<D>, R: SceneRheology, const D: usize>(
         pools[0].install(|| a.solver::<K, R, D>())?,
         pools[1].install(|| b.solver::<K, R, D>())?,
     ];
+    if let Some(ckpt) = b_from {
+        runs[1]
+            .restore_checkpoint(ckpt)
+            .map_err(|e| b.err(format!("--b-from {}: {e}", ckpt.display())))?;
+    }
+    let starts = [0.0, runs[1].time()];
+    let (steps0, walls0) = (
+        runs.each_ref().map(|r| r.steps()),
+        runs.each_ref().map(|r| r.wall_time()),
+    );
     let mut block_ratios = Vec::with_capacity(blocks);
     for j in 1..=blocks {
-        let t = t_end * j as f64 / blocks as f64;
         let mut took = [0.0; 2];
         let order = if j % 2 == 1 { [0, 1] } else { [1, 0] };
         for i in order {
+            let t = starts[i] + t_end * j as f64 / blocks as f64;
             let run = &mut runs[i];
             let w0 = run.wall_time();
             pools[i].install(|| run.run_until(t, |_| {}))?;
@@ -1117,8 +1159,11 @@ fn compare_typed<K: NewKernel<D>, R: SceneRheology, const D: usize>(
     });
     Ok(CompareReport {
         summaries,
-        walls: [runs[0].wall_time(), runs[1].wall_time()],
+        walls: [0, 1].map(|i| runs[i].wall_time() - walls0[i]),
         block_ratios,
         threads: [na, nb],
+        steps: [0, 1].map(|i| runs[i].steps() - steps0[i]),
+        particles: runs.each_ref().map(|r| r.particles().len()),
+        starts,
     })
 }

@@ -14,7 +14,8 @@ mod expr;
 mod isolation;
 
 pub use build::{
-    check, compare, run, Case, CheckReport, CompareReport, NewKernel, RunOptions, RunReport,
+    check, compare, compare_from, run, Case, CheckReport, CompareReport, NewKernel, RunOptions,
+    RunReport,
 };
 pub use expr::{Num, Params};
 

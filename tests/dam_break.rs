@@ -1,10 +1,11 @@
 //! Martin & Moyce (1952) dam-break front, and determinism across threads.
 
 use crate::common::{assert_same_state, dam_break, A};
-use sph::core::Integrator;
+use sph::core::{Integrator, Solver, SolverConfig};
+use sph::kernels::WendlandC2;
 use sph::reference::martin_moyce_error;
 use sph::rheology::Newtonian;
-use sph::scenes::CostCase;
+use sph::scenes::{CostCase, MartinMoyce};
 
 #[test]
 fn dam_break_front_follows_martin_and_moyce() {
@@ -37,19 +38,32 @@ fn dam_break_front_follows_martin_and_moyce() {
     }
 }
 
+/// The same bits on one and two threads, for both integrators and both
+/// band plans (one-layer bands in three colours, this column's default,
+/// and two-layer bands in two).
 #[test]
 fn results_are_bitwise_identical_on_one_and_two_threads() {
     for integrator in [
         Integrator::Symplectic,
         Integrator::Verlet { euler_interval: 40 },
     ] {
-        let mut one = dam_break(A / 12.0, Some(1), integrator);
-        let mut two = dam_break(A / 12.0, Some(2), integrator);
-        for _ in 0..150 {
-            one.step().unwrap();
-            two.step().unwrap();
+        for band_layers in [None, Some(2)] {
+            let solver = |threads: usize| {
+                let dx = A / 12.0;
+                let config = SolverConfig {
+                    band_layers,
+                    ..dam_break(dx, Some(threads), integrator).config().clone()
+                };
+                let scene = MartinMoyce { dx, a: A }.build::<Newtonian>().unwrap();
+                Solver::new(scene, WendlandC2::<2>::new(1.5 * dx).unwrap(), config).unwrap()
+            };
+            let (mut one, mut two) = (solver(1), solver(2));
+            for _ in 0..150 {
+                one.step().unwrap();
+                two.step().unwrap();
+            }
+            assert_same_state(&one, &two, &format!("{integrator:?}, {band_layers:?}"));
         }
-        assert_same_state(&one, &two, &format!("{integrator:?}"));
     }
 }
 

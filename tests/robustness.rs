@@ -438,6 +438,7 @@ proptest! {
         full_stress in any::<bool>(),
         single in any::<bool>(),
         by_id in any::<bool>(),
+        bands in proptest::option::of(0usize..4),
     ) {
         let dx = 0.01;
         let config = SolverConfig {
@@ -459,6 +460,7 @@ proptest! {
             viscous_form: if full_stress { ViscousForm::FullStress } else { ViscousForm::Morris },
             precision: if single { Precision::F32 } else { Precision::F64 },
             cell_order: if by_id { CellOrder::Id } else { CellOrder::Storage },
+            band_layers: bands,
         };
         let h = h_over_dx * dx;
         let scene = small_scene(dx);

@@ -693,6 +693,11 @@ fn malformed_files_are_refused_with_the_place_named() {
             vec!["solver.precision", "\"f32\"", "f16"],
         ),
         (
+            "band layers out of range",
+            format!("{BASE}\n[solver]\nband_layers = 3\n"),
+            vec!["[solver]", "band_layers", "1 or 2", "3"],
+        ),
+        (
             "full-stress form under the explicit step",
             format!("{BASE}\n[solver]\nviscous_form = \"full_stress\"\n"),
             vec!["[solver]", "viscous_form", "implicit"],

@@ -253,6 +253,13 @@ pub struct SolverConfig {
     /// The order inside a cell at a reorder ([`CellOrder::Storage`] by
     /// default).
     pub cell_order: CellOrder,
+    /// Cell layers per band of the parallel pair passes: `Some(2)` (two
+    /// colours), `Some(1)` (three colours: more, smaller bands, for flows
+    /// that span few layers), or `None` for the default of the dimension
+    /// ([`SolverConfig::band_layers_for`]). The bands set the order of the
+    /// sums, so the choice changes results in their last bits, never with
+    /// the thread count.
+    pub band_layers: Option<usize>,
 }
 
 impl Default for SolverConfig {
@@ -276,6 +283,7 @@ impl Default for SolverConfig {
             viscous_form: ViscousForm::Morris,
             precision: Precision::F64,
             cell_order: CellOrder::Storage,
+            band_layers: None,
         }
     }
 }
@@ -296,9 +304,34 @@ fn bad(name: &'static str, requirement: &'static str, value: f64) -> SolverError
     }
 }
 
+/// Below this many cell layers of fluid along the bands' axis at the start,
+/// the parallel pair passes cut one-layer bands in three colours instead of
+/// two-layer bands in two: two-layer bands would give each colour fewer than
+/// 16 bands, too few to share evenly between threads once the flow spreads
+/// into a shallow layer. Measured side by side (`sph compare … --b
+/// solver.band_layers=…`, 2 threads, whole runs): `dam_break_bed` (27
+/// layers) 0.91× the wall time with one-layer bands, the 3-D `CaseDambreak`
+/// (19) 0.95–0.98×, and the DualSPHysics 2-D preset (141) 1.00× (its blocks
+/// 1.06× in the median), which keeps two.
+pub const FEW_LAYERS: usize = 64;
+
 impl SolverConfig {
+    /// The band layers of a solver whose fluid spans `fluid_layers` cell
+    /// layers along the bands' axis at the start: the set
+    /// [`band_layers`](Self::band_layers), else one layer (three colours)
+    /// below [`FEW_LAYERS`] and two above.
+    pub fn band_layers_for(&self, fluid_layers: usize) -> usize {
+        self.band_layers
+            .unwrap_or(if fluid_layers < FEW_LAYERS { 1 } else { 2 })
+    }
+
     /// Checks every option; names the first bad one.
     pub fn validate(&self) -> Result<(), SolverError> {
+        if let Some(n) = self.band_layers {
+            if !(1..=2).contains(&n) {
+                return Err(bad("band_layers", "1 or 2", n as f64));
+            }
+        }
         if !(self.cfl.is_finite() && self.cfl > 0.0 && self.cfl <= 1.0) {
             return Err(bad("cfl", "in (0, 1]", self.cfl));
         }

@@ -36,6 +36,8 @@ pub struct NeighbourGrid<const D: usize> {
     dims: [usize; D],
     periodic_length: Option<f64>,
     support2: f64,
+    /// Cell layers per band of the banded passes (see `sweep::plan_bands`).
+    band_layers: usize,
     cell_of: Vec<u32>,
     cell_start: Vec<u32>,
     sorted: Vec<u32>,
@@ -95,6 +97,7 @@ impl<const D: usize> NeighbourGrid<D> {
             dims,
             periodic_length: periodic_x.then(|| hi[0] - lo[0]),
             support2: support_radius * support_radius,
+            band_layers: 2,
             cell_of: Vec::new(),
             cell_start: Vec::new(),
             sorted: Vec::new(),
@@ -592,6 +595,30 @@ impl<const D: usize> NeighbourGrid<D> {
     #[inline(always)]
     pub fn layers(&self) -> usize {
         self.dims[D - 1]
+    }
+
+    /// Cell layers along the slowest axis that the box `[lo, hi]` (m)
+    /// touches.
+    pub fn layers_spanned(&self, lo: &SVector<f64, D>, hi: &SVector<f64, D>) -> usize {
+        let axis = self.axes[D - 1];
+        let span = (hi[axis] - lo[axis]).max(0.0) * self.inv_cell[D - 1];
+        if span.is_finite() {
+            (span.floor() as usize + 1).min(self.layers())
+        } else {
+            self.layers()
+        }
+    }
+
+    /// Cell layers per band of the banded passes: 2 (two colours, the
+    /// default) or 1 (three colours); see `sweep::plan_bands`.
+    pub fn band_layers(&self) -> usize {
+        self.band_layers
+    }
+
+    /// Sets [`band_layers`](Self::band_layers) (1 or 2; other values are
+    /// taken as 2).
+    pub fn set_band_layers(&mut self, layers: usize) {
+        self.band_layers = if layers == 1 { 1 } else { 2 };
     }
 
     #[inline(always)]

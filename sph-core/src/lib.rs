@@ -59,7 +59,7 @@ mod wall_geometry;
 
 pub use config::{
     BoundaryModel, CellOrder, Integrator, Precision, Slip, SolverConfig, ViscousForm, ViscousStep,
-    MAX_THREADS,
+    FEW_LAYERS, MAX_THREADS,
 };
 pub use cost_log::{CostWindow, STEPS_PER_CHUNK};
 pub use error::{CheckpointError, SceneError, SolverError};

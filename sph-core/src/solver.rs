@@ -458,13 +458,17 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         let slow = NeighbourGrid::widest_axis(&fluid_lo, &fluid_hi, support);
         let mut s = Self {
             kernel,
-            grid: NeighbourGrid::with_slow_axis(
-                scene.domain_min,
-                scene.domain_max,
-                support,
-                scene.periodic_x,
-                slow,
-            ),
+            grid: {
+                let mut g = NeighbourGrid::with_slow_axis(
+                    scene.domain_min,
+                    scene.domain_max,
+                    support,
+                    scene.periodic_x,
+                    slow,
+                );
+                g.set_band_layers(config.band_layers_for(g.layers_spanned(&fluid_lo, &fluid_hi)));
+                g
+            },
             columns: Columns::new(
                 scene.domain_min,
                 scene.domain_max,

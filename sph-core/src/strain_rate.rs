@@ -16,7 +16,7 @@
 
 use crate::forces::{hsum, load, separation, Packed, PackedRun, LANES};
 use crate::grid::{NeighbourGrid, Runs};
-use crate::sweep::{add_lanes, plan_bands, sweep_bands, Band, BandLoad, BandView};
+use crate::sweep::{add_lanes, plan_bands, sweep_bands, Band, BandLoad, BandView, MAX_COLOURS};
 use nalgebra::{SMatrix, SVector};
 use sph_kernels::{F64Lanes, Kernel};
 use std::sync::atomic::AtomicU64;
@@ -27,7 +27,7 @@ use std::sync::atomic::AtomicU64;
 #[derive(Debug, Default)]
 pub(crate) struct GradientSums<const D: usize> {
     g: Vec<Vec<f64>>,
-    bands: [Vec<Band>; 2],
+    bands: [Vec<Band>; MAX_COLOURS],
     band_ns: Vec<AtomicU64>,
 }
 
@@ -117,7 +117,7 @@ pub(crate) fn velocity_gradients<K: Kernel<D>, const D: usize>(
     let GradientSums { g, bands, band_ns } = sums;
     let timing = plan_bands(grid, bands, band_ns);
     let lanes = pk.lanes(n);
-    for colour in 0..2 {
+    for colour in 0..timing.colours {
         let view = View {
             base: 0,
             g: g.iter_mut().map(|v| &mut v[..]).collect(),

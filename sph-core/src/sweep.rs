@@ -27,8 +27,11 @@ use sph_kernels::{F64Lanes, Kernel};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Mutex;
 
-/// Cell layers per band (at least the two layers a forward pair can reach).
-const BAND_LAYERS: usize = 2;
+/// Cell layers past its own that a band's forward pairs write into.
+const REACH: usize = 2;
+
+/// Most colours of a band plan (one-layer bands).
+pub(crate) const MAX_COLOURS: usize = 3;
 
 /// A band of the sweep: first sorted index, first layer, end layer, and
 /// the end of the sorted range it zeroes (from its first index) before its
@@ -49,8 +52,8 @@ pub(crate) struct Sums<const D: usize> {
     /// Neighbour count (as f64 lanes).
     pub nb: Vec<f64>,
     /// Bands of the last sweep, per colour.
-    bands: [Vec<Band>; 2],
-    /// Wall time (ns) each band (by first layer / BAND_LAYERS) took in the
+    bands: [Vec<Band>; MAX_COLOURS],
+    /// Wall time (ns) each band (by first layer / band layers) took in the
     /// last sweep, the order of the next one.
     band_ns: Vec<AtomicU64>,
 }
@@ -64,7 +67,7 @@ impl<const D: usize> Sums<D> {
             xs: std::array::from_fn(|_| v()),
             mu: v(),
             nb: v(),
-            bands: [Vec::new(), Vec::new()],
+            bands: Default::default(),
             band_ns: Vec::new(),
         }
     }
@@ -87,7 +90,7 @@ impl<const D: usize> Sums<D> {
 
     /// The bands and their timing, for a sweep that writes other sums
     /// (`sweep_f32`).
-    pub(crate) fn band_scratch(&mut self) -> (&mut [Vec<Band>; 2], &mut Vec<AtomicU64>) {
+    pub(crate) fn band_scratch(&mut self) -> (&mut [Vec<Band>; MAX_COLOURS], &mut Vec<AtomicU64>) {
         (&mut self.bands, &mut self.band_ns)
     }
 }
@@ -241,7 +244,7 @@ pub(crate) fn sweep<K: Kernel<D>, const D: usize>(
     } = sums;
     debug_assert!(drho.len() >= n + LANES);
     let timing = plan_bands(inp.grid, bands, band_ns);
-    for colour in 0..2 {
+    for colour in 0..timing.colours {
         let view = View {
             base: 0,
             acc: {
@@ -286,16 +289,36 @@ pub(crate) fn sweep<K: Kernel<D>, const D: usize>(
     timing.load()
 }
 
-/// Cuts the grid's layers into the bands of a sweep, in two colours
-/// (`bands`), and sizes `band_ns` for their timing.
+/// Cuts the grid's layers into the bands of a sweep and sizes `band_ns`
+/// for their timing. Bands of [`band_layers`](NeighbourGrid::band_layers)
+/// layers take turns in `1 + ⌈2/layers⌉` colours (two for two-layer
+/// bands, three for one-layer bands), so that a band's writes (its layers
+/// and the [`REACH`] after them) never meet those of another band of its
+/// colour; the colours run one after the other.
+///
+/// Each band zeroes the sums it is the first to write, before its pairs
+/// (no separate pass): the layers of its write range that no non-empty
+/// band of an earlier colour writes. These always start at its own first
+/// layer; with two-layer bands, a band of the first colour zeroes its
+/// layers and the next band's, and one of the second colour its own only
+/// when the band before it is empty.
 pub(crate) fn plan_bands<'t, const D: usize>(
     grid: &NeighbourGrid<D>,
-    bands: &mut [Vec<Band>; 2],
+    bands: &mut [Vec<Band>; MAX_COLOURS],
     band_ns: &'t mut Vec<AtomicU64>,
 ) -> Timing<'t> {
     // One band (one task) in 1-D, where a periodic x wraps the slowest axis.
     let layers = grid.layers();
-    let band_layers = if D == 1 { layers } else { BAND_LAYERS };
+    let band_layers = if D == 1 {
+        layers.max(1)
+    } else {
+        grid.band_layers()
+    };
+    let colours = if D == 1 {
+        1
+    } else {
+        1 + REACH.div_ceil(band_layers)
+    };
     let band_count = layers.div_ceil(band_layers);
     if band_ns.len() != band_count {
         *band_ns = (0..band_count).map(|_| AtomicU64::new(0)).collect();
@@ -303,32 +326,41 @@ pub(crate) fn plan_bands<'t, const D: usize>(
     for b in bands.iter_mut() {
         b.clear();
     }
-    // Each band zeroes the sums it is the first to write, before its pairs
-    // (no separate pass): a band of the first colour its own layers and
-    // the next band's, into which it writes first; a band of the second
-    // colour its own only when the band before it is empty.
     let start = |z: usize| grid.layer_start(z.min(layers));
-    let mut z = 0;
-    let mut j = 0;
-    while z < layers {
-        let z1 = (z + band_layers).min(layers);
-        let k0 = start(z);
-        if start(z1) > k0 {
-            let zero_end = if j % 2 == 0 {
-                start(z1 + band_layers)
-            } else if start(z - band_layers) == k0 {
-                start(z1)
-            } else {
-                k0
-            };
-            bands[j % 2].push((k0, z, z1, zero_end));
+    let writes = |j: usize| {
+        let z = j * band_layers;
+        (z, (z + band_layers + REACH).min(layers))
+    };
+    let non_empty = |j: usize| {
+        let z = j * band_layers;
+        start((z + band_layers).min(layers)) > start(z)
+    };
+    // The first colour that writes each layer (`colours` where none does).
+    let mut first = vec![colours; layers];
+    for j in (0..band_count).filter(|&j| non_empty(j)) {
+        let (w0, w1) = writes(j);
+        for f in &mut first[w0..w1] {
+            *f = (*f).min(j % colours);
         }
-        z += band_layers;
-        j += 1;
+    }
+    for j in (0..band_count).filter(|&j| non_empty(j)) {
+        let (z, z1) = (j * band_layers, ((j + 1) * band_layers).min(layers));
+        let colour = j % colours;
+        let (_, w1) = writes(j);
+        let mut end = z;
+        while end < w1 && first[end] == colour {
+            end += 1;
+        }
+        debug_assert!(
+            (end..w1).all(|l| first[l] != colour || start(l + 1) == start(l)),
+            "band {j} would leave a non-empty layer of its own unzeroed"
+        );
+        bands[colour].push((start(z), z, z1, start(end)));
     }
     Timing {
         band_ns,
         band_layers,
+        colours,
         busy_ns: AtomicU64::new(0),
         capacity_ns: AtomicU64::new(0),
     }
@@ -340,6 +372,8 @@ pub(crate) fn plan_bands<'t, const D: usize>(
 pub(crate) struct Timing<'a> {
     band_ns: &'a [AtomicU64],
     band_layers: usize,
+    /// Colours of the plan: the passes run `bands[0..colours]` in turn.
+    pub colours: usize,
     busy_ns: AtomicU64,
     capacity_ns: AtomicU64,
 }
@@ -729,4 +763,79 @@ fn pair_sums<
     o.drho[ia] += hsum(drho_a);
     o.mu[ia] = o.mu[ia].max(-hmin(mu_a));
     o.nb[ia] += nb_a as f64;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Vector2;
+
+    /// Particles in some layers of a 2-D grid, others left empty.
+    fn grid(band_layers: usize, empty: &[usize]) -> NeighbourGrid<2> {
+        let support = 0.2;
+        let mut g = NeighbourGrid::new(Vector2::zeros(), Vector2::new(1.0, 2.0), support, false);
+        g.set_band_layers(band_layers);
+        let cell = 0.5 * support;
+        let mut pos = Vec::new();
+        for z in 0..20 {
+            if empty.contains(&z) {
+                continue;
+            }
+            for i in 0..3 {
+                let x = 0.05 + 0.3 * i as f64;
+                pos.push(Vector2::new(x, (z as f64 + 0.5) * cell));
+            }
+        }
+        g.build(&pos).unwrap();
+        g
+    }
+
+    /// Every plan zeroes each particle's sums exactly once, from the first
+    /// band (in colour order) that writes them, and no two bands of one
+    /// colour write the same layer: with one-layer and two-layer bands, and
+    /// with empty layers in places that move the first writer.
+    #[test]
+    fn bands_zero_each_sum_once_before_its_first_write() {
+        let cases: [&[usize]; 5] = [&[], &[0, 1], &[3], &[4, 5, 6], &[2, 7, 8, 12, 19]];
+        for band_layers in [1, 2] {
+            for empty in cases {
+                let g = grid(band_layers, empty);
+                let layers = g.layers();
+                let mut bands = Default::default();
+                let mut ns = Vec::new();
+                let t = plan_bands(&g, &mut bands, &mut ns);
+                assert_eq!(t.colours, if band_layers == 1 { 3 } else { 2 });
+                let n = g.sorted().len();
+                let layer_of = |k: usize| (0..layers).find(|&z| g.layer_start(z + 1) > k).unwrap();
+                // Replays the plan: per particle, whether zeroed, written.
+                let (mut zeroed, mut written) = (vec![0; n], vec![false; n]);
+                for colour in &bands[..t.colours] {
+                    let mut wrote = vec![false; layers];
+                    for &(k0, z0, z1, zero_end) in colour {
+                        assert_eq!(k0, g.layer_start(z0));
+                        for k in k0..zero_end {
+                            assert!(
+                                !written[k],
+                                "layers {band_layers}, empty {empty:?}: {k} zeroed after a write"
+                            );
+                            zeroed[k] += 1;
+                        }
+                        let w1 = (z1 + REACH).min(layers);
+                        for z in z0..w1 {
+                            assert!(!wrote[z], "layers {band_layers}, empty {empty:?}: layer {z} written twice in one colour");
+                            wrote[z] = true;
+                        }
+                        for k in g.layer_start(z0)..g.layer_start(w1) {
+                            assert!(zeroed[k] == 1, "layers {band_layers}, empty {empty:?}: {k} (layer {}) written unzeroed", layer_of(k));
+                            written[k] = true;
+                        }
+                    }
+                }
+                assert!(
+                    zeroed.iter().all(|&z| z == 1),
+                    "layers {band_layers}, empty {empty:?}: {zeroed:?}"
+                );
+            }
+        }
+    }
 }

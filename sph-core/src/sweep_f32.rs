@@ -463,7 +463,7 @@ pub(crate) fn sweep_f32<K: Kernel<D>, const D: usize>(
     let load = {
         let (bands, band_ns) = sums.band_scratch();
         let timing = plan_bands(inp.grid, bands, band_ns);
-        for colour in 0..2 {
+        for colour in 0..timing.colours {
             let view = View32 {
                 base: 0,
                 acc: {

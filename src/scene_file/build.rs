@@ -317,6 +317,7 @@ impl<'a> Case<'a> {
             viscous_step,
             viscous_form,
             precision,
+            band_layers: s.band_layers,
             ..d
         };
         config

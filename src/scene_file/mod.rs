@@ -259,6 +259,9 @@ pub struct SolverSpec {
     pub viscous_form: Option<String>,
     /// `f64` (default) or `f32` arithmetic of the pair sweep.
     pub precision: Option<String>,
+    /// Cell layers per band of the parallel pair passes (1 or 2; the
+    /// dimension's default when absent).
+    pub band_layers: Option<usize>,
 }
 
 /// `[run]`.
@@ -450,6 +453,7 @@ const KEYS: &[&str] = &[
     "viscous_max_iterations",
     "viscous_form",
     "precision",
+    "band_layers",
     "t_end",
     "threads",
     "folder",

@@ -310,9 +310,11 @@ fn bad(name: &'static str, requirement: &'static str, value: f64) -> SolverError
 /// 16 bands, too few to share evenly between threads once the flow spreads
 /// into a shallow layer. Measured side by side (`sph compare … --b
 /// solver.band_layers=…`, 2 threads, whole runs): `dam_break_bed` (27
-/// layers) 0.91× the wall time with one-layer bands, the 3-D `CaseDambreak`
-/// (19) 0.95–0.98×, and the DualSPHysics 2-D preset (141) 1.00× (its blocks
-/// 1.06× in the median), which keeps two.
+/// layers) 0.98× the wall time with one-layer bands (bands 93–97 % busy in
+/// every tenth, against 82–89 % late), the 3-D `CaseDambreak` (19)
+/// 0.95–0.98× (parallel efficiency 0.908 against 0.876), and the
+/// DualSPHysics 2-D preset (141) 1.00× (its blocks 1.06× in the median),
+/// which keeps two. On one thread one-layer bands cost 2 % more.
 pub const FEW_LAYERS: usize = 64;
 
 impl SolverConfig {

@@ -12,7 +12,7 @@
 //! visited with the shift `±L` added to `r_ab`.
 //!
 //! The cells are ordered with one axis slowest: the pair sweep cuts its
-//! parallel bands of two cell layers along it (see `sweep`). It is the
+//! parallel bands of one or two cell layers along it (see `sweep`). It is the
 //! last axis (y in 2-D, z in 3-D) unless a 3-D grid without periodic x is
 //! given another ([`with_slow_axis`](NeighbourGrid::with_slow_axis)); the
 //! solver gives the axis the fluid spans the most cells along at the start.

@@ -2,11 +2,13 @@
 //! evaluated once and both of its contributions are added, the one to the
 //! forward neighbour `b` straight into its sums, [`LANES`] at a time.
 //!
-//! Work is split into bands of two cell layers along the slowest axis
-//! (y in 2-D, z in 3-D). A particle's forward neighbours lie in its own
-//! layer and the next two, so a band writes only into itself and the two
-//! layers after it: all even bands run in parallel, then all odd bands.
-//! The bands do not depend on the number of threads, and inside a band the
+//! Work is split into bands of cell layers along the slowest axis (y in
+//! 2-D, z or the widest axis in 3-D). A particle's forward neighbours lie
+//! in its own layer and the next two, so a band writes only into itself
+//! and the two layers after it: with two-layer bands all even bands run in
+//! parallel, then all odd bands; with one-layer bands (a fluid spanning
+//! few layers, `SolverConfig::band_layers`) three colours take turns. The
+//! bands do not depend on the number of threads, and inside a band the
 //! particles are taken in cell order, so every sum is accumulated in the
 //! same order whatever the thread count.
 

@@ -1,11 +1,10 @@
 //! Martin & Moyce (1952) dam-break front, and determinism across threads.
 
-use crate::common::{assert_same_state, dam_break, A};
-use sph::core::{Integrator, Solver, SolverConfig};
-use sph::kernels::WendlandC2;
+use crate::common::{assert_same_state, dam_break, dam_break_config, dam_break_with, A};
+use sph::core::{Integrator, SolverConfig};
 use sph::reference::martin_moyce_error;
 use sph::rheology::Newtonian;
-use sph::scenes::{CostCase, MartinMoyce};
+use sph::scenes::CostCase;
 
 #[test]
 fn dam_break_front_follows_martin_and_moyce() {
@@ -39,23 +38,21 @@ fn dam_break_front_follows_martin_and_moyce() {
 }
 
 /// The same bits on one and two threads, for both integrators and both
-/// band plans (one-layer bands in three colours, this column's default,
-/// and two-layer bands in two).
+/// band plans (one-layer bands in three colours and two-layer bands in
+/// two).
 #[test]
 fn results_are_bitwise_identical_on_one_and_two_threads() {
     for integrator in [
         Integrator::Symplectic,
         Integrator::Verlet { euler_interval: 40 },
     ] {
-        for band_layers in [None, Some(2)] {
+        for band_layers in [Some(1), Some(2)] {
             let solver = |threads: usize| {
-                let dx = A / 12.0;
                 let config = SolverConfig {
                     band_layers,
-                    ..dam_break(dx, Some(threads), integrator).config().clone()
+                    ..dam_break_config(Some(threads), integrator)
                 };
-                let scene = MartinMoyce { dx, a: A }.build::<Newtonian>().unwrap();
-                Solver::new(scene, WendlandC2::<2>::new(1.5 * dx).unwrap(), config).unwrap()
+                dam_break_with(A / 12.0, config)
             };
             let (mut one, mut two) = (solver(1), solver(2));
             for _ in 0..150 {

@@ -337,24 +337,28 @@ pub(crate) fn plan_bands<'t, const D: usize>(
         let z = j * band_layers;
         start((z + band_layers).min(layers)) > start(z)
     };
-    // The first colour that writes each layer (`colours` where none does).
-    let mut first = vec![colours; layers];
-    for j in (0..band_count).filter(|&j| non_empty(j)) {
-        let (w0, w1) = writes(j);
-        for f in &mut first[w0..w1] {
-            *f = (*f).min(j % colours);
-        }
-    }
+    // The first colour that writes layer `l` (`colours` where none does):
+    // its writers are the few bands whose write range holds it.
+    let first = |l: usize| {
+        let lowest = (l + 1)
+            .saturating_sub(band_layers + REACH)
+            .div_ceil(band_layers);
+        (lowest..=l / band_layers)
+            .filter(|&j| non_empty(j))
+            .map(|j| j % colours)
+            .min()
+            .unwrap_or(colours)
+    };
     for j in (0..band_count).filter(|&j| non_empty(j)) {
         let (z, z1) = (j * band_layers, ((j + 1) * band_layers).min(layers));
         let colour = j % colours;
         let (_, w1) = writes(j);
         let mut end = z;
-        while end < w1 && first[end] == colour {
+        while end < w1 && first(end) == colour {
             end += 1;
         }
         debug_assert!(
-            (end..w1).all(|l| first[l] != colour || start(l + 1) == start(l)),
+            (end..w1).all(|l| first(l) != colour || start(l + 1) == start(l)),
             "band {j} would leave a non-empty layer of its own unzeroed"
         );
         bands[colour].push((start(z), z, z1, start(end)));

@@ -17,14 +17,23 @@ pub fn dam_break(
     threads: Option<usize>,
     integrator: Integrator,
 ) -> Solver<WendlandC2<2>, Tait, Newtonian, 2> {
-    let scene = MartinMoyce { dx, a: A }.build::<Newtonian>().unwrap();
-    let config = SolverConfig {
+    dam_break_with(dx, dam_break_config(threads, integrator))
+}
+
+/// The numerics of [`dam_break`].
+pub fn dam_break_config(threads: Option<usize>, integrator: Integrator) -> SolverConfig {
+    SolverConfig {
         integrator,
         artificial_viscosity: 0.02,
         density_diffusion: Some(0.1),
         threads,
         ..SolverConfig::default()
-    };
+    }
+}
+
+/// The column of [`dam_break`] with the numerics `config`.
+pub fn dam_break_with(dx: f64, config: SolverConfig) -> Solver<WendlandC2<2>, Tait, Newtonian, 2> {
+    let scene = MartinMoyce { dx, a: A }.build::<Newtonian>().unwrap();
     Solver::new(scene, WendlandC2::<2>::new(1.5 * dx).unwrap(), config).unwrap()
 }
 

@@ -164,7 +164,7 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
         MemoryEstimate::new(
             (
                 n + extra,
-                crate::solver::solver_bytes_per_particle::<D>(true, R::NEEDS_STRAIN_RATE, false)
+                crate::footprint::solver_bytes_per_particle::<D>(true, R::NEEDS_STRAIN_RATE, false)
                     as f64,
             ),
             (grid + columns, 4.0 * grid + 8.0 * columns),

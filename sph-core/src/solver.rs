@@ -43,6 +43,7 @@ use crate::config::{BoundaryModel, CellOrder, Integrator, Precision, SolverConfi
 use crate::cost_log::{CostLog, CostWindow};
 use crate::error::SolverError;
 use crate::filter::{DensityFilter, FilterOutcome, FilterSample, NoFilter};
+use crate::footprint::solver_bytes_per_particle;
 use crate::forces::{
     for_each_neighbour, gather, tag_of, viscous_velocity_pass, FluidParams, Packed, LANES,
 };
@@ -55,6 +56,7 @@ use crate::motion::LinearMotion;
 use crate::overburden::Columns;
 use crate::particles::{ParticleKind, Particles};
 use crate::parts::{keep_pool_awake, part_len, run_parts, store_changed};
+pub use crate::rates::Rates;
 use crate::scene::Scene;
 use crate::strain_rate::{velocity_gradients, GradientSums};
 use crate::sweep::{sweep, Sums, SweepInput};
@@ -66,36 +68,6 @@ use sph_kernels::Kernel;
 use sph_rheology::{strain_rate_magnitude, Rheology, RheologyState};
 use std::ops::ControlFlow;
 use std::time::Instant;
-
-/// Time-derivatives and per-particle diagnostics of one force evaluation.
-#[derive(Debug, Clone, Copy)]
-pub struct Rates<const D: usize> {
-    /// Acceleration (m/s²).
-    pub acceleration: SVector<f64, D>,
-    /// Density rate (kg/m³/s).
-    pub density_rate: f64,
-    /// XSPH velocity correction (m/s).
-    pub xsph: SVector<f64, D>,
-    /// max |h v_ab·r_ab/(r² + η²)| (m/s) over the pairs evaluated from this
-    /// particle, for the acoustic time step. Each pair is evaluated from
-    /// one of its two particles, so the maximum over all particles is the
-    /// maximum over all pairs.
-    pub max_mu: f64,
-    /// Number of neighbours (itself excluded).
-    pub neighbours: u32,
-}
-
-impl<const D: usize> Default for Rates<D> {
-    fn default() -> Self {
-        Self {
-            acceleration: SVector::zeros(),
-            density_rate: 0.0,
-            xsph: SVector::zeros(),
-            max_mu: 0.0,
-            neighbours: 0,
-        }
-    }
-}
 
 /// The ingredients of the last time step (s).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -2237,26 +2209,4 @@ fn volume_fraction<K: Kernel<D>, const D: usize>(
     } else {
         1.0
     }
-}
-
-/// Bytes of per-particle storage of a `D`-dimensional solver (see
-/// [`Solver::bytes_per_particle`]), with the modified dynamic boundary's
-/// arrays when `mdbc` and the velocity-gradient sums when `strain_rate`.
-pub(crate) fn solver_bytes_per_particle<const D: usize>(
-    mdbc: bool,
-    strain_rate: bool,
-    single: bool,
-) -> usize {
-    let v = std::mem::size_of::<SVector<f64, D>>();
-    Particles::<D>::bytes_per_particle()
-        + 3 * 8 // pressure, overburden, viscosity
-        + v // viscous-term velocity scratch (D arrays in cell order)
-        + Packed::<D>::ARRAYS * 8 // packed neighbour arrays
-        + Sums::<D>::ARRAYS * 8 // pair sums
-        + 2 * std::mem::size_of::<Rates<D>>()
-        + 2 * (2 * v + 8) // half and next states
-        + 3 * 4 // grid: cell of, sorted, cursor share
-        + if mdbc { v + 8 } else { 0 } // mDBC ghosts, densities
-        + if strain_rate { GradientSums::<D>::ARRAYS * 8 } else { 0 }
-        + if single { SinglePrecision::<D>::ARRAYS * 4 } else { 0 }
 }

@@ -3,8 +3,9 @@
 //! the limit, the thread pool, the phase table, the grid with its slow axis and
 //! band layers, the first evaluation), `with_density_filter`,
 //! `replace_particles` (its checks; every per-particle array resized keeping
-//! its allocation) and what a restored state needs before its next step. Sets
-//! the solver's fields; the stepping rooms only read their sizes.
+//! its allocation) and what a restored state needs before its next step.
+//! Writes any field of the solver; the other rooms keep the array lengths
+//! it sets (the integrators fit the scratch states to them).
 
 use super::{
     FilterStats, MdbcState, PhaseTable, RateStats, Solver, StateBuf, StepProfile, TimeStepLimits,

@@ -1,11 +1,11 @@
 //! One force evaluation. `evaluate_current` (and the public `evaluate_rates`)
-//! updates the overburden and the wall velocities, then evaluates the current
-//! state; `evaluate_state` evaluates the current state (into `rates`) or the
-//! Symplectic half step (into `rates_half`); the free function `evaluate` is
-//! the pass itself: grid rebuild and packing into cell order, mDBC boundary
-//! densities, EOS pressure, wall no-slip velocities, strain rates and
-//! viscosities (with the volume fraction of a phase), the pair sweep, then the
-//! rates with their reductions (`RateStats`). Reads the state it evaluates;
+//! updates the overburden and the moving walls' velocities, then evaluates the
+//! current state; `evaluate_state` evaluates the current state (into `rates`)
+//! or the Symplectic half step (into `rates_half`); the free function
+//! `evaluate` is the pass itself: grid rebuild and packing into cell order,
+//! mDBC boundary densities, EOS pressure, wall no-slip velocities, strain rates
+//! and viscosities (with the volume fraction of a phase), the pair sweep, then
+//! the rates with their reductions (`RateStats`). Reads the state it evaluates;
 //! writes the grid, the packed arrays, the sums, pressure, overburden,
 //! viscosity, the rates, the rate reductions, the mDBC scratch and the profile,
 //! and under mDBC the boundary densities of the evaluated state.

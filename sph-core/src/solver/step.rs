@@ -3,8 +3,10 @@
 //! them), `run_until` and `run_until_break`, the solver's thread pool the
 //! passes run in (`in_pool`), the time step from the last evaluation's
 //! reductions with its limits (`time_step`), and the commit of the next state.
-//! Writes the time, the step count, the limits, the wall time and the cost
-//! log; the particle state only by swapping the next state in.
+//! Writes the time, the step count, the limits, the pending step, the wall
+//! time and the cost log (and `max_dt` for the length of a `run_until`
+//! step); the particle state only by swapping the next state in. The passes
+//! it calls (reorder, filter, evaluation, integrators) are in their rooms.
 
 use super::{Pending, Solver, TimeStepLimits};
 use crate::config::{Integrator, ViscousStep};

@@ -8,7 +8,8 @@
 //! it sets (the integrators fit the scratch states to them).
 
 use super::{
-    FilterStats, MdbcState, PhaseTable, RateStats, Solver, StateBuf, StepProfile, TimeStepLimits,
+    FilterStats, MdbcState, PhaseTable, RateStats, SinglePrecision, Solver, StateBuf, StepProfile,
+    Sums, TimeStepLimits,
 };
 use crate::config::{BoundaryModel, Precision, SolverConfig};
 use crate::cost_log::CostLog;
@@ -25,8 +26,6 @@ use crate::particles::{ParticleKind, Particles};
 use crate::rates::Rates;
 use crate::scene::Scene;
 use crate::strain_rate::GradientSums;
-use crate::sweep::Sums;
-use crate::sweep_f32::SinglePrecision;
 use nalgebra::SVector;
 use sph_eos::Eos;
 use sph_kernels::Kernel;

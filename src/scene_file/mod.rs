@@ -8,16 +8,37 @@
 //! gets the nearest valid one as a suggestion. Physical checks (the errors
 //! the builders give) are reported with the key path of the value, such as
 //! `material[1].rheology.yield_stress`.
+//!
+//! From a parsed file to a run, one file per part: `case` (the file with
+//! its parameters evaluated, and the readers of its values), `scene`
+//! (`[scene]`), `materials` (`[[material]]`), `items` (`[[geometry]]`, one
+//! file per kind of item), `config` (`[solver]`), `outputs` (`[output]`),
+//! `references` and `isolation` (`[reference]`), `dispatch` (the kernel,
+//! rheology and dimension of a file), and the commands `run` (`sph run`),
+//! `check` (`sph check`) and `comparison` (`sph compare`). Each calls the same builders the Rust API does, in the
+//! file's order, so a file and the program it describes give the same
+//! bits.
 
-mod build;
+mod case;
+mod check;
+mod comparison;
+mod config;
+mod dispatch;
 mod expr;
 mod isolation;
+mod items;
+mod materials;
+mod outputs;
+mod references;
+mod run;
+mod scene;
 
-pub use build::{
-    check, compare, compare_from, run, Case, CheckReport, CompareReport, NewKernel, RunOptions,
-    RunReport,
-};
+pub use case::Case;
+pub use check::{check, CheckReport};
+pub use comparison::{compare, compare_from, CompareReport};
+pub use dispatch::NewKernel;
 pub use expr::{Num, Params};
+pub use run::{run, RunOptions, RunReport};
 
 use serde::Deserialize;
 use std::collections::BTreeMap;

@@ -100,7 +100,6 @@ pub(super) fn vec_of<const D: usize>(v: &SVector<f64, D>) -> Vec<f64> {
     v.iter().copied().collect()
 }
 
-
 impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
     /// New scene with lattice spacing `particle_spacing` (m) in the domain
     /// `[domain_min, domain_max]` (m). Gravity defaults to −9.81 m/s² along

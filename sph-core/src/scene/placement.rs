@@ -43,7 +43,12 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
 
     /// Refuses `extra` more particles filling `extra_volume` (m^D) for
     /// `item` when the scene would then pass a limit.
-    pub(super) fn check_size(&self, item: &str, extra: f64, extra_volume: f64) -> Result<(), SceneError> {
+    pub(super) fn check_size(
+        &self,
+        item: &str,
+        extra: f64,
+        extra_volume: f64,
+    ) -> Result<(), SceneError> {
         let estimate = self.estimate(extra, extra_volume);
         let limit = self.memory_limit.resolve();
         match estimate.exceeds(limit) {

@@ -1,0 +1,199 @@
+//! The `[solver]` section: the numerics as a [`SolverConfig`], each choice
+//! read by its own function, and the solver of a case (its kernel of
+//! `h_factor`, its configuration and its density filter). Uses `case` and
+//! `dispatch` (the kernels a file can name).
+
+use super::case::Case;
+use super::dispatch::NewKernel;
+use super::expr::Num;
+use super::SceneFileError;
+use crate::core::{
+    BoundaryModel, Integrator, Mls, Precision, Shepard, Solver, SolverConfig, ViscousForm,
+    ViscousStep,
+};
+use crate::eos::Tait;
+use crate::scenes::SceneRheology;
+
+impl Case<'_> {
+    /// The solver of the case: its scene, the kernel of
+    /// `h = h_factor Δx`, the `[solver]` configuration and the density
+    /// filter.
+    pub(super) fn solver<K: NewKernel<D>, R: SceneRheology, const D: usize>(
+        &self,
+    ) -> Result<Solver<K, Tait, R, D>, SceneFileError> {
+        let scene = self.scene::<R, D>()?;
+        let dx = scene.particle_spacing;
+        let h = self.opt("solver.h_factor", &self.file.solver.h_factor, 1.5)? * dx;
+        let kernel = K::make(h).map_err(|e| self.err(format!("solver.h_factor: {e}")))?;
+        let solver = Solver::new(scene, kernel, self.config()?)
+            .map_err(|e| self.err(format!("[solver]: {e}")))?;
+        self.with_density_filter(solver)
+    }
+
+    /// `solver` with the filter of `solver.density_filter` every
+    /// `solver.filter_interval` steps (30).
+    fn with_density_filter<K: NewKernel<D>, R: SceneRheology, const D: usize>(
+        &self,
+        solver: Solver<K, Tait, R, D>,
+    ) -> Result<Solver<K, Tait, R, D>, SceneFileError> {
+        let interval = self.file.solver.filter_interval.unwrap_or(30);
+        let filter_err =
+            |e: crate::core::SolverError| self.err(format!("solver.filter_interval: {e}"));
+        Ok(
+            match self.file.solver.density_filter.as_deref().unwrap_or("none") {
+                "none" => solver,
+                "mls" => {
+                    solver.with_density_filter(Box::new(Mls::new(interval).map_err(filter_err)?))
+                }
+                "shepard" => solver
+                    .with_density_filter(Box::new(Shepard::new(interval).map_err(filter_err)?)),
+                o => {
+                    return Err(self.err(format!(
+                        "solver.density_filter must be \"none\", \"mls\" or \"shepard\", got {o:?}"
+                    )))
+                }
+            },
+        )
+    }
+
+    /// The [`SolverConfig`] of `[solver]` (the defaults for absent keys),
+    /// validated.
+    pub(super) fn config(&self) -> Result<SolverConfig, SceneFileError> {
+        let s = &self.file.solver;
+        let d = SolverConfig::default();
+        let integrator = self.integrator()?;
+        let boundary = self.boundary()?;
+        let viscous_step = self.viscous_step()?;
+        let viscous_form = self.viscous_form()?;
+        let precision = self.precision()?;
+        let density_limits = self.density_limits(d.density_limits)?;
+        let optional = |key: &str, n: &Option<Num>| -> Result<Option<f64>, SceneFileError> {
+            n.as_ref().map(|n| self.num(key, n)).transpose()
+        };
+        let config = SolverConfig {
+            integrator,
+            cfl: self.opt("solver.cfl", &s.cfl, d.cfl)?,
+            artificial_viscosity: self.opt(
+                "solver.artificial_viscosity",
+                &s.artificial_viscosity,
+                d.artificial_viscosity,
+            )?,
+            density_diffusion: optional("solver.density_diffusion", &s.density_diffusion)?,
+            xsph: optional("solver.xsph", &s.xsph)?,
+            fixed_dt: optional("solver.fixed_dt", &s.fixed_dt)?,
+            max_dt: optional("solver.max_dt", &s.max_dt)?,
+            min_dt: self.opt("solver.min_dt", &s.min_dt, d.min_dt)?,
+            reorder_interval: s.reorder_interval.unwrap_or(d.reorder_interval),
+            threads: None,
+            density_limits,
+            boundary,
+            memory_limit: self.memory_limit()?,
+            viscous_step,
+            viscous_form,
+            precision,
+            band_layers: s.band_layers,
+            ..d
+        };
+        config
+            .validate()
+            .map_err(|e| self.err(format!("[solver]: {e}")))?;
+        Ok(config)
+    }
+
+    /// `solver.integrator` (with Verlet's `euler_interval`, 40).
+    fn integrator(&self) -> Result<Integrator, SceneFileError> {
+        let s = &self.file.solver;
+        Ok(match s.integrator.as_deref().unwrap_or("symplectic") {
+            "symplectic" => Integrator::Symplectic,
+            "verlet" => Integrator::Verlet {
+                euler_interval: s.euler_interval.unwrap_or(40),
+            },
+            o => {
+                return Err(self.err(format!(
+                    "solver.integrator must be \"symplectic\" or \"verlet\", got {o:?}"
+                )))
+            }
+        })
+    }
+
+    /// `solver.boundary`.
+    fn boundary(&self) -> Result<BoundaryModel, SceneFileError> {
+        match self.file.solver.boundary.as_deref() {
+            None => Ok(BoundaryModel::Dbc),
+            Some(b) => BoundaryModel::parse(b).ok_or_else(|| {
+                self.err(format!(
+                    "solver.boundary must be \"dbc\", \"mdbc\" or \"mdbc-freeslip\", got {b:?}"
+                ))
+            }),
+        }
+    }
+
+    /// `solver.viscous_step` (with the implicit solve's tolerance and
+    /// iterations, refused for the explicit step).
+    fn viscous_step(&self) -> Result<ViscousStep, SceneFileError> {
+        let s = &self.file.solver;
+        Ok(match s.viscous_step.as_deref() {
+            None | Some("explicit") => {
+                if s.viscous_tolerance.is_some() || s.viscous_max_iterations.is_some() {
+                    return Err(self.err(
+                        "solver.viscous_tolerance and solver.viscous_max_iterations need viscous_step = \"implicit\"".to_string(),
+                    ));
+                }
+                ViscousStep::Explicit
+            }
+            Some("implicit") => ViscousStep::Implicit {
+                tolerance: self.opt(
+                    "solver.viscous_tolerance",
+                    &s.viscous_tolerance,
+                    ViscousStep::DEFAULT_TOLERANCE,
+                )?,
+                max_iterations: s
+                    .viscous_max_iterations
+                    .unwrap_or(ViscousStep::DEFAULT_MAX_ITERATIONS),
+            },
+            Some(o) => {
+                return Err(self.err(format!(
+                    "solver.viscous_step must be \"explicit\" or \"implicit\", got {o:?}"
+                )))
+            }
+        })
+    }
+
+    /// `solver.viscous_form`.
+    fn viscous_form(&self) -> Result<ViscousForm, SceneFileError> {
+        match self.file.solver.viscous_form.as_deref() {
+            None | Some("morris") => Ok(ViscousForm::Morris),
+            Some("full_stress") => Ok(ViscousForm::FullStress),
+            Some(o) => Err(self.err(format!(
+                "solver.viscous_form must be \"morris\" or \"full_stress\", got {o:?}"
+            ))),
+        }
+    }
+
+    /// `solver.precision` of the pair sweep.
+    fn precision(&self) -> Result<Precision, SceneFileError> {
+        match self.file.solver.precision.as_deref() {
+            None => Ok(Precision::F64),
+            Some(p) => Precision::parse(p).ok_or_else(|| {
+                self.err(format!(
+                    "solver.precision must be \"f64\" or \"f32\", got {p:?}"
+                ))
+            }),
+        }
+    }
+
+    /// `solver.density_limits` `[lo, hi]` over ρ0, `default` when absent.
+    fn density_limits(&self, default: (f64, f64)) -> Result<(f64, f64), SceneFileError> {
+        match &self.file.solver.density_limits {
+            None => Ok(default),
+            Some(v) if v.len() == 2 => Ok((
+                self.num("solver.density_limits[0]", &v[0])?,
+                self.num("solver.density_limits[1]", &v[1])?,
+            )),
+            Some(v) => Err(self.err(format!(
+                "solver.density_limits: {} values, expected 2 ([lo, hi] over rho0)",
+                v.len()
+            ))),
+        }
+    }
+}

@@ -1,0 +1,45 @@
+//! The scene of a case, built through [`SceneBuilder`] in the file's
+//! order: `[scene]` (spacing, domain, memory, gravity, periodicity), then
+//! the materials (`materials`) and the geometry items (`items`). Uses
+//! `case`.
+
+use super::case::Case;
+use super::SceneFileError;
+use crate::core::{Scene, SceneBuilder};
+use crate::eos::Tait;
+use crate::scenes::SceneRheology;
+
+impl Case<'_> {
+    /// The scene alone (for tests and inspection): what [`run`](super::run)
+    /// builds before its solver.
+    pub fn scene_for_tests<R: SceneRheology, const D: usize>(
+        &self,
+    ) -> Result<Scene<D, Tait, R>, SceneFileError> {
+        self.scene::<R, D>()
+    }
+
+    /// The scene, built through [`SceneBuilder`] item by item.
+    pub(super) fn scene<R: SceneRheology, const D: usize>(
+        &self,
+    ) -> Result<Scene<D, Tait, R>, SceneFileError> {
+        let f = &self.file;
+        let dx = self.num("scene.spacing", &f.scene.spacing)?;
+        let lo = self.vector::<D>("scene.domain.min", &f.scene.domain.min)?;
+        let hi = self.vector::<D>("scene.domain.max", &f.scene.domain.max)?;
+        let mut b = SceneBuilder::<D, Tait, R>::new(dx, lo, hi)
+            .map_err(|e| self.err(format!("[scene]: {e}")))?;
+        b.memory_limit(self.memory_limit()?);
+        if let Some(g) = &f.scene.gravity {
+            let g = self.vector::<D>("scene.gravity", g)?;
+            b.gravity(g)
+                .map_err(|e| self.err(format!("scene.gravity: {e}")))?;
+        }
+        b.periodic_x(f.scene.periodic_x);
+        self.add_materials(&mut b)?;
+        for (k, g) in f.geometry.iter().enumerate() {
+            self.add_item(&mut b, k, g)?;
+        }
+        b.build()
+            .map_err(|e| self.err(format!("building the scene: {e}")))
+    }
+}

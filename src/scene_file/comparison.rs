@@ -4,12 +4,15 @@
 
 use super::case::Case;
 use super::dispatch::{dispatch, NewKernel};
-use super::SceneFile;
+use super::{SceneFile, SceneFileError};
+use crate::core::Solver;
+use crate::eos::Tait;
 use crate::scenes::SceneRheology;
+use rayon::ThreadPool;
 use std::path::Path;
 
 /// What [`compare`] measured: the two runs' summaries, their wall times in
-/// [`Solver::step`](crate::core::Solver::step) (s) and the ratio `B/A` of each block's wall time.
+/// [`Solver::step`] (s) and the ratio `B/A` of each block's wall time.
 #[derive(Debug, Clone)]
 pub struct CompareReport {
     /// The summary lines of run A and run B.
@@ -156,16 +159,7 @@ fn compare_typed<K: NewKernel<D>, R: SceneRheology, const D: usize>(
     b_from: Option<&Path>,
 ) -> Result<CompareReport, Box<dyn std::error::Error>> {
     let t_end = a.t_end()?;
-    let na = a
-        .file
-        .run
-        .threads
-        .unwrap_or_else(crate::threads::default_threads);
-    let nb = b.file.run.threads.unwrap_or(na);
-    let pools = [
-        crate::threads::pinned_pool(na).map_err(|e| a.err(format!("run.threads: {e}")))?,
-        crate::threads::pinned_pool(nb).map_err(|e| b.err(format!("run.threads: {e}")))?,
-    ];
+    let ([na, nb], pools) = pools(a, b)?;
     // Built inside their pools too, so that their first evaluation runs
     // there.
     let mut runs = [
@@ -182,19 +176,7 @@ fn compare_typed<K: NewKernel<D>, R: SceneRheology, const D: usize>(
         runs.each_ref().map(|r| r.steps()),
         runs.each_ref().map(|r| r.wall_time()),
     );
-    let mut block_ratios = Vec::with_capacity(blocks);
-    for j in 1..=blocks {
-        let mut took = [0.0; 2];
-        let order = if j % 2 == 1 { [0, 1] } else { [1, 0] };
-        for i in order {
-            let t = starts[i] + t_end * j as f64 / blocks as f64;
-            let run = &mut runs[i];
-            let w0 = run.wall_time();
-            pools[i].install(|| run.run_until(t, |_| {}))?;
-            took[i] = run.wall_time() - w0;
-        }
-        block_ratios.push(took[1] / took[0]);
-    }
+    let block_ratios = alternate(&mut runs, &pools, starts, t_end, blocks)?;
     // The summaries name the threads of the pool they are made in.
     let summaries = [0, 1].map(|i| {
         let run = &runs[i];
@@ -209,4 +191,48 @@ fn compare_typed<K: NewKernel<D>, R: SceneRheology, const D: usize>(
         particles: runs.each_ref().map(|r| r.particles().len()),
         starts,
     })
+}
+
+/// The worker threads of A and B (`run.threads` of each file; B's
+/// defaulting to A's, A's to the cores available) and a pinned pool of
+/// each.
+fn pools(a: &Case, b: &Case) -> Result<([usize; 2], [ThreadPool; 2]), SceneFileError> {
+    let na = a
+        .file
+        .run
+        .threads
+        .unwrap_or_else(crate::threads::default_threads);
+    let nb = b.file.run.threads.unwrap_or(na);
+    let pools = [
+        crate::threads::pinned_pool(na).map_err(|e| a.err(format!("run.threads: {e}")))?,
+        crate::threads::pinned_pool(nb).map_err(|e| b.err(format!("run.threads: {e}")))?,
+    ];
+    Ok(([na, nb], pools))
+}
+
+/// Runs the two `runs` (begun at `starts`, s) alternately through
+/// `blocks` equal slices of `t_end`, each in its pool, the one that goes
+/// first swapping each block; returns the wall-time ratio B/A of each
+/// block.
+fn alternate<K: NewKernel<D>, R: SceneRheology, const D: usize>(
+    runs: &mut [Solver<K, Tait, R, D>; 2],
+    pools: &[ThreadPool; 2],
+    starts: [f64; 2],
+    t_end: f64,
+    blocks: usize,
+) -> Result<Vec<f64>, Box<dyn std::error::Error>> {
+    let mut block_ratios = Vec::with_capacity(blocks);
+    for j in 1..=blocks {
+        let mut took = [0.0; 2];
+        let order = if j % 2 == 1 { [0, 1] } else { [1, 0] };
+        for i in order {
+            let t = starts[i] + t_end * j as f64 / blocks as f64;
+            let run = &mut runs[i];
+            let w0 = run.wall_time();
+            pools[i].install(|| run.run_until(t, |_| {}))?;
+            took[i] = run.wall_time() - w0;
+        }
+        block_ratios.push(took[1] / took[0]);
+    }
+    Ok(block_ratios)
 }

@@ -15,9 +15,9 @@
 //! file per kind of item), `config` (`[solver]`), `outputs` (`[output]`),
 //! `references` and `isolation` (`[reference]`), `dispatch` (the kernel,
 //! rheology and dimension of a file), and the commands `run` (`sph run`),
-//! `check` (`sph check`) and `comparison` (`sph compare`). Each calls the same builders the Rust API does, in the
-//! file's order, so a file and the program it describes give the same
-//! bits.
+//! `check` (`sph check`) and `comparison` (`sph compare`). Each calls
+//! the same builders the Rust API does, in the file's order, so a file and
+//! the program it describes give the same bits.
 
 mod case;
 mod check;

@@ -8,7 +8,7 @@ use crate::particles::Particles;
 use crate::rates::Rates;
 use crate::strain_rate::GradientSums;
 use crate::sweep::Sums;
-use crate::sweep_f32::SinglePrecision;
+use crate::sweep::SinglePrecision;
 use nalgebra::SVector;
 
 /// Bytes of per-particle storage of a `D`-dimensional solver (see

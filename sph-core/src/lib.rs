@@ -56,7 +56,6 @@ mod scene;
 mod solver;
 mod strain_rate;
 mod sweep;
-mod sweep_f32;
 mod wall_geometry;
 
 pub use config::{

@@ -60,7 +60,7 @@ pub use crate::rates::Rates;
 use crate::scene::Scene;
 use crate::strain_rate::{velocity_gradients, GradientSums};
 use crate::sweep::{sweep, Sums, SweepInput};
-use crate::sweep_f32::{sweep_f32, SinglePrecision};
+use crate::sweep::{sweep_f32, SinglePrecision};
 use nalgebra::SVector;
 use rayon::prelude::*;
 use sph_eos::Eos;

@@ -13,7 +13,7 @@
 //! the lanes' sum. Another vector width (one chosen at run time) is one
 //! more implementation of [`PairLanes`] on its vector type.
 
-use crate::forces::{self, PackedRun};
+use crate::forces::{self, Packed, PackedRun};
 use nalgebra::SVector;
 use sph_kernels::{f32x8, F64Lanes, Kernel};
 use std::ops::{Add, AddAssign, BitAnd, BitAndAssign, Div, Mul, Neg, Sub, SubAssign};
@@ -203,10 +203,22 @@ pub(crate) struct PairArrays<'a, T, const D: usize> {
     pub tag: &'a [T],
 }
 
-impl<'a, const D: usize> PairArrays<'a, f64, D> {
-    /// The `f64` arrays: the packing itself.
-    pub fn f64(pk: PackedRun<'a, D>) -> Self {
-        Self {
+/// Where a band's pair loop takes its [`PairArrays`] from. The band
+/// builds them itself ([`arrays`](Self::arrays) is inlined into it), so
+/// that the compiler sees every array cut to one length: one bounds check
+/// per chunk serves them all.
+pub(crate) trait PairSource<T, const D: usize>: Sync {
+    /// The arrays of the first `n` particles, all over `n + LANES − 1`
+    /// entries.
+    fn arrays(&self, n: usize) -> PairArrays<'_, T, D>;
+}
+
+/// The `f64` arrays: the packing itself.
+impl<const D: usize> PairSource<f64, D> for Packed<D> {
+    #[inline(always)]
+    fn arrays(&self, n: usize) -> PairArrays<'_, f64, D> {
+        let pk = self.lanes(n);
+        PairArrays {
             pos: pk.pos,
             vel: pk.vel,
             visc_vel: pk.visc_vel,

@@ -31,7 +31,7 @@ pub(crate) use views::add_lanes;
 
 use crate::forces::{FluidParams, Packed, LANES};
 use crate::grid::NeighbourGrid;
-use lanes::{PairArrays, PairLanes};
+use lanes::{PairLanes, PairSource};
 use sph_kernels::{f32x8, F64Lanes, Kernel};
 use std::sync::atomic::AtomicU64;
 use views::SumArrays;
@@ -118,7 +118,6 @@ pub(crate) fn sweep<K: Kernel<D>, const D: usize>(
         band_ns,
     } = sums;
     debug_assert!(drho.len() >= n + LANES);
-    let arrays = PairArrays::f64(inp.pk.lanes(n));
     let out = SumArrays {
         acc,
         drho,
@@ -126,7 +125,7 @@ pub(crate) fn sweep<K: Kernel<D>, const D: usize>(
         mu,
         nb,
     };
-    sweep_colours::<F64Lanes, K, D>(inp, &arrays, out, bands, band_ns)
+    sweep_colours::<F64Lanes, K, D>(inp, inp.pk, out, bands, band_ns)
 }
 
 /// The single-precision sweep: fills `sums` (cell order, `f64`) as
@@ -139,8 +138,8 @@ pub(crate) fn sweep_f32<K: Kernel<D>, const D: usize>(
     let n = inp.grid.sorted().len();
     let (visc, delta) = (inp.prm.any_viscosity, inp.prm.delta > 0.0);
     let rest = delta.then_some(inp.rest_density);
-    let (arrays, out) = sp.round(inp.pk, n, visc, rest);
-    let load = sweep_colours::<f32x8, K, D>(inp, &arrays, out, &mut sums.bands, &mut sums.band_ns);
+    let (src, out) = sp.round(inp.pk, n, visc, rest);
+    let load = sweep_colours::<f32x8, K, D>(inp, &src, out, &mut sums.bands, &mut sums.band_ns);
     // Widened into the f64 sums the rates read.
     sp.widen(sums, n, inp.prm.xsph > 0.0);
     load
@@ -150,7 +149,7 @@ pub(crate) fn sweep_f32<K: Kernel<D>, const D: usize>(
 /// pair loop on the lanes `L`, into `out`.
 fn sweep_colours<L: PairLanes, K: Kernel<D>, const D: usize>(
     inp: &SweepInput<'_, K, D>,
-    arrays: &PairArrays<'_, L::Scalar, D>,
+    src: &impl PairSource<L::Scalar, D>,
     mut out: SumArrays<'_, L::Scalar, D>,
     bands: &mut [Vec<Band>; MAX_COLOURS],
     band_ns: &mut Vec<AtomicU64>,
@@ -175,7 +174,7 @@ fn sweep_colours<L: PairLanes, K: Kernel<D>, const D: usize>(
                         &bands[colour],
                         view,
                         &timing,
-                        |band, v| pair::sweep_band::<L, K, D, $v, $d, $x>(inp, arrays, band, v),
+                        |band, v| pair::sweep_band::<L, K, D, $v, $d, $x>(inp, src, band, v),
                     ),)*
                 }
             };

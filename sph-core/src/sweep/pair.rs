@@ -6,7 +6,7 @@
 //! arrays of [`PairArrays`], writes a band's [`View`] of the sums.
 
 use super::bands::Band;
-use super::lanes::{LaneMask, PairArrays, PairLanes, SweepFloat};
+use super::lanes::{LaneMask, PairArrays, PairLanes, PairSource, SweepFloat};
 use super::views::{add_lanes, RunSums, View};
 use super::SweepInput;
 use crate::grid::Runs;
@@ -24,7 +24,7 @@ pub(super) fn sweep_band<
     const XSPH: bool,
 >(
     inp: &SweepInput<'_, K, D>,
-    p: &PairArrays<'_, L::Scalar, D>,
+    src: &impl PairSource<L::Scalar, D>,
     (k0, z0, z1, zero_end): Band,
     mut view: View<'_, L::Scalar, D>,
 ) {
@@ -33,6 +33,8 @@ pub(super) fn sweep_band<
     let mut rows = Runs::default();
     let base = view.base;
     // Every array over the same length: one bounds check per chunk.
+    let arrays = src.arrays(grid.sorted().len());
+    let p = &arrays;
     let mut o = view.whole();
     if zero_end > k0 {
         let (z0, z1) = (k0 - base, zero_end - base);

@@ -43,7 +43,7 @@
 //!   (Zen 5). Sixteen `f32` lanes were slower still (`dam_break_bed`
 //!   1.107× the `f64` wall), so eight are kept.
 
-use super::lanes::{PairArrays, PairLanes};
+use super::lanes::{PairArrays, PairLanes, PairSource};
 use super::views::SumArrays;
 use super::Sums;
 use crate::forces::Packed;
@@ -273,33 +273,17 @@ fn convert_in_parts<A: Send, B: Sync, F: Fn(&mut A, &B) + Sync>(
 impl<const D: usize> SinglePrecision<D> {
     /// Rounds the arrays of `pk` the sweep reads (first `n` entries; the
     /// viscous ones when `visc`, the excesses when `rest`, see
-    /// [`round_packed`]), then returns them with the pair loop's `f64`
-    /// positions and fluid counts, all over one length, and the `f32` sums.
+    /// [`round_packed`]), then returns where the pair loop reads them
+    /// and the `f32` sums.
     pub(super) fn round<'a>(
         &'a mut self,
         pk: &'a Packed<D>,
         n: usize,
         visc: bool,
         rest: Option<&[f64]>,
-    ) -> (PairArrays<'a, f32, D>, SumArrays<'a, f32, D>) {
+    ) -> (Rounded<'a, D>, SumArrays<'a, f32, D>) {
         round_packed(pk, &mut self.packed, n, visc, rest);
-        let (p, s) = (&self.packed, &mut self.sums);
-        let e = n + LANES - 1;
-        let arrays = PairArrays {
-            fluid: pk.lanes(n),
-            pos: std::array::from_fn(|d| &pk.pos[d][..e]),
-            vel: std::array::from_fn(|d| &p.vel[d][..e]),
-            visc_vel: std::array::from_fn(|d| &p.visc_vel[d][..e]),
-            volume: &p.volume[..e],
-            pressure: &p.pressure[..e],
-            density: &p.density[..e],
-            excess: &p.excess[..e],
-            inv_density: &p.inv_density[..e],
-            mass: &p.mass[..e],
-            viscosity: &p.viscosity[..e],
-            alpha_c: &p.alpha_c[..e],
-            tag: &p.tag[..e],
-        };
+        let s = &mut self.sums;
         let sums = SumArrays {
             acc: &mut s.acc,
             drho: &mut s.drho,
@@ -307,7 +291,11 @@ impl<const D: usize> SinglePrecision<D> {
             mu: &mut s.mu,
             nb: &mut s.nb,
         };
-        (arrays, sums)
+        let src = Rounded {
+            pk,
+            packed: &self.packed,
+        };
+        (src, sums)
     }
 
     /// Widens the `f32` sums of the first `n` particles into the `f64` ones
@@ -335,5 +323,35 @@ impl<const D: usize> SinglePrecision<D> {
         pairs.push((&mut mu[..n], &s32.mu[..n]));
         pairs.push((&mut nb[..n], &s32.nb[..n]));
         convert_in_parts(pairs, n, |o: &mut f64, &x: &f32| *o = x as f64);
+    }
+}
+
+/// The rounded arrays with the `f64` packing (its positions and fluid
+/// counts), where the `f32` pair loop reads.
+pub(super) struct Rounded<'a, const D: usize> {
+    pk: &'a Packed<D>,
+    packed: &'a Packed32<D>,
+}
+
+impl<const D: usize> PairSource<f32, D> for Rounded<'_, D> {
+    #[inline(always)]
+    fn arrays(&self, n: usize) -> PairArrays<'_, f32, D> {
+        let (pk, p) = (self.pk, self.packed);
+        let e = n + LANES - 1;
+        PairArrays {
+            fluid: pk.lanes(n),
+            pos: std::array::from_fn(|d| &pk.pos[d][..e]),
+            vel: std::array::from_fn(|d| &p.vel[d][..e]),
+            visc_vel: std::array::from_fn(|d| &p.visc_vel[d][..e]),
+            volume: &p.volume[..e],
+            pressure: &p.pressure[..e],
+            density: &p.density[..e],
+            excess: &p.excess[..e],
+            inv_density: &p.inv_density[..e],
+            mass: &p.mass[..e],
+            viscosity: &p.viscosity[..e],
+            alpha_c: &p.alpha_c[..e],
+            tag: &p.tag[..e],
+        }
     }
 }

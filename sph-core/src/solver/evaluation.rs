@@ -24,7 +24,7 @@ use crate::parts::{keep_pool_awake, part_len, run_parts, store_changed};
 use crate::rates::Rates;
 use crate::strain_rate::{velocity_gradients, GradientSums};
 use crate::sweep::{sweep, Sums, SweepInput};
-use crate::sweep_f32::{sweep_f32, SinglePrecision};
+use crate::sweep::{sweep_f32, SinglePrecision};
 use nalgebra::SVector;
 use sph_eos::Eos;
 use sph_kernels::Kernel;

@@ -79,7 +79,7 @@ use crate::particles::Particles;
 pub use crate::rates::Rates;
 use crate::strain_rate::GradientSums;
 use crate::sweep::Sums;
-use crate::sweep_f32::SinglePrecision;
+use crate::sweep::SinglePrecision;
 use nalgebra::SVector;
 
 #[derive(Debug, Clone, Default)]

@@ -10,96 +10,10 @@
 
 use clap::Parser;
 use sph::cli::CommonArgs;
-use sph::rheology::{Bingham, Newtonian};
-use sph::scenes::{CostCase, SceneRheology};
+use sph::scenes::CostFeature;
 use std::fmt::Write as _;
-use std::time::Instant;
 
 type BoxErr = Box<dyn std::error::Error>;
-
-#[derive(Clone, Copy, PartialEq)]
-enum Feature {
-    Inviscid,
-    Plain,
-    Mls,
-    Bingham,
-    TwoPhases,
-    TwoPhaseBingham,
-}
-
-impl Feature {
-    const ALL: [Feature; 6] = [
-        Feature::Plain,
-        Feature::Inviscid,
-        Feature::Mls,
-        Feature::Bingham,
-        Feature::TwoPhases,
-        Feature::TwoPhaseBingham,
-    ];
-
-    fn name(self) -> &'static str {
-        match self {
-            Feature::Inviscid => "− laminar term (artificial viscosity α only)",
-            Feature::Plain => "Newtonian, one phase",
-            Feature::Mls => "+ MLS every 30 steps",
-            Feature::Bingham => "+ Bingham rheology (strain-rate pass)",
-            Feature::TwoPhases => "+ two phases (lower half a second fluid)",
-            Feature::TwoPhaseBingham => "+ two phases, lower one Bingham",
-        }
-    }
-
-    fn case(self, n: usize) -> CostCase {
-        let plain = CostCase::newtonian(n);
-        match self {
-            Feature::Inviscid => CostCase {
-                laminar: false,
-                ..plain
-            },
-            Feature::Plain => plain,
-            Feature::Mls => CostCase { mls: true, ..plain },
-            Feature::Bingham => CostCase {
-                bingham: true,
-                ..plain
-            },
-            Feature::TwoPhases => CostCase {
-                two_phases: true,
-                ..plain
-            },
-            Feature::TwoPhaseBingham => CostCase {
-                two_phases: true,
-                bingham: true,
-                ..plain
-            },
-        }
-    }
-}
-
-/// (particles, ns/particle/step, grid share, bytes/particle)
-fn measure<R: SceneRheology>(
-    n: usize,
-    feature: Feature,
-    steps: usize,
-) -> Result<(usize, f64, f64, usize), BoxErr> {
-    let mut s = feature.case(n).solver::<R>()?;
-    for _ in 0..20 {
-        s.step()?;
-    }
-    let p0 = s.profile();
-    let t0 = Instant::now();
-    for _ in 0..steps {
-        s.step()?;
-    }
-    let wall = t0.elapsed().as_secs_f64();
-    let p1 = s.profile();
-    let grid = (p1.grid - p0.grid) / (p1.total() - p0.total()).max(1e-300);
-    let np = s.particles().len();
-    Ok((
-        np,
-        wall * 1e9 / (np * steps) as f64,
-        grid,
-        s.bytes_per_particle(),
-    ))
-}
 
 /// Writes the cost table (docs/benchmarks.md, or
 /// out/bench_table/benchmarks.md with --quick).
@@ -142,12 +56,15 @@ fn run(args: CommonArgs) -> Result<(), BoxErr> {
     let mut plain_growth = Vec::new();
     for &n in &sizes {
         let mut base = f64::NAN;
-        for f in Feature::ALL {
-            let (np, ns, grid, bytes) = match f {
-                Feature::Bingham | Feature::TwoPhaseBingham => measure::<Bingham>(n, f, steps)?,
-                _ => measure::<Newtonian>(n, f, steps)?,
-            };
-            if f == Feature::Plain {
+        for f in CostFeature::ALL {
+            let m = f.case(n).measure(steps)?;
+            let (np, ns, grid, bytes) = (
+                m.particles,
+                m.ns_per_particle_step,
+                m.grid_share,
+                m.bytes_per_particle,
+            );
+            if f == CostFeature::Plain {
                 base = ns;
                 plain_growth.push((np, ns));
             }

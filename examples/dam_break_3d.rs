@@ -11,13 +11,12 @@
 
 use clap::Parser;
 use sph::cli::{positive, CommonArgs};
-use sph::core::{BoundaryModel, Solver, SolverConfig};
-use sph::eos::Tait;
-use sph::kernels::{CubicSpline, Kernel};
+use sph::core::{Solver, SolverConfig};
+use sph::kernels::CubicSpline;
 use sph::output::ColourBy;
-use sph::report::spheric_test2_report;
+use sph::report::{run_summary, spheric_test2_report};
 use sph::rheology::Newtonian;
-use sph::runner::{History, Runner};
+use sph::runner::Runner;
 use sph::scenes::{DsphDamBreak3d, SphericTest2};
 
 /// SPHERIC Test 2, or DualSPHysics' CaseDambreak with --preset.
@@ -47,14 +46,12 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     let t_end = args.common.t_end_or(3.0, 1.0);
     let case = SphericTest2::new(dx);
     let h = args.h_factor.unwrap_or(1.3) * dx;
-    let config = SolverConfig {
-        precision: args.common.precision(),
+    let config = args.common.config(SolverConfig {
         cfl: 0.2,
         artificial_viscosity: 0.02,
         density_diffusion: Some(0.1),
-        boundary: args.common.boundary_or(BoundaryModel::Dbc),
         ..SolverConfig::default()
-    };
+    });
     println!(
         "dam_break_3d (SPHERIC Test 2): dx = {dx} m, h = {h:.4} m, c0 = {:.2} m/s, {} walls, alpha = {}, t_end = {t_end} s",
         case.sound_speed(), config.boundary.name(), config.artificial_viscosity
@@ -78,7 +75,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         let mut solver = Solver::new(scene, kernel, config)?;
         let history = runner.run(&mut solver, t_end)?;
         println!("{}", spheric_test2_report(&history, t_end, &out)?);
-        print_summary(&solver, &history);
+        println!("{}", run_summary(&solver, &history));
     });
     println!("outputs in {}", out.display());
     Ok(())
@@ -91,11 +88,7 @@ fn dualsphysics(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
     };
     let t_end = args.common.t_end_or(DsphDamBreak3d::TIME_MAX, 0.2);
     let h = args.h_factor.unwrap_or(3f64.sqrt()) * case.dx;
-    let config = SolverConfig {
-        precision: args.common.precision(),
-        boundary: args.common.boundary_or(BoundaryModel::Dbc),
-        ..DsphDamBreak3d::config()
-    };
+    let config = args.common.config(DsphDamBreak3d::config());
     println!(
         "dam_break_3d (preset dualsphysics-dambreak3d): dx = {} m, h = {h:.4} m (cubic), c0 = {:.2} m/s, Verlet 40, alpha 0.1, delta 0.1, {} walls, t_end = {t_end} s",
         case.dx, case.sound_speed(), config.boundary.name()
@@ -116,17 +109,7 @@ fn dualsphysics(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
         .map(|f| (f * t_end, ColourBy::Speed))
         .to_vec();
     let history = runner.run(&mut solver, t_end)?;
-    print_summary(&solver, &history);
+    println!("{}", run_summary(&solver, &history));
     println!("outputs in {}", out.display());
     Ok(())
-}
-
-/// The run's one-line summary, with the cost per interacting pair.
-fn print_summary<K: Kernel<3>>(solver: &Solver<K, Tait, Newtonian, 3>, history: &History) {
-    let summary = solver.summary();
-    println!(
-        "{summary}; {}; {} bytes/particle",
-        history.cost_line(&summary),
-        solver.bytes_per_particle()
-    );
 }

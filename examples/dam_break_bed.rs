@@ -14,12 +14,10 @@
 
 use clap::Parser;
 use sph::cli::{positive, BedArgs, CommonArgs, IntegratorChoice, ProbeArgs};
-use sph::core::{BoundaryModel, Mls, Scene, Solver, SolverConfig};
+use sph::core::{Mls, Scene, Solver, SolverConfig};
 use sph::eos::Tait;
 use sph::kernels::Kernel;
-use sph::output::ColourBy;
 use sph::rheology::{Bingham, Newtonian, Viscoplastic};
-use sph::runner::Runner;
 use sph::scenes::{BedKind, DamBreakBed, SceneRheology};
 
 /// Dam break over a PEO or sediment bed, against Stoker's solution.
@@ -53,18 +51,14 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     case.dx = args.common.dx_or(case.dx, args.bed_depth / 2.0);
     let t_end = args.common.t_end_or(1.0, 0.3);
     case.bed = args.bed.bed();
-    let config = SolverConfig {
-        precision: args.common.precision(),
+    let config = args.common.config(SolverConfig {
         integrator: args.integrator.integrator(),
         artificial_viscosity: 0.02,
         density_diffusion: Some(0.1),
-        boundary: args.common.boundary_or(BoundaryModel::Dbc),
         ..SolverConfig::default()
-    };
-    println!(
-        "dam_break_bed: {case:?}, t_end {t_end} s, {:?}",
-        config.integrator
-    );
+    });
+    let integrator = config.integrator;
+    println!("dam_break_bed: {case:?}, t_end {t_end} s, {integrator:?}");
     match case.bed {
         BedKind::Peo => build::<Newtonian>(&args, &case, config, t_end),
         BedKind::Sediment { .. } => build::<Bingham>(&args, &case, config, t_end),
@@ -79,12 +73,11 @@ fn build<R: SceneRheology>(
     config: SolverConfig,
     t_end: f64,
 ) -> Result<(), Box<dyn std::error::Error>> {
-    let (scene, mls) = (case.build::<R>()?, case.bed != BedKind::Peo && !args.no_mls);
-    let h = 1.5 * case.dx;
+    let (scene, h) = (case.build::<R>()?, 1.5 * case.dx);
     sph::with_kernel!(
         args.common.kernel,
         h,
-        simulate(args, case, scene, config, t_end, mls)
+        simulate(args, case, scene, config, t_end)
     )
 }
 
@@ -94,27 +87,17 @@ fn simulate<K: Kernel<2>, R: SceneRheology>(
     scene: Scene<2, Tait, R>,
     config: SolverConfig,
     t_end: f64,
-    mls: bool,
     kernel: K,
 ) -> Result<(), Box<dyn std::error::Error>> {
     let mut solver = Solver::new(scene, kernel, config)?;
-    if mls {
+    if case.bed != BedKind::Peo && !args.no_mls {
         solver = solver.with_density_filter(Box::new(Mls::new(30)?));
     }
-    let (l, out) = (case.tank_length(), args.common.out_dir("dam_break_bed"));
-    let mut runner = Runner::new(
-        out.clone(),
-        "dam_break_bed",
-        ((-0.02, l + 0.02), (-0.02, 2.0 * case.water_depth)),
-    );
-    args.common.apply(&mut runner);
-    runner.level_probes = args.probes.level_probe.clone();
-    runner.pressure_probes = args.probes.pressure_probe.clone();
+    let mut runner = args.common.runner("dam_break_bed", case.snapshot_box());
+    let out = runner.out.clone();
+    args.probes.apply(&mut runner);
     runner.title = "dam break over a mobile bed".into();
-    for &t in DamBreakBed::INSTANTS.iter().filter(|&&t| t <= t_end) {
-        runner.snapshots.push((t, ColourBy::Phase));
-        runner.snapshots.push((t, ColourBy::HorizontalVelocity));
-    }
+    runner.snapshots = DamBreakBed::snapshots(t_end);
     let mass0 = solver.phase_masses();
     // The bore front (where the surface first exceeds the mean of h1 and
     // h_m) at the study's instants.
@@ -125,10 +108,8 @@ fn simulate<K: Kernel<2>, R: SceneRheology>(
     let history = runner.run_with(&mut solver, t_end, &mut |s| tracker.observe(s))?;
     println!("{}", tracker.table(&history));
     let summary = solver.summary();
-    println!(
-        "{summary}; phase masses conserved exactly: {}",
-        solver.phase_masses() == mass0
-    );
+    let conserved = solver.phase_masses() == mass0;
+    println!("{summary}; phase masses conserved exactly: {conserved}");
     if let Some(line) = tracker.summary() {
         println!("{line}; wall {:.2} s", summary.wall_time);
     }

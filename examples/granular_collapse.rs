@@ -90,31 +90,12 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     let ts = column.time_scale();
     let (s, d) = column.run(args.t_max, args.threads, |s| {
         if s.time() >= next {
-            let g = &s.phase_gauges()[0];
-            println!(
-                "t = {:.3} s ({:.1} sqrt(H/g)): front {:.4} m, height {:.4} m, KE {:.3e} J/m",
-                s.time(),
-                s.time() / ts,
-                g.front_x,
-                g.max_height,
-                g.kinetic_energy
-            );
+            println!("{}", column.progress_line(s));
             next += 0.5 * ts;
         }
     })?;
-    let runout = (d.runout - l) / l;
+    println!("{}", column.deposit_line(&d));
     let st = s.implicit_viscosity_stats();
-    println!(
-        "deposit at t = {:.3} s ({:.1} sqrt(H/g)), max speed {:.2e} m/s: (L_inf - L)/L = {runout:.3} \
-         (Lajeunesse et al. 2005: {:.3}), H_inf/L = {:.3}, surface slope {:.1} deg (phi {} deg)",
-        d.time,
-        d.time / ts,
-        d.max_speed,
-        GranularColumn::lajeunesse_runout(a),
-        d.height / l,
-        d.slope_deg,
-        column.friction_deg
-    );
     println!(
         "implicit viscous step: {:.1} CG iterations per step (at most {}); wall {:.1} s",
         st.mean_iterations(),

@@ -20,12 +20,10 @@
 
 use clap::Parser;
 use sph::cli::{positive, positive_count, CommonArgs};
-use sph::core::{BoundaryModel, Integrator, Solver, SolverConfig};
+use sph::core::{Integrator, Solver, SolverConfig};
 use sph::kernels::Kernel;
-use sph::output::ColourBy;
 use sph::report::{isolation_report, IsolationMonitor, IsolationRun};
 use sph::rheology::Bingham;
-use sph::runner::Runner;
 use sph::scenes::{Contents, TwoFluidsWall};
 
 /// Water and mud behind a middle wall: shared run against solo runs.
@@ -53,9 +51,6 @@ struct Args {
     dt: String,
 }
 
-/// The study's snapshot instants (s).
-const INSTANTS: [f64; 6] = [0.0, 0.1, 0.3, 0.6, 0.75, 1.2];
-
 fn main() {
     sph::cli::exit_on_error("two_fluids_wall", run);
 }
@@ -72,27 +67,19 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     let t_end = args.common.t_end_or(1.2, 0.4);
     let h = 1.5 * case.dx;
     let common_dt = (args.dt == "common").then(|| case.common_time_step(h));
-    let config = SolverConfig {
-        precision: args.common.precision(),
+    let config = args.common.config(SolverConfig {
         integrator: Integrator::Symplectic,
         artificial_viscosity: args.artificial_viscosity,
         density_diffusion: Some(0.1),
         fixed_dt: common_dt,
-        boundary: args.common.boundary_or(BoundaryModel::Dbc),
         ..SolverConfig::default()
-    };
+    });
     let s = 2.0 * h;
     println!(
         "two_fluids_wall: {case:?}\n  t_end {t_end} s, h = 1.5 dx = {h:.3e} m (support {s:.3e} m), Symplectic, time step: {}",
         common_dt.map_or("adaptive per run".to_string(), |dt| format!("common fixed {dt:.3e} s"))
     );
-    println!(
-        "  middle wall {} layers = {:.4} m: fluid gap T + dx = {:.4} m {} support; wall particles {} (T >= 2 support = {:.4} m needed)",
-        case.middle_wall_layers, case.middle_wall_thickness(), case.fluid_gap(),
-        if case.separates(s) { ">" } else { "<=" },
-        if case.isolates(s) { "cannot see both fluids" } else { "CAN see both fluids" },
-        2.0 * s
-    );
+    println!("{}", case.wall_line(s));
     let mut runs = Vec::new();
     for contents in [Contents::Both, Contents::WaterOnly, Contents::MudOnly] {
         let c = case.with_contents(contents);
@@ -105,10 +92,8 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     }
     let runs: [IsolationRun; 3] = runs.try_into().expect("three runs");
     println!("{}", isolation_report(&case, &runs, common_dt, t_end));
-    println!(
-        "outputs in {}/{{both,water_only,mud_only}}",
-        args.common.out_dir("two_fluids_wall").display()
-    );
+    let out = args.common.out_dir("two_fluids_wall");
+    println!("outputs in {}/{{both,water_only,mud_only}}", out.display());
     Ok(())
 }
 
@@ -120,22 +105,11 @@ fn simulate<K: Kernel<2>>(
     kernel: K,
 ) -> Result<IsolationRun, Box<dyn std::error::Error>> {
     let mut solver = Solver::new(case.build::<Bingham>()?, kernel, config)?;
-    let (l, out) = (case.tank_length(), args.common.out_dir("two_fluids_wall"));
-    let snapshot_box = ((-0.02, l + 0.02), (-0.02, case.wall_height + 0.02));
-    let mut runner = Runner::new(
-        out.join(case.contents.label()),
-        "two_fluids_wall",
-        snapshot_box,
-    );
-    args.common.apply(&mut runner);
-    runner.title = format!(
-        "two fluids behind a middle wall ({})",
-        case.contents.label()
-    );
-    for &t in INSTANTS.iter().filter(|&&t| t <= t_end + 1e-9) {
-        runner.snapshots.push((t, ColourBy::HorizontalVelocity));
-        runner.snapshots.push((t, ColourBy::Phase));
-    }
+    let label = case.contents.label();
+    let mut runner = args.common.runner("two_fluids_wall", case.snapshot_box());
+    runner.out = runner.out.join(label);
+    runner.title = format!("two fluids behind a middle wall ({label})");
+    runner.snapshots = TwoFluidsWall::snapshots(t_end);
     let mut monitor = IsolationMonitor::new(&solver);
     runner.run_with(&mut solver, t_end, &mut |s| monitor.observe(case, s))?;
     let (run, lines) = monitor.finish(case, &solver);

@@ -10,8 +10,28 @@ pub use bingham_column::bingham_column_report;
 pub use spheric_test2::spheric_test2_report;
 pub use two_fluids::{isolation_report, IsolationMonitor, IsolationRun};
 
+use crate::core::Solver;
+use crate::eos::Eos;
 use crate::io::image::{line_plot, PlotOptions, Series, SeriesStyle};
+use crate::kernels::Kernel;
+use crate::rheology::Rheology;
+use crate::runner::History;
 use std::path::Path;
+
+/// The one-line summary of a run of `solver` that sampled `history`: the
+/// solver's summary, the cost per interacting pair and the memory per
+/// particle.
+pub fn run_summary<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
+    solver: &Solver<K, E, R, D>,
+    history: &History,
+) -> String {
+    let summary = solver.summary();
+    format!(
+        "{summary}; {}; {} bytes/particle",
+        history.cost_line(&summary),
+        solver.bytes_per_particle()
+    )
+}
 
 /// A PNG line plot (900 × 600 px) of `series` (name, points); series
 /// without points are left out, and nothing is written if none has any.

@@ -71,8 +71,7 @@ impl Checkpoints {
     pub(super) fn periodic<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
         &mut self,
         s: &Solver<K, E, R, D>,
-        reached: f64,
-        t_end: f64,
+        (reached, t_end): (f64, f64),
         io_error: &mut Option<Box<dyn std::error::Error>>,
     ) {
         if self.every.is_some() && reached >= self.clock.next && reached < t_end {

@@ -6,9 +6,12 @@
 //! `gauges` (the gauge file and [`History`]), `frames` (VTK, snapshots,
 //! GIF), `checkpoints` (checkpoints, interruption, the last good state),
 //! `progress` (progress, [`cost_table`], `cost.csv`) and `plots`
-//! (`gauges.png`). The rooms import only from this module.
+//! (`gauges.png`). The rooms import only from this module. With the `mpi`
+//! feature, `distributed` runs a dam break over MPI (`dam_break_mpi`).
 
 mod checkpoints;
+#[cfg(feature = "mpi")]
+pub mod distributed;
 mod frames;
 mod gauges;
 mod plots;
@@ -279,7 +282,7 @@ impl Runner {
             gauges.sample(s, t + eps, t_end, &mut io_error);
             frames.write(self, s, t + eps, &mut io_error);
             progress.show(s, (t, eps, t_end));
-            checkpoints.periodic(s, t + eps, t_end, &mut io_error);
+            checkpoints.periodic(s, (t + eps, t_end), &mut io_error);
             if let Some(source) = io_error {
                 return ControlFlow::Break(Stop::Output(OutputFailed {
                     step: s.steps(),

@@ -41,15 +41,10 @@ impl Runner {
             return Ok(());
         }
         let opts = PlotOptions {
-            width_px: 900,
-            height_px: 600,
             title: format!("{}: gauges", self.title),
             x_label: "t (s)".into(),
             y_label: "m".into(),
-            log_x: false,
-            log_y: false,
-            x_range: None,
-            y_range: None,
+            ..PlotOptions::default()
         };
         line_plot(&self.out.join("gauges.png"), &opts, &series)?;
         Ok(())

@@ -1,10 +1,14 @@
 //! The dam break used to measure cost: size and features chosen so that
-//! each feature's price is visible (`bench_table`, `cargo bench`).
+//! each feature's price is visible (`bench_table`, `cargo bench`), the
+//! features of the cost table ([`CostFeature`]) and the timed measurement
+//! ([`CostCase::measure`]).
 
 use super::{SceneRheology, G};
 use crate::core::{Integrator, Material, Mls, SceneBuilder, Solver, SolverConfig};
 use crate::eos::Tait;
 use crate::kernels::WendlandC2;
+use crate::rheology::{Bingham, Newtonian};
+use std::time::Instant;
 
 /// A column a × 2a (a = 1 m) in a 4a × 3a tank with about
 /// `fluid_particles` fluid particles and the DualSPHysics preset's
@@ -98,5 +102,119 @@ impl CostCase {
             s = s.with_density_filter(Box::new(Mls::new(30)?));
         }
         Ok(s)
+    }
+
+    /// Times `steps` steps after 20 warm-up steps, on the rheology type the
+    /// case needs (Bingham when `bingham`, else Newtonian).
+    pub fn measure(&self, steps: usize) -> Result<CostSample, Box<dyn std::error::Error>> {
+        if self.bingham {
+            self.measure_with::<Bingham>(steps)
+        } else {
+            self.measure_with::<Newtonian>(steps)
+        }
+    }
+
+    fn measure_with<R: SceneRheology>(
+        &self,
+        steps: usize,
+    ) -> Result<CostSample, Box<dyn std::error::Error>> {
+        let mut s = self.solver::<R>()?;
+        for _ in 0..20 {
+            s.step()?;
+        }
+        let p0 = s.profile();
+        let t0 = Instant::now();
+        for _ in 0..steps {
+            s.step()?;
+        }
+        let wall = t0.elapsed().as_secs_f64();
+        let p1 = s.profile();
+        let np = s.particles().len();
+        Ok(CostSample {
+            particles: np,
+            ns_per_particle_step: wall * 1e9 / (np * steps) as f64,
+            grid_share: (p1.grid - p0.grid) / (p1.total() - p0.total()).max(1e-300),
+            bytes_per_particle: s.bytes_per_particle(),
+        })
+    }
+}
+
+/// What [`CostCase::measure`] found.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CostSample {
+    /// Particles (fluid and wall).
+    pub particles: usize,
+    /// Wall nanoseconds per particle and step.
+    pub ns_per_particle_step: f64,
+    /// The grid build's share of the solver's time.
+    pub grid_share: f64,
+    /// Memory per particle (bytes).
+    pub bytes_per_particle: usize,
+}
+
+/// A row of the cost table: the plain case, or one feature added to it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CostFeature {
+    /// Artificial viscosity α only (no laminar term).
+    Inviscid,
+    /// Newtonian, one phase.
+    Plain,
+    /// MLS every 30 steps.
+    Mls,
+    /// Bingham rheology (the strain-rate pass).
+    Bingham,
+    /// Two phases (the lower half a second fluid).
+    TwoPhases,
+    /// Two phases, the lower one Bingham.
+    TwoPhaseBingham,
+}
+
+impl CostFeature {
+    /// The table's rows, in order.
+    pub const ALL: [CostFeature; 6] = [
+        CostFeature::Plain,
+        CostFeature::Inviscid,
+        CostFeature::Mls,
+        CostFeature::Bingham,
+        CostFeature::TwoPhases,
+        CostFeature::TwoPhaseBingham,
+    ];
+
+    /// The row's name in the table.
+    pub fn name(self) -> &'static str {
+        match self {
+            CostFeature::Inviscid => "− laminar term (artificial viscosity α only)",
+            CostFeature::Plain => "Newtonian, one phase",
+            CostFeature::Mls => "+ MLS every 30 steps",
+            CostFeature::Bingham => "+ Bingham rheology (strain-rate pass)",
+            CostFeature::TwoPhases => "+ two phases (lower half a second fluid)",
+            CostFeature::TwoPhaseBingham => "+ two phases, lower one Bingham",
+        }
+    }
+
+    /// The case of about `n` fluid particles with this feature.
+    pub fn case(self, n: usize) -> CostCase {
+        let plain = CostCase::newtonian(n);
+        match self {
+            CostFeature::Inviscid => CostCase {
+                laminar: false,
+                ..plain
+            },
+            CostFeature::Plain => plain,
+            CostFeature::Mls => CostCase { mls: true, ..plain },
+            CostFeature::Bingham => CostCase {
+                bingham: true,
+                ..plain
+            },
+            CostFeature::TwoPhases => CostCase {
+                two_phases: true,
+                ..plain
+            },
+            CostFeature::TwoPhaseBingham => CostCase {
+                two_phases: true,
+                bingham: true,
+                ..plain
+            },
+        }
     }
 }

@@ -1,8 +1,9 @@
 //! Dam break over a mobile (wet) bed, shared/paper.md §3.3.
 
-use super::SceneRheology;
+use super::{snapshots_at, SceneRheology};
 use crate::core::{LinearMotion, Material, Scene, SceneBuilder};
 use crate::eos::Tait;
+use crate::output::ColourBy;
 use crate::rheology::{Viscoplastic, YieldCriterion};
 use nalgebra::Vector2;
 
@@ -117,6 +118,23 @@ impl DamBreakBed {
 
     /// The study's comparison instants (s).
     pub const INSTANTS: [f64; 6] = [0.1, 0.2, 0.3, 0.4, 0.5, 0.6];
+
+    /// The snapshot window (m): the tank with 2 cm margins, up to twice
+    /// the water depth.
+    pub fn snapshot_box(&self) -> ((f64, f64), (f64, f64)) {
+        let l = self.tank_length();
+        ((-0.02, l + 0.02), (-0.02, 2.0 * self.water_depth))
+    }
+
+    /// Snapshots at the study's instants up to `t_end` (s), coloured by
+    /// phase and by horizontal velocity.
+    pub fn snapshots(t_end: f64) -> Vec<(f64, ColourBy)> {
+        snapshots_at(
+            &Self::INSTANTS,
+            t_end,
+            [ColourBy::Phase, ColourBy::HorizontalVelocity],
+        )
+    }
 
     /// The tracker of the bore against Stoker's solution (reservoir depth
     /// over the bed depth, from the gate's downstream face) at `instants`.

@@ -277,6 +277,38 @@ impl GranularColumn {
         }
     }
 
+    /// A progress line of the collapse in `s`: time (also in units of
+    /// √(H/g)), front, height and kinetic energy of the grains.
+    pub fn progress_line(&self, s: &ColumnSolver) -> String {
+        let g = &s.phase_gauges()[0];
+        format!(
+            "t = {:.3} s ({:.1} sqrt(H/g)): front {:.4} m, height {:.4} m, KE {:.3e} J/m",
+            s.time(),
+            s.time() / self.time_scale(),
+            g.front_x,
+            g.max_height,
+            g.kinetic_energy
+        )
+    }
+
+    /// The deposit `d` against the channel experiments' law and the
+    /// friction angle, as a line.
+    pub fn deposit_line(&self, d: &Deposit) -> String {
+        let (l, ts) = (self.width, self.time_scale());
+        format!(
+            "deposit at t = {:.3} s ({:.1} sqrt(H/g)), max speed {:.2e} m/s: (L_inf - L)/L = {:.3} \
+             (Lajeunesse et al. 2005: {:.3}), H_inf/L = {:.3}, surface slope {:.1} deg (phi {} deg)",
+            d.time,
+            d.time / ts,
+            d.max_speed,
+            (d.runout - l) / l,
+            Self::lajeunesse_runout(self.aspect_ratio),
+            d.height / l,
+            d.slope_deg,
+            self.friction_deg
+        )
+    }
+
     /// Writes the deposit's free surface into `out`: `deposit.csv`
     /// (x, y in m) and `deposit.png`, drawn with the initial column and a
     /// line at the friction angle φ through the deposit's mid-height.

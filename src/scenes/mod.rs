@@ -15,7 +15,7 @@ mod two_fluids;
 
 pub use benchmarks::{Channel, ChannelDrive, HydrostaticTank, MartinMoyce, TwoLayerTank, G};
 pub use bingham_column::BinghamColumn;
-pub use cost_case::CostCase;
+pub use cost_case::{CostCase, CostFeature, CostSample};
 pub use dam_break_bed::{BedKind, DamBreakBed};
 pub use dsph_dambreak_3d::DsphDamBreak3d;
 pub use erosional_dam_break::{ErosionRecord, ErosionalDamBreak, Grains, Profiles};
@@ -25,6 +25,7 @@ pub use lobovsky::Lobovsky;
 pub use spheric_test2::SphericTest2;
 pub use two_fluids::{Contents, Difference, FluidGauges, GaugeTrace, Separation, TwoFluidsWall};
 
+use crate::output::ColourBy;
 use crate::rheology::{Bingham, Newtonian, Rheology, RheologyError, Viscoplastic};
 
 /// Rheology of a scene phase built from parameters: lets one scene be run
@@ -82,4 +83,14 @@ impl SceneRheology for Viscoplastic {
     fn viscoplastic(law: Viscoplastic) -> Option<Self> {
         Some(law)
     }
+}
+
+/// Snapshots at each of `instants` up to `until` (s), one per colouring
+/// of `by`, in time order.
+fn snapshots_at(instants: &[f64], until: f64, by: [ColourBy; 2]) -> Vec<(f64, ColourBy)> {
+    instants
+        .iter()
+        .filter(|&&t| t <= until)
+        .flat_map(|&t| by.map(|b| (t, b)))
+        .collect()
 }

@@ -1,9 +1,10 @@
 //! Two fluids behind a thin middle wall, shared/paper.md §3.2.
 
-use super::SceneRheology;
+use super::{snapshots_at, SceneRheology};
 use crate::core::{Material, Scene, SceneBuilder, Solver};
 use crate::eos::{Eos, Tait};
 use crate::kernels::Kernel;
+use crate::output::ColourBy;
 use crate::rheology::Rheology;
 
 /// Which fluids a [`TwoFluidsWall`] scene holds.
@@ -332,6 +333,38 @@ impl TwoFluidsWall {
             let right = (n as f64 - k as f64 - 0.5) * self.dx;
             left.max(right) >= support_radius * (1.0 - 1e-12)
         })
+    }
+
+    /// The middle wall against the support radius `s` (m), as a line: its
+    /// layers and thickness T, the fluid gap T + Δx against the support,
+    /// and whether a wall particle can see both fluids.
+    pub fn wall_line(&self, s: f64) -> String {
+        format!(
+            "  middle wall {} layers = {:.4} m: fluid gap T + dx = {:.4} m {} support; wall particles {} (T >= 2 support = {:.4} m needed)",
+            self.middle_wall_layers, self.middle_wall_thickness(), self.fluid_gap(),
+            if self.separates(s) { ">" } else { "<=" },
+            if self.isolates(s) { "cannot see both fluids" } else { "CAN see both fluids" },
+            2.0 * s
+        )
+    }
+
+    /// The snapshot window (m): the tank and its walls with 2 cm margins.
+    pub fn snapshot_box(&self) -> ((f64, f64), (f64, f64)) {
+        let l = self.tank_length();
+        ((-0.02, l + 0.02), (-0.02, self.wall_height + 0.02))
+    }
+
+    /// The study's snapshot instants (s).
+    pub const INSTANTS: [f64; 6] = [0.0, 0.1, 0.3, 0.6, 0.75, 1.2];
+
+    /// Snapshots at the study's instants up to `t_end` (s), coloured by
+    /// horizontal velocity and by phase.
+    pub fn snapshots(t_end: f64) -> Vec<(f64, ColourBy)> {
+        snapshots_at(
+            &Self::INSTANTS,
+            t_end + 1e-9,
+            [ColourBy::HorizontalVelocity, ColourBy::Phase],
+        )
     }
 
     /// One fixed time step (s) safe for both fluids, so that the shared and

@@ -31,7 +31,13 @@
 //! `--f32`, `--frames N`, `--no-vtk`, `--gif`, `--gif-every <ms>`. Unknown options and malformed values are
 //! refused by clap with the option's name and the value.
 
-use crate::core::{BoundaryModel, DensityFilter, Integrator, MemoryLimit, Mls, Precision, Shepard};
+mod groups;
+
+pub use groups::{BedArgs, ColumnArgs, ColumnRun, ProbeArgs};
+
+use crate::core::{
+    BoundaryModel, DensityFilter, Integrator, MemoryLimit, Mls, Precision, Shepard, SolverConfig,
+};
 use crate::runner::{GifOptions, Runner};
 use crate::threads::{init_global_pool, ThreadSetupError};
 use std::path::PathBuf;
@@ -178,6 +184,25 @@ impl CommonArgs {
         runner.gif = self.gif.then(|| GifOptions::every(1e-3 * self.gif_every));
     }
 
+    /// The runner of `example`'s outputs in [`out_dir`](Self::out_dir),
+    /// named after it, with the options' frames and GIF
+    /// ([`apply`](Self::apply)).
+    pub fn runner(&self, example: &str, snapshot_box: ((f64, f64), (f64, f64))) -> Runner {
+        let mut runner = Runner::new(self.out_dir(example), example, snapshot_box);
+        self.apply(&mut runner);
+        runner
+    }
+
+    /// `base` with the pair sweep's precision (`--f32`) and the wall model
+    /// (`--boundary`, default DBC) of the options.
+    pub fn config(&self, base: SolverConfig) -> SolverConfig {
+        SolverConfig {
+            precision: self.precision(),
+            boundary: self.boundary_or(BoundaryModel::Dbc),
+            ..base
+        }
+    }
+
     /// `--f32`: the pair sweep's arithmetic.
     pub fn precision(&self) -> Precision {
         if self.f32 {
@@ -200,66 +225,6 @@ impl CommonArgs {
     /// `--t-end`, else `quick` with `--quick`, else `full`.
     pub fn t_end_or(&self, full: f64, quick: f64) -> f64 {
         self.t_end.unwrap_or(if self.quick { quick } else { full })
-    }
-}
-
-/// Level and pressure probes.
-#[derive(Debug, Clone, clap::Args)]
-pub struct ProbeArgs {
-    /// x positions (m) of level probes, comma-separated.
-    #[arg(long, allow_hyphen_values = true, value_name = "X,..", value_delimiter = ',', value_parser = finite)]
-    pub level_probe: Vec<f64>,
-    /// Points x:y (m) of pressure probes, ';'-separated.
-    #[arg(long, allow_hyphen_values = true, value_name = "X:Y;..", value_delimiter = ';', value_parser = point)]
-    pub pressure_probe: Vec<Vec<f64>>,
-}
-
-/// What covers a mobile bed, and its material (`dam_break_bed`).
-#[derive(Debug, Clone, clap::Args)]
-pub struct BedArgs {
-    /// What covers the bed: PEO, frictional sand, or the study's Bingham sand.
-    #[arg(long = "bed", default_value = "peo", value_parser = ["peo", "sediment", "bingham"])]
-    pub kind: String,
-    /// Sediment bed density / water density [saturated sand: 0.53 x 2.683 + 0.47].
-    #[arg(long, allow_hyphen_values = true, default_value_t = (0.53 * 2683.0 + 0.47 * 1000.0) / 1000.0, value_parser = positive)]
-    pub density_ratio: f64,
-    /// Frictional bed: friction angle φ (degrees).
-    #[arg(long, allow_hyphen_values = true, default_value_t = 30.0, value_parser = non_negative)]
-    pub friction_angle: f64,
-    /// Bingham bed: yield stress (Pa).
-    #[arg(long, allow_hyphen_values = true, default_value_t = 5.0, value_parser = non_negative)]
-    pub yield_stress: f64,
-    /// Bed plastic viscosity (Bingham μ, frictional K; Pa s).
-    #[arg(long, allow_hyphen_values = true, default_value_t = 0.1, value_parser = positive)]
-    pub bed_viscosity: f64,
-    /// Regularisation: unyielded viscosity α μ (Bingham), cap α K (frictional).
-    #[arg(long, allow_hyphen_values = true, default_value_t = 1000.0, value_parser = positive)]
-    pub alpha: f64,
-}
-
-impl BedArgs {
-    /// The bed: `sediment` the frictional sand (Papanastasiou m = 100 s,
-    /// cap α K), `bingham` the study's constant-yield bed.
-    pub fn bed(&self) -> crate::scenes::BedKind {
-        use crate::scenes::BedKind;
-        let (density, mu) = (1000.0 * self.density_ratio, self.bed_viscosity);
-        match self.kind.as_str() {
-            "bingham" => BedKind::Sediment {
-                density,
-                yield_stress: self.yield_stress,
-                viscosity: mu,
-                alpha: self.alpha,
-            },
-            "sediment" => BedKind::Granular {
-                density,
-                friction_deg: self.friction_angle,
-                cohesion: 0.0,
-                consistency: mu,
-                exponent: 100.0,
-                viscosity_cap: self.alpha * mu,
-            },
-            _ => BedKind::Peo,
-        }
     }
 }
 

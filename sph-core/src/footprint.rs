@@ -7,8 +7,8 @@ use crate::forces::Packed;
 use crate::particles::Particles;
 use crate::rates::Rates;
 use crate::strain_rate::GradientSums;
-use crate::sweep::Sums;
 use crate::sweep::SinglePrecision;
+use crate::sweep::Sums;
 use nalgebra::SVector;
 
 /// Bytes of per-particle storage of a `D`-dimensional solver (see

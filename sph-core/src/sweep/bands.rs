@@ -21,7 +21,6 @@ pub(crate) const MAX_COLOURS: usize = 3;
 /// pairs.
 pub(crate) type Band = (usize, usize, usize, usize);
 
-
 /// Per-particle sums over a range of sorted indices that the bands of a
 /// sweep split between them (each band writes into its own part only).
 pub(crate) trait BandView: Sized + Send {

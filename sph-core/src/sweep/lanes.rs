@@ -157,8 +157,11 @@ pub(crate) trait PairLanes:
     ) -> ([Self; D], Self, Self::Mask);
     /// Particle `ka`'s side of the δ-SPH density difference (its density
     /// `rho_a`, or what this precision reads instead).
-    fn density_ref<const D: usize>(p: &PairArrays<'_, Self::Scalar, D>, ka: usize, rho_a: Self)
-        -> Self;
+    fn density_ref<const D: usize>(
+        p: &PairArrays<'_, Self::Scalar, D>,
+        ka: usize,
+        rho_a: Self,
+    ) -> Self;
     /// The δ-SPH density difference `ρ_b − ρ_a` of the candidates at `k`
     /// (densities `rho_b`), from `ref_a` of [`density_ref`](Self::density_ref).
     fn density_difference<const D: usize>(
@@ -236,6 +239,69 @@ impl<const D: usize> PairSource<f64, D> for Packed<D> {
     }
 }
 
+/// The methods of [`PairLanes`] that are the `wide` vector `$v`'s own.
+macro_rules! wide_lanes {
+    ($v:ty) => {
+        #[inline(always)]
+        fn splat(x: Self::Scalar) -> Self {
+            <$v>::splat(x)
+        }
+        #[inline(always)]
+        fn store(self, s: &mut [Self::Scalar]) {
+            s.copy_from_slice(self.as_array());
+        }
+        #[inline(always)]
+        fn to_array(self) -> Self::Array {
+            <$v>::to_array(self)
+        }
+        #[inline(always)]
+        fn sqrt(self) -> Self {
+            <$v>::sqrt(self)
+        }
+        #[inline(always)]
+        fn fast_min(self, other: Self) -> Self {
+            <$v>::fast_min(self, other)
+        }
+        #[inline(always)]
+        fn simd_ge(self, other: Self) -> Self {
+            <$v>::simd_ge(self, other)
+        }
+        #[inline(always)]
+        fn simd_eq(self, other: Self) -> Self {
+            <$v>::simd_eq(self, other)
+        }
+    };
+}
+
+/// [`LaneMask`] for the `wide` vector `$v`, whose comparisons give a
+/// vector of all-ones and all-zeros lanes.
+macro_rules! wide_mask {
+    ($v:ty) => {
+        impl LaneMask<$v> for $v {
+            #[inline(always)]
+            fn any(self) -> bool {
+                <$v>::any(self)
+            }
+            #[inline(always)]
+            fn all(self) -> bool {
+                <$v>::all(self)
+            }
+            #[inline(always)]
+            fn count(self) -> u32 {
+                self.to_bitmask().count_ones()
+            }
+            #[inline(always)]
+            fn select(self, if_true: Self, if_false: Self) -> Self {
+                <$v>::select(self, if_true, if_false)
+            }
+            #[inline(always)]
+            fn ones(self) -> Self {
+                self & <$v>::ONE
+            }
+        }
+    };
+}
+
 /// The `f64` lanes: [`forces`]' loads, separation and lane sum.
 impl PairLanes for F64Lanes {
     type Scalar = f64;
@@ -244,37 +310,10 @@ impl PairLanes for F64Lanes {
     const LANES: usize = forces::LANES;
     const ZERO: Self = F64Lanes::ZERO;
     const ONE: Self = F64Lanes::ONE;
-    #[inline(always)]
-    fn splat(x: f64) -> Self {
-        F64Lanes::splat(x)
-    }
+    wide_lanes!(F64Lanes);
     #[inline(always)]
     fn load(s: &[f64], k: usize) -> Self {
         forces::load(s, k)
-    }
-    #[inline(always)]
-    fn store(self, s: &mut [f64]) {
-        s.copy_from_slice(self.as_array());
-    }
-    #[inline(always)]
-    fn to_array(self) -> Self::Array {
-        F64Lanes::to_array(self)
-    }
-    #[inline(always)]
-    fn sqrt(self) -> Self {
-        F64Lanes::sqrt(self)
-    }
-    #[inline(always)]
-    fn fast_min(self, other: Self) -> Self {
-        F64Lanes::fast_min(self, other)
-    }
-    #[inline(always)]
-    fn simd_ge(self, other: Self) -> Self {
-        F64Lanes::simd_ge(self, other)
-    }
-    #[inline(always)]
-    fn simd_eq(self, other: Self) -> Self {
-        F64Lanes::simd_eq(self, other)
     }
     /// In lane order from 0 ([`forces::hsum`]).
     #[inline(always)]
@@ -321,28 +360,7 @@ impl PairLanes for F64Lanes {
     }
 }
 
-impl LaneMask<F64Lanes> for F64Lanes {
-    #[inline(always)]
-    fn any(self) -> bool {
-        F64Lanes::any(self)
-    }
-    #[inline(always)]
-    fn all(self) -> bool {
-        F64Lanes::all(self)
-    }
-    #[inline(always)]
-    fn count(self) -> u32 {
-        self.to_bitmask().count_ones()
-    }
-    #[inline(always)]
-    fn select(self, if_true: Self, if_false: Self) -> Self {
-        F64Lanes::select(self, if_true, if_false)
-    }
-    #[inline(always)]
-    fn ones(self) -> Self {
-        self & F64Lanes::ONE
-    }
-}
+wide_mask!(F64Lanes);
 
 /// Width of the single-precision pair loop.
 const F32_LANES: usize = 8;
@@ -361,38 +379,11 @@ impl PairLanes for f32x8 {
     const LANES: usize = F32_LANES;
     const ZERO: Self = f32x8::ZERO;
     const ONE: Self = f32x8::ONE;
-    #[inline(always)]
-    fn splat(x: f32) -> Self {
-        f32x8::splat(x)
-    }
+    wide_lanes!(f32x8);
     #[inline(always)]
     fn load(s: &[f32], k: usize) -> Self {
         let a: [f32; F32_LANES] = s[k..k + F32_LANES].try_into().expect("padded array");
         f32x8::new(a)
-    }
-    #[inline(always)]
-    fn store(self, s: &mut [f32]) {
-        s.copy_from_slice(self.as_array());
-    }
-    #[inline(always)]
-    fn to_array(self) -> Self::Array {
-        f32x8::to_array(self)
-    }
-    #[inline(always)]
-    fn sqrt(self) -> Self {
-        f32x8::sqrt(self)
-    }
-    #[inline(always)]
-    fn fast_min(self, other: Self) -> Self {
-        f32x8::fast_min(self, other)
-    }
-    #[inline(always)]
-    fn simd_ge(self, other: Self) -> Self {
-        f32x8::simd_ge(self, other)
-    }
-    #[inline(always)]
-    fn simd_eq(self, other: Self) -> Self {
-        f32x8::simd_eq(self, other)
     }
     /// Pairwise, in a fixed tree.
     #[inline(always)]
@@ -456,25 +447,4 @@ impl PairLanes for f32x8 {
     }
 }
 
-impl LaneMask<f32x8> for f32x8 {
-    #[inline(always)]
-    fn any(self) -> bool {
-        f32x8::any(self)
-    }
-    #[inline(always)]
-    fn all(self) -> bool {
-        f32x8::all(self)
-    }
-    #[inline(always)]
-    fn count(self) -> u32 {
-        self.to_bitmask().count_ones()
-    }
-    #[inline(always)]
-    fn select(self, if_true: Self, if_false: Self) -> Self {
-        f32x8::select(self, if_true, if_false)
-    }
-    #[inline(always)]
-    fn ones(self) -> Self {
-        self & f32x8::ONE
-    }
-}
+wide_mask!(f32x8);

@@ -85,6 +85,24 @@ impl<const D: usize> Sums<D> {
             refit(v, n, LANES);
         }
     }
+
+    /// The sums, and the bands and their timing.
+    pub(crate) fn arrays(
+        &mut self,
+    ) -> (
+        SumArrays<'_, f64, D>,
+        &mut [Vec<Band>; MAX_COLOURS],
+        &mut Vec<AtomicU64>,
+    ) {
+        let sums = SumArrays {
+            acc: &mut self.acc,
+            drho: &mut self.drho,
+            xs: &mut self.xs,
+            mu: &mut self.mu,
+            nb: &mut self.nb,
+        };
+        (sums, &mut self.bands, &mut self.band_ns)
+    }
 }
 
 /// Everything a sweep reads.
@@ -99,7 +117,6 @@ pub(crate) struct SweepInput<'a, K, const D: usize> {
     pub sound_speed: &'a [f64],
 }
 
-
 /// Runs the sweep: fills `sums` (cell order) with the pair sums of every
 /// particle. Fluid particles get all terms; boundary particles only their
 /// density rate from fluid neighbours (dynamic boundary condition).
@@ -108,23 +125,8 @@ pub(crate) fn sweep<K: Kernel<D>, const D: usize>(
     sums: &mut Sums<D>,
 ) -> BandLoad {
     let n = inp.grid.sorted().len();
-    let Sums {
-        acc,
-        drho,
-        xs,
-        mu,
-        nb,
-        bands,
-        band_ns,
-    } = sums;
-    debug_assert!(drho.len() >= n + LANES);
-    let out = SumArrays {
-        acc,
-        drho,
-        xs,
-        mu,
-        nb,
-    };
+    debug_assert!(sums.drho.len() >= n + LANES);
+    let (out, bands, band_ns) = sums.arrays();
     sweep_colours::<F64Lanes, K, D>(inp, inp.pk, out, bands, band_ns)
 }
 
@@ -139,7 +141,8 @@ pub(crate) fn sweep_f32<K: Kernel<D>, const D: usize>(
     let (visc, delta) = (inp.prm.any_viscosity, inp.prm.delta > 0.0);
     let rest = delta.then_some(inp.rest_density);
     let (src, out) = sp.round(inp.pk, n, visc, rest);
-    let load = sweep_colours::<f32x8, K, D>(inp, &src, out, &mut sums.bands, &mut sums.band_ns);
+    let (_, bands, band_ns) = sums.arrays();
+    let load = sweep_colours::<f32x8, K, D>(inp, &src, out, bands, band_ns);
     // Widened into the f64 sums the rates read.
     sp.widen(sums, n, inp.prm.xsph > 0.0);
     load

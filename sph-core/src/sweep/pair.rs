@@ -56,7 +56,9 @@ pub(super) fn sweep_band<
             // Fluid particles get every term; a wall only the terms of
             // its fluid neighbours and its own density rate.
             if p.tag[ka] >= L::Scalar::ZERO {
-                pair_sums::<L, K, D, true, VISC, DELTA, XSPH>(inp, p, &mut o, base, ka, &own, &rows);
+                pair_sums::<L, K, D, true, VISC, DELTA, XSPH>(
+                    inp, p, &mut o, base, ka, &own, &rows,
+                );
             } else {
                 pair_sums::<L, K, D, false, VISC, false, false>(
                     inp, p, &mut o, base, ka, &own, &rows,

@@ -269,7 +269,6 @@ fn convert_in_parts<A: Send, B: Sync, F: Fn(&mut A, &B) + Sync>(
     });
 }
 
-
 impl<const D: usize> SinglePrecision<D> {
     /// Rounds the arrays of `pk` the sweep reads (first `n` entries; the
     /// viscous ones when `visc`, the excesses when `rest`, see
@@ -302,14 +301,14 @@ impl<const D: usize> SinglePrecision<D> {
     /// the rates read (the XSPH ones when `xsph`).
     pub(super) fn widen(&self, sums: &mut Sums<D>, n: usize, xsph: bool) {
         let s32 = &self.sums;
-        let Sums {
+        let (out, ..) = sums.arrays();
+        let SumArrays {
             acc,
             drho,
             xs,
             mu,
             nb,
-            ..
-        } = sums;
+        } = out;
         let mut pairs: Vec<(&mut [f64], &[f32])> = Vec::with_capacity(2 * D + 3);
         for (o, s) in acc.iter_mut().zip(&s32.acc) {
             pairs.push((&mut o[..n], &s[..n]));

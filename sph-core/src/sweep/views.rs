@@ -142,13 +142,7 @@ impl<'a, T, const D: usize> View<'a, T, D> {
 /// last chunk then costs one vector add instead of up to `LANES − 1`
 /// scalar ones, each a branch of its own.
 #[inline(always)]
-pub(crate) fn add_lanes<L: PairLanes>(
-    s: &mut [L::Scalar],
-    i: usize,
-    rem: usize,
-    full: bool,
-    v: L,
-) {
+pub(crate) fn add_lanes<L: PairLanes>(s: &mut [L::Scalar], i: usize, rem: usize, full: bool, v: L) {
     if full {
         let cur = L::load(s, i);
         (cur + v).store(&mut s[i..i + L::LANES]);

@@ -239,9 +239,18 @@ impl<const D: usize> PairSource<f64, D> for Packed<D> {
     }
 }
 
-/// The methods of [`PairLanes`] that are the `wide` vector `$v`'s own.
+/// The methods of [`PairLanes`] that are the `wide` vector `$v`'s own,
+/// and the kernel's lane functions `$f` (F) and `$w` (W) at its width.
 macro_rules! wide_lanes {
-    ($v:ty) => {
+    ($v:ty, $f:ident, $w:ident) => {
+        #[inline(always)]
+        fn f_lanes<K: Kernel<D>, const D: usize>(kernel: &K, r: Self) -> Self {
+            kernel.$f(r)
+        }
+        #[inline(always)]
+        fn w_lanes<K: Kernel<D>, const D: usize>(kernel: &K, r: Self) -> Self {
+            kernel.$w(r)
+        }
         #[inline(always)]
         fn splat(x: Self::Scalar) -> Self {
             <$v>::splat(x)
@@ -310,7 +319,7 @@ impl PairLanes for F64Lanes {
     const LANES: usize = forces::LANES;
     const ZERO: Self = F64Lanes::ZERO;
     const ONE: Self = F64Lanes::ONE;
-    wide_lanes!(F64Lanes);
+    wide_lanes!(F64Lanes, f_lanes, w_lanes);
     #[inline(always)]
     fn load(s: &[f64], k: usize) -> Self {
         forces::load(s, k)
@@ -324,14 +333,7 @@ impl PairLanes for F64Lanes {
     fn hmin(self) -> f64 {
         forces::hmin(self)
     }
-    #[inline(always)]
-    fn f_lanes<K: Kernel<D>, const D: usize>(kernel: &K, r: Self) -> Self {
-        kernel.f_lanes(r)
-    }
-    #[inline(always)]
-    fn w_lanes<K: Kernel<D>, const D: usize>(kernel: &K, r: Self) -> Self {
-        kernel.w_lanes(r)
-    }
+    /// [`forces::separation`], in `f64` throughout.
     #[inline(always)]
     fn separation<const D: usize>(
         p: &PairArrays<'_, f64, D>,
@@ -379,7 +381,7 @@ impl PairLanes for f32x8 {
     const LANES: usize = F32_LANES;
     const ZERO: Self = f32x8::ZERO;
     const ONE: Self = f32x8::ONE;
-    wide_lanes!(f32x8);
+    wide_lanes!(f32x8, f_lanes_f32, w_lanes_f32);
     #[inline(always)]
     fn load(s: &[f32], k: usize) -> Self {
         let a: [f32; F32_LANES] = s[k..k + F32_LANES].try_into().expect("padded array");
@@ -395,14 +397,6 @@ impl PairLanes for f32x8 {
     fn hmin(self) -> f32 {
         let a = self.to_array();
         a.iter().fold(f32::INFINITY, |m, &x| m.min(x))
-    }
-    #[inline(always)]
-    fn f_lanes<K: Kernel<D>, const D: usize>(kernel: &K, r: Self) -> Self {
-        kernel.f_lanes_f32(r)
-    }
-    #[inline(always)]
-    fn w_lanes<K: Kernel<D>, const D: usize>(kernel: &K, r: Self) -> Self {
-        kernel.w_lanes_f32(r)
     }
     /// `r_ab` in `f64`, rounded once (see `single.rs`).
     #[inline(always)]

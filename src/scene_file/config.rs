@@ -118,13 +118,30 @@ impl Case<'_> {
 
     /// `solver.boundary`.
     fn boundary(&self) -> Result<BoundaryModel, SceneFileError> {
-        match self.file.solver.boundary.as_deref() {
-            None => Ok(BoundaryModel::Dbc),
-            Some(b) => BoundaryModel::parse(b).ok_or_else(|| {
-                self.err(format!(
-                    "solver.boundary must be \"dbc\", \"mdbc\" or \"mdbc-freeslip\", got {b:?}"
-                ))
-            }),
+        self.choice(
+            "solver.boundary",
+            self.file.solver.boundary.as_deref(),
+            BoundaryModel::Dbc,
+            BoundaryModel::parse,
+            "\"dbc\", \"mdbc\" or \"mdbc-freeslip\"",
+        )
+    }
+
+    /// The choice `value` at `key` read by `parse`, `default` when absent;
+    /// refused, naming the `expected` words, when `parse` knows it not.
+    fn choice<T>(
+        &self,
+        key: &str,
+        value: Option<&str>,
+        default: T,
+        parse: fn(&str) -> Option<T>,
+        expected: &str,
+    ) -> Result<T, SceneFileError> {
+        match value {
+            None => Ok(default),
+            Some(v) => {
+                parse(v).ok_or_else(|| self.err(format!("{key} must be {expected}, got {v:?}")))
+            }
         }
     }
 
@@ -172,14 +189,13 @@ impl Case<'_> {
 
     /// `solver.precision` of the pair sweep.
     fn precision(&self) -> Result<Precision, SceneFileError> {
-        match self.file.solver.precision.as_deref() {
-            None => Ok(Precision::F64),
-            Some(p) => Precision::parse(p).ok_or_else(|| {
-                self.err(format!(
-                    "solver.precision must be \"f64\" or \"f32\", got {p:?}"
-                ))
-            }),
-        }
+        self.choice(
+            "solver.precision",
+            self.file.solver.precision.as_deref(),
+            Precision::F64,
+            Precision::parse,
+            "\"f64\" or \"f32\"",
+        )
     }
 
     /// `solver.density_limits` `[lo, hi]` over ρ0, `default` when absent.

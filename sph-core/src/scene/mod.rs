@@ -96,7 +96,7 @@ pub struct SceneBuilder<const D: usize, E, R> {
     memory_limit: MemoryLimit,
 }
 
-pub(super) fn vec_of<const D: usize>(v: &SVector<f64, D>) -> Vec<f64> {
+fn vec_of<const D: usize>(v: &SVector<f64, D>) -> Vec<f64> {
     v.iter().copied().collect()
 }
 

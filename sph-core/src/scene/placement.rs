@@ -229,6 +229,18 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
         Ok(pts.len())
     }
 
+    /// Refuses zero wall layers (of a tank or a wall polygon).
+    pub(super) fn check_layers(layers: usize) -> Result<(), SceneError> {
+        if layers == 0 {
+            return Err(SceneError::InvalidParameter {
+                name: "layers",
+                requirement: ">= 1",
+                value: 0.0,
+            });
+        }
+        Ok(())
+    }
+
     /// Refuses a point of `item` outside the domain.
     pub(super) fn check_inside(&self, item: &str, p: &SVector<f64, D>) -> Result<(), SceneError> {
         if (0..D).all(|d| p[d] >= self.domain_min[d] && p[d] <= self.domain_max[d]) {

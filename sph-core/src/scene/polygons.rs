@@ -107,13 +107,7 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
         vertices: &[[f64; 2]],
         layers: usize,
     ) -> Result<usize, SceneError> {
-        if layers == 0 {
-            return Err(SceneError::InvalidParameter {
-                name: "layers",
-                requirement: ">= 1",
-                value: 0.0,
-            });
-        }
+        Self::check_layers(layers)?;
         let depth = layers as f64 * self.spacing;
         let (poly, pts, ph) = self.polygon_points(name, phase, vertices, depth)?;
         let rm = self.particle_mass(phase)?;

@@ -21,13 +21,7 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
         hi: [f64; D],
         layers: usize,
     ) -> Result<usize, SceneError> {
-        if layers == 0 {
-            return Err(SceneError::InvalidParameter {
-                name: "layers",
-                requirement: ">= 1",
-                value: 0.0,
-            });
-        }
+        Self::check_layers(layers)?;
         let t = layers as f64 * self.spacing;
         let z = D - 1;
         let mut count = 0;

@@ -15,9 +15,8 @@ impl Item<'_, '_> {
         lo: [f64; D],
         hi: [f64; D],
     ) -> Result<(), SceneFileError> {
-        let g = self.spec;
-        self.only("motion", g.motion.is_some())?;
+        self.only("motion", self.spec.motion.is_some())?;
         let layers = self.layers("wall layers of the tank")?;
-        self.added(b.add_tank(&g.name, self.phase, lo, hi, layers))
+        self.added(b.add_tank(&self.spec.name, self.phase, lo, hi, layers))
     }
 }

@@ -4,7 +4,7 @@
 //! the viscous terms (a fluid particle's own, a wall's no-slip velocity).
 //! Since `∇_b W_ba = −∇_a W_ab`, a pair gives `(ṽ_b − ṽ_a) ⊗ r_ab F` times
 //! `V_b` to `a` and times `V_a` to `b`: one kernel evaluation serves both,
-//! as in the fluid sweep (`sweep.rs`), whose bands and order this pass
+//! as in the fluid sweep (`sweep/`), whose bands and order this pass
 //! shares, so its sums are accumulated in the same order on any number of
 //! threads. Pairs of two walls are skipped (a wall's gradient is not used);
 //! a wall's sums are written but not read. Only the symmetric part is

@@ -30,8 +30,8 @@
 //!
 //! Evaluation: the neighbour grid is rebuilt and what the pair terms read is
 //! gathered into cell order (`forces.rs`); every pair is then evaluated once,
-//! two candidates at a time, and both of its contributions added
-//! (`sweep.rs`: bands of cell layers in two or three colours, so the sums are
+//! a vector of lanes at a time, and both of its contributions added
+//! (`sweep/`: bands of cell layers in two or three colours, so the sums are
 //! accumulated in the same order on any number of threads). Strain rates and
 //! wall no-slip velocities, needed before the sweep, are per-particle SIMD
 //! passes over the same arrays.

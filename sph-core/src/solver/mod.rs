@@ -78,8 +78,8 @@ use crate::overburden::Columns;
 use crate::particles::Particles;
 pub use crate::rates::Rates;
 use crate::strain_rate::GradientSums;
-use crate::sweep::Sums;
 use crate::sweep::SinglePrecision;
+use crate::sweep::Sums;
 use nalgebra::SVector;
 
 #[derive(Debug, Clone, Default)]

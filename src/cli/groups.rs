@@ -85,7 +85,7 @@ pub struct ColumnArgs {
     /// Column width a (m) [0.05715; preset 1].
     #[arg(long, allow_hyphen_values = true, value_parser = positive)]
     pub column_width: Option<f64>,
-    /// Column height (m) [2a].
+    /// Column height (m) [2 a].
     #[arg(long, allow_hyphen_values = true, value_parser = positive)]
     pub column_height: Option<f64>,
     /// Tank length (m) [6a; preset 4].

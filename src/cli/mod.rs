@@ -85,7 +85,7 @@ pub enum DensityChoice {
 }
 
 impl DensityChoice {
-    /// The δ-SPH coefficient it sets in [`SolverConfig`](crate::core::SolverConfig).
+    /// The δ-SPH coefficient it sets in [`SolverConfig`].
     pub fn diffusion(self) -> Option<f64> {
         (self == Self::Delta).then_some(0.1)
     }

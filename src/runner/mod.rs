@@ -111,7 +111,7 @@ pub struct Runner {
     /// The velocity scale U (m/s) of every snapshot and GIF frame of the
     /// run (u over ±U, |v| over [0, U]); `None`: the free-fall scale
     /// √(2 g H) of the first view's window height H
-    /// ([`free_fall_scale`]), the same for a resumed run.
+    /// ([`free_fall_scale`](crate::output::free_fall_scale)), the same for a resumed run.
     pub velocity_scale: Option<f64>,
     /// An animated GIF of the run (`<out>/<name>.gif`), if any.
     pub gif: Option<GifOptions>,

@@ -9,7 +9,7 @@
 
 use clap::Parser;
 use sph::cli::{ColumnArgs, ColumnRun, CommonArgs, ProbeArgs};
-use sph::core::{Material, SceneBuilder, Solver};
+use sph::core::{Material, ParticleMass, SceneBuilder, Solver};
 use sph::eos::Tait;
 use sph::output::ColourBy;
 use sph::reference::{martin_moyce_front, martin_moyce_summary};
@@ -58,6 +58,9 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     ))?;
     scene.fill_box("water column", water, [0.0, 0.0], [a, height])?;
     scene.add_tank("tank", water, [0.0, 0.0], [tank, tank_height], 3)?;
+    if dsph {
+        scene.particle_mass_rule(ParticleMass::Rest); // as DualSPHysics sets masses
+    }
     let scene = scene.build()?;
     let density = args.column.density;
     println!(

@@ -73,5 +73,5 @@ pub use mdbc::MdbcStats;
 pub use memory::{MemoryEstimate, MemoryLimit};
 pub use motion::LinearMotion;
 pub use particles::{ParticleKind, Particles, NO_MOTION};
-pub use scene::{Scene, SceneBuilder};
+pub use scene::{ParticleMass, Scene, SceneBuilder};
 pub use solver::{FilterStats, Rates, Solver, StepProfile, TimeStepLimits, CHECKPOINT_VERSION};

@@ -106,6 +106,23 @@ pub struct SceneSection {
     /// Periodic along x.
     #[serde(default)]
     pub periodic_x: bool,
+    /// Particle masses: `"tiled"` (default, `m = ρ Δx^D` with the
+    /// hydrostatic initial density, so the volumes tile the lattice) or
+    /// `"rest"` (`m = ρ0 Δx^D`, as DualSPHysics sets them).
+    #[serde(default)]
+    pub particle_mass: ParticleMassSpec,
+}
+
+/// `scene.particle_mass`: how masses follow the initial density
+/// ([`crate::core::ParticleMass`]).
+#[derive(Debug, Clone, Copy, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum ParticleMassSpec {
+    /// `m = ρ Δx^D`.
+    #[default]
+    Tiled,
+    /// `m = ρ0 Δx^D`.
+    Rest,
 }
 
 /// Two corners `min`, `max` (m).
@@ -430,6 +447,7 @@ const KEYS: &[&str] = &[
     "domain",
     "gravity",
     "periodic_x",
+    "particle_mass",
     "min",
     "max",
     "rest_density",

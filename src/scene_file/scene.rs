@@ -35,6 +35,10 @@ impl Case<'_> {
                 .map_err(|e| self.err(format!("scene.gravity: {e}")))?;
         }
         b.periodic_x(f.scene.periodic_x);
+        b.particle_mass_rule(match f.scene.particle_mass {
+            super::ParticleMassSpec::Tiled => crate::core::ParticleMass::Tiled,
+            super::ParticleMassSpec::Rest => crate::core::ParticleMass::Rest,
+        });
         self.add_materials(&mut b)?;
         for (k, g) in f.geometry.iter().enumerate() {
             self.add_item(&mut b, k, g)?;

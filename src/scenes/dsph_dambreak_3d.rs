@@ -13,7 +13,7 @@
 //! shipped case uses Δx = 0.0085 m; the preset's default is 0.02 m.
 
 use super::G;
-use crate::core::{Integrator, Material, Scene, SceneBuilder, SolverConfig};
+use crate::core::{Integrator, Material, ParticleMass, Scene, SceneBuilder, SolverConfig};
 use crate::eos::Tait;
 use crate::rheology::Newtonian;
 
@@ -71,6 +71,8 @@ impl DsphDamBreak3d {
         b.fill_box("water", water, [0.0; 3], Self::WATER)?;
         b.add_tank("tank", water, [0.0; 3], Self::TANK, 1)?;
         b.add_wall_box("column", water, Self::COLUMN.0, Self::COLUMN.1)?;
+        // Masses ρ0 Δx^D, as DualSPHysics sets them.
+        b.particle_mass_rule(ParticleMass::Rest);
         Ok(b.build()?)
     }
 }

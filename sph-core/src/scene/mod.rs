@@ -94,6 +94,31 @@ pub struct SceneBuilder<const D: usize, E, R> {
     /// are walls.
     polygons: Vec<(Polygon, std::ops::Range<usize>, bool)>,
     memory_limit: MemoryLimit,
+    particle_mass: ParticleMass,
+}
+
+/// How the builder sets each particle's mass (kg; kg/m in 2-D).
+///
+/// The particles sit on a lattice of spacing Δx, each standing for the
+/// volume Δx^D, while their hydrostatic initial density ρ_i is above ρ0
+/// by `p_i/c0²` (about 1 % at the floor of a tank at c0 = 10 sqrt(gH)).
+/// The SPH operators use the volumes `V_i = m_i/ρ_i`: with the rest mass
+/// `ρ0 Δx^D` these no longer tile the lattice (`V_i = Δx^D ρ0/ρ_i`), the
+/// kernel sum and the first moment `Σ_j V_j (x_j − x_i) ⊗ ∇W_ij` fall short
+/// of their lattice values by `ρ0/ρ` and the pressure gradient reads low by
+/// as much, so the fluid carries its weight on a pressure that is too high:
+/// +2.0 % at the floor of a tank at c0 = 10 sqrt(gH), at every resolution
+/// (docs/accuracy.md has the error budget).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ParticleMass {
+    /// `m_i = ρ_i Δx^D` with `ρ_i` the hydrostatic initial density: the
+    /// volumes tile the lattice and the tank starts in the discrete
+    /// equilibrium. The column's weight is that of the compressed fluid.
+    #[default]
+    Tiled,
+    /// `m_i = ρ0 Δx^D` for every particle (as DualSPHysics sets it): the
+    /// column weighs `ρ0 g H` per unit area, the volumes do not tile.
+    Rest,
 }
 
 fn vec_of<const D: usize>(v: &SVector<f64, D>) -> Vec<f64> {
@@ -141,6 +166,7 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
             solids: Vec::new(),
             polygons: Vec::new(),
             memory_limit: MemoryLimit::default(),
+            particle_mass: ParticleMass::default(),
         })
     }
 
@@ -151,6 +177,13 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
     /// with the estimate of [`memory_estimate`](Self::memory_estimate).
     pub fn memory_limit(&mut self, limit: MemoryLimit) -> &mut Self {
         self.memory_limit = limit;
+        self
+    }
+
+    /// Sets how particle masses follow the initial density (default
+    /// [`ParticleMass::Tiled`]).
+    pub fn particle_mass_rule(&mut self, rule: ParticleMass) -> &mut Self {
+        self.particle_mass = rule;
         self
     }
 
@@ -225,6 +258,10 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
     /// the EOS inverse of that pressure (with the overburden χ for bed
     /// phases). Boundary particles take the pressure extrapolated from the
     /// fluid around them, `p_w = Σ W (p_b + ρ_b |g| (z_b − z_w)) / Σ W`.
+    /// With [`ParticleMass::Tiled`] (the default) every mass is then
+    /// `m = ρ Δx^D`; a fluid particle's mass, pressure and density are
+    /// solved together from the top of its column down (a fixed point that
+    /// contracts by `|g| Δx/(2 c²)` per pass, converged to the last bit).
     pub fn build(self) -> Result<Scene<D, E, R>, SceneError> {
         let mut particles = self.particles;
         if !particles.kind.iter().any(|k| k.is_fluid()) {
@@ -259,19 +296,6 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
             })
             .collect();
         key.sort_by(|a, b| a.0.cmp(&b.0).then(b.1.total_cmp(&a.1)).then(a.2.cmp(&b.2)));
-        let mut pressure = vec![0.0; n];
-        let mut k = 0;
-        while k < key.len() {
-            let col = key[k].0;
-            let mut above = 0.0;
-            while k < key.len() && key[k].0 == col {
-                let i = key[k].2;
-                let w = g * particles.mass[i] / col_area;
-                pressure[i] = above + 0.5 * w;
-                above += w;
-                k += 1;
-            }
-        }
         let unit_weight: Vec<Option<f64>> = self
             .materials
             .iter()
@@ -287,15 +311,44 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
             dx,
             &mut chi,
         );
-        for i in 0..n {
-            if particles.kind[i].is_fluid() {
+        let tiled = self.particle_mass == ParticleMass::Tiled;
+        let cell_volume = dx.powi(D as i32);
+        let mut pressure = vec![0.0; n];
+        let mut k = 0;
+        while k < key.len() {
+            let col = key[k].0;
+            let mut above = 0.0;
+            while k < key.len() && key[k].0 == col {
+                let i = key[k].2;
                 let eos = &self.materials[particles.phase[i] as usize].eos;
-                particles.density[i] =
-                    eos.density(pressure[i], chi[i])
+                let density = |p: f64| {
+                    eos.density(p, chi[i])
                         .map_err(|source| SceneError::Hydrostatic {
                             position: vec_of(&particles.position[i]),
                             source,
-                        })?;
+                        })
+                };
+                let mut mass = particles.mass[i];
+                let mut w = g * mass / col_area;
+                let mut p = above + 0.5 * w;
+                let mut rho = density(p)?;
+                if tiled {
+                    for _ in 0..16 {
+                        let m = rho * cell_volume;
+                        if m == mass {
+                            break;
+                        }
+                        mass = m;
+                        w = g * mass / col_area;
+                        p = above + 0.5 * w;
+                        rho = density(p)?;
+                    }
+                }
+                particles.mass[i] = mass;
+                particles.density[i] = rho;
+                pressure[i] = p;
+                above += w;
+                k += 1;
             }
         }
         // Boundary particles: extrapolate from nearby fluid (brute force over
@@ -340,6 +393,9 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
                         position: vec_of(&particles.position[i]),
                         source,
                     })?;
+            if tiled {
+                particles.mass[i] = particles.density[i] * cell_volume;
+            }
         }
         particles.density_prev.clone_from(&particles.density);
         // Wall-face geometry (see `wall_geometry`): the ghost of each

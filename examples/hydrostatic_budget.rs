@@ -33,9 +33,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     let dx = tank.dx;
     let boundary = if flag("--mdbc") {
-        BoundaryModel::Mdbc {
-            slip: Slip::NoSlip,
-        }
+        BoundaryModel::Mdbc { slip: Slip::NoSlip }
     } else {
         BoundaryModel::Dbc
     };
@@ -52,7 +50,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let m = 4.0 * dx;
     let top = 1.4 * tank.depth;
     let mut b = SceneBuilder::<2, Tait, Newtonian>::new(dx, [-m, -m], [tank.width + m, top + m])?;
-    let water = b.add_material(Material::new("water", Tait::new(1000.0, c0)?, Newtonian::new(1e-3)?))?;
+    let water = b.add_material(Material::new(
+        "water",
+        Tait::new(1000.0, c0)?,
+        Newtonian::new(1e-3)?,
+    ))?;
     b.fill_box("water", water, [0.0, 0.0], [tank.width, tank.depth])?;
     b.add_tank("tank", water, [0.0, 0.0], [tank.width, top], 3)?;
     if flag("--rest") {
@@ -60,7 +62,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     let scene = b.build()?;
     let mut s = Solver::new(scene, WendlandC2::new(arg("--h", 1.5) * dx)?, config)?;
-    let mut exact = 1000.0 * G * (tank.depth - 0.5 * dx);
     let probe = Vector2::new(0.05, 0.5 * dx);
     let mass: f64 = {
         let p = s.particles();
@@ -75,7 +76,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         mass * G / tank.width,
         1000.0 * G * tank.depth
     );
-    {
+    let exact = {
         // Reference: the weight above the bottom row's centre.
         let p = s.particles();
         let above: f64 = (0..p.len())
@@ -86,9 +87,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .filter(|&i| p.kind[i].is_fluid() && p.position[i][1] < dx)
             .map(|i| p.mass[i])
             .sum();
-        exact = G * (above + 0.5 * row) / tank.width;
-        println!("weight above the bottom row: reference {exact:.2} Pa against {:.2}", 1000.0 * G * (tank.depth - 0.5 * dx));
-    }
+        let exact = G * (above + 0.5 * row) / tank.width;
+        println!(
+            "weight above the bottom row: reference {exact:.2} Pa against {:.2}",
+            1000.0 * G * (tank.depth - 0.5 * dx)
+        );
+        exact
+    };
     // Series: probe error, mean pressure of the bottom row's central
     // particles, max speed, every 0.01 s.
     let mut next = 0.0;
@@ -161,7 +166,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
         for &i in &fluid {
             let xi = p.position[i];
-            if (xi[1] / dx - 0.5 - r as f64).abs() >= 0.5 || (xi[0] - 0.05).abs() > 0.25 * tank.width
+            if (xi[1] / dx - 0.5 - r as f64).abs() >= 0.5
+                || (xi[0] - 0.05).abs() > 0.25 * tank.width
             {
                 continue;
             }

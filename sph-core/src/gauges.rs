@@ -55,6 +55,8 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             };
             self.materials().len()
         ];
+        // Masses in fixed point (see `MassSum`): the same bits in any order.
+        let mut mass = vec![MassSum::new(&p.mass); out.len()];
         // Sequential in storage order: deterministic sums.
         for i in 0..p.len() {
             if !p.kind[i].is_fluid() {
@@ -62,14 +64,15 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             }
             let g = &mut out[p.phase[i] as usize];
             g.particles += 1;
-            g.mass += p.mass[i];
+            mass[p.phase[i] as usize].add(p.mass[i]);
             g.kinetic_energy += 0.5 * p.mass[i] * p.velocity[i].norm_squared();
             if rates[i].neighbours >= min_nb {
                 g.front_x = g.front_x.max(p.position[i][0] + half);
                 g.max_height = g.max_height.max(p.position[i][z] + half);
             }
         }
-        for g in &mut out {
+        for (g, m) in out.iter_mut().zip(&mass) {
+            g.mass = m.total();
             if g.front_x == f64::NEG_INFINITY {
                 g.front_x = f64::NAN;
                 g.max_height = f64::NAN;
@@ -484,5 +487,45 @@ impl GaugeWriter {
     /// Flushes buffered rows to disk.
     pub fn flush(&mut self) -> std::io::Result<()> {
         self.out.flush()
+    }
+}
+
+/// A sum of particle masses that does not depend on the order of its
+/// terms: each mass is rounded once to a multiple of `2^(e − 62)`, with
+/// `2^e` above the largest mass of the scene, and added exactly in an
+/// `i128`. Particles are reordered as they move, and with masses that
+/// differ from particle to particle (tiled masses) a floating-point sum in
+/// storage order would change in its last bits when nothing was gained or
+/// lost; this one stays the same bits while the particles keep their
+/// masses. Its rounding is below `2^-62` of the largest mass per term.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct MassSum {
+    scale: f64,
+    sum: i128,
+}
+
+impl MassSum {
+    /// A zero sum scaled for the masses `all`.
+    pub(crate) fn new(all: &[f64]) -> Self {
+        let largest = all.iter().copied().fold(0.0f64, f64::max);
+        let e = if largest > 0.0 && largest.is_finite() {
+            largest.log2().ceil() as i32 + 1
+        } else {
+            0
+        };
+        Self {
+            scale: 2f64.powi(62 - e),
+            sum: 0,
+        }
+    }
+
+    /// Adds one mass.
+    pub(crate) fn add(&mut self, m: f64) {
+        self.sum += (m * self.scale).round() as i128;
+    }
+
+    /// The sum (kg; kg/m in 2-D).
+    pub(crate) fn total(&self) -> f64 {
+        self.sum as f64 / self.scale
     }
 }

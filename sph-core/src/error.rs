@@ -97,11 +97,28 @@ pub enum SceneError {
         reason: String,
     },
     /// A periodic axis is too short for the neighbour grid.
-    #[error("periodic length {length} m must be at least 3 support radii ({min} m)")]
+    #[error("periodic length along {axis} {length} m must be at least 3 support radii ({min} m)")]
     PeriodicTooShort {
-        /// Domain length along x (m).
+        /// The periodic axis (`'x'`, `'y'` or `'z'`).
+        axis: char,
+        /// Domain length along that axis (m).
         length: f64,
         /// Minimum length (m).
+        min: f64,
+    },
+    /// A wall comes close to the faces of a periodic axis without going on
+    /// across them (a tank's side, a wall box or polygon that ends near the
+    /// face): its particles would act through the face on the fluid at the
+    /// other side.
+    #[error("{item}: a wall {distance} m from the periodic faces along {axis} (less than {min} m) must either span the whole period along {axis} or keep that far from them")]
+    WallAcrossPeriodic {
+        /// The wall item.
+        item: String,
+        /// The periodic axis (`'x'`, `'y'` or `'z'`).
+        axis: char,
+        /// Distance (m) from its nearest particle to a periodic face.
+        distance: f64,
+        /// The least distance accepted (m).
         min: f64,
     },
 }

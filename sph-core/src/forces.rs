@@ -217,16 +217,17 @@ pub(crate) fn for_each_neighbour<const D: usize, F: FnMut(usize, [f64; D], f64)>
     let xa: [f64; D] = std::array::from_fn(|d| pk.pos[d][k]);
     let cell = grid.cell_coords(grid.cell_of()[grid.sorted()[k] as usize] as usize);
     grid.for_each_segment_of_cell(&cell, |k0, k1, shift| {
+        let origin: [f64; D] = shift.origin(&SVector::from(xa)).into();
         for kb in k0..k1 {
-            if kb == k && shift == 0.0 && !include_self {
+            if kb == k && shift.is_none() && !include_self {
                 continue;
             }
             let mut r2 = 0.0;
             let mut r = [0.0; D];
             for d in 0..D {
-                let mut rd = xa[d] - pk.pos[d][kb];
+                let mut rd = origin[d] - pk.pos[d][kb];
                 if d == 0 {
-                    rd += shift;
+                    rd += shift.x();
                 }
                 r[d] = rd;
                 r2 += rd * rd;
@@ -298,9 +299,10 @@ pub(crate) fn chunks_in_runs<const D: usize, const FLUID_ONLY: bool, F>(
 {
     for &(k0, k1, shift) in runs.as_slice() {
         let (k0, k1) = (k0 as usize, k1 as usize);
+        let origin = shift.origin(pos_a);
         let mut k = k0;
         while k < k1 {
-            let (r, r2, mut inside) = separation(pk, pos_a, k, k1 - k, shift, s2);
+            let (r, r2, mut inside) = separation(pk, &origin, k, k1 - k, shift.x(), s2);
             if FLUID_ONLY {
                 inside &= load(pk.tag, k).simd_ge(F64Lanes::ZERO);
             }

@@ -418,13 +418,14 @@ impl<const D: usize> FluidArrays<D> {
         });
         for &(k0, k1, shift) in runs.as_slice() {
             let (k0, k1) = (k0 as usize, k1 as usize);
+            let origin = shift.origin(point);
             let mut k = k0;
             while k < k1 {
                 let mut r = [F64Lanes::ZERO; D];
                 for d in 0..D {
-                    r[d] = F64Lanes::splat(point[d]) - load(&self.pos[d], k);
+                    r[d] = F64Lanes::splat(origin[d]) - load(&self.pos[d], k);
                 }
-                r[0] += F64Lanes::splat(shift);
+                r[0] += F64Lanes::splat(shift.x());
                 let mut r2 = r[0] * r[0];
                 for d in 1..D {
                     r2 += r[d] * r[d];

@@ -174,10 +174,11 @@ fn gradient_band<K: Kernel<D>, const D: usize>(
                 if !fa && p.dry(r0, r1) {
                     continue;
                 }
+                let origin = shift.origin(&pos_a);
                 let mut k = r0;
                 while k < r1 {
                     let rem = r1 - k;
-                    let (r, r2, mut active) = separation(p, &pos_a, k, rem, shift, s2);
+                    let (r, r2, mut active) = separation(p, &origin, k, rem, shift.x(), s2);
                     if !fa {
                         active &= load(p.tag, k).simd_ge(F64Lanes::ZERO);
                     }

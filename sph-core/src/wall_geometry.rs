@@ -74,7 +74,7 @@ pub(crate) fn ghost_offsets<const D: usize>(
     boxes: &[SolidBox<D>],
     domain: (SVector<f64, D>, SVector<f64, D>),
     spacing: f64,
-    periodic_x: bool,
+    periodic: [bool; D],
     fluid_near: impl Fn(&SVector<f64, D>) -> usize,
 ) -> Vec<SVector<f64, D>> {
     let eps = 1e-6 * spacing;
@@ -97,11 +97,11 @@ pub(crate) fn ghost_offsets<const D: usize>(
                             q[d] = q[d].clamp(bx.lo[d], bx.hi[d]);
                         }
                         q[axis] = if side == 0 { bx.lo[axis] } else { bx.hi[axis] };
-                        // Along a periodic x the domain's ends are no faces:
-                        // the box goes on past them.
-                        if axis == 0
-                            && periodic_x
-                            && ((q[0] - dlo[0]).abs() < eps || (q[0] - dhi[0]).abs() < eps)
+                        // Along a periodic axis the domain's ends are no
+                        // faces: the box goes on past them.
+                        if periodic[axis]
+                            && ((q[axis] - dlo[axis]).abs() < eps
+                                || (q[axis] - dhi[axis]).abs() < eps)
                         {
                             continue;
                         }
@@ -117,7 +117,7 @@ pub(crate) fn ghost_offsets<const D: usize>(
                             }
                         }
                         let in_domain = (0..D).all(|d| {
-                            (d == 0 && periodic_x) || (out[d] > dlo[d] && out[d] < dhi[d])
+                            periodic[d] || (out[d] > dlo[d] && out[d] < dhi[d])
                         });
                         if !in_domain {
                             continue;

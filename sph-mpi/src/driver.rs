@@ -116,11 +116,18 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, C: Comm, const D: usize> Distributed<K, 
         options: DistributedOptions,
     ) -> Result<Self, DistributedError> {
         let rank = comm.rank();
-        if scene.periodic_x {
+        if scene.periodic.iter().any(|&p| p) {
+            // Neither the slabs nor their halos wrap, along the cut axis or
+            // across it.
+            const AXES: [&str; 3] = ["x", "y", "z"];
+            let axes: Vec<&str> = (0..D)
+                .filter(|&d| scene.periodic[d])
+                .map(|d| AXES[d.min(2)])
+                .collect();
             return Err(DistributedError::Unsupported {
-                name: "periodic_x",
-                requirement: "false (slabs do not wrap)",
-                value: "true".into(),
+                name: "periodic",
+                requirement: "no periodic axis (slabs and halos do not wrap)",
+                value: format!("{axes:?}"),
             });
         }
         if !matches!(config.viscous_step, ViscousStep::Explicit) {

@@ -103,9 +103,13 @@ pub struct SceneSection {
     /// Gravity (m/s²; default −9.81 along the last axis).
     #[serde(default)]
     pub gravity: Option<Vec<Num>>,
-    /// Periodic along x.
+    /// Periodic along x (the same as `"x"` in `periodic`).
     #[serde(default)]
     pub periodic_x: bool,
+    /// The periodic axes, by name: `["x"]`, `["x", "y"]`, … (none by
+    /// default).
+    #[serde(default)]
+    pub periodic: Vec<String>,
 }
 
 /// Two corners `min`, `max` (m).
@@ -430,6 +434,7 @@ const KEYS: &[&str] = &[
     "domain",
     "gravity",
     "periodic_x",
+    "periodic",
     "min",
     "max",
     "rest_density",

@@ -34,12 +34,40 @@ impl Case<'_> {
             b.gravity(g)
                 .map_err(|e| self.err(format!("scene.gravity: {e}")))?;
         }
-        b.periodic_x(f.scene.periodic_x);
+        b.periodic(self.periodic_axes::<D>()?);
         self.add_materials(&mut b)?;
         for (k, g) in f.geometry.iter().enumerate() {
             self.add_item(&mut b, k, g)?;
         }
         b.build()
             .map_err(|e| self.err(format!("building the scene: {e}")))
+    }
+
+    /// `scene.periodic` (axis names) and `scene.periodic_x` as one flag
+    /// per axis; an unknown name, or an axis the dimension does not have,
+    /// is refused by name.
+    fn periodic_axes<const D: usize>(&self) -> Result<[bool; D], SceneFileError> {
+        let f = &self.file;
+        let mut periodic = [false; D];
+        periodic[0] = f.scene.periodic_x;
+        for name in &f.scene.periodic {
+            let d = match name.as_str() {
+                "x" => 0,
+                "y" => 1,
+                "z" => 2,
+                _ => {
+                    return Err(self.err(format!(
+                        "scene.periodic: no axis named {name:?} (the axes are \"x\", \"y\" and \"z\")"
+                    )))
+                }
+            };
+            if d >= D {
+                return Err(self.err(format!(
+                    "scene.periodic: {name:?} is not an axis of a {D}-D scene"
+                )));
+            }
+            periodic[d] = true;
+        }
+        Ok(periodic)
     }
 }

@@ -8,8 +8,14 @@
 //! stores, per cell, a contiguous range of particle indices (`cell_start`
 //! and `sorted`, CSR-like); neighbours are visited cell by cell in a fixed
 //! order, so any pass built on it is deterministic whatever the number of
-//! threads. Along a periodic x axis the images across the boundary are
-//! visited with the shift `±L` added to `r_ab`.
+//! threads. Along a periodic axis (any of them) the images across the
+//! boundary are visited with the shift `±L` of that axis added to `r_ab`
+//! (a [`Shift`] per run of candidates). Along the fastest grid axis a row
+//! of cells is split at the boundary; along the others the rows wrap. A
+//! periodic length of at least 3 support radii (6 cells) keeps every cell
+//! once in a particle's `5^D` block. When the slowest axis is periodic the
+//! forward pairs of the last layers reach the first ones, and the banded
+//! passes run as one band (see `sweep::plan_bands`).
 //!
 //! The cells are ordered with one axis slowest: the pair sweep cuts its
 //! parallel bands of one or two cell layers along it (see `sweep`). It is the
@@ -34,7 +40,8 @@ pub struct NeighbourGrid<const D: usize> {
     lo: SVector<f64, D>,
     inv_cell: SVector<f64, D>,
     dims: [usize; D],
-    periodic_length: Option<f64>,
+    /// Period (m) along each grid axis, 0 where it does not wrap.
+    period: [f64; D],
     support2: f64,
     /// Cell layers per band of the banded passes (see `sweep::plan_bands`).
     band_layers: usize,
@@ -65,9 +72,7 @@ impl<const D: usize> NeighbourGrid<D> {
         Self::with_slow_axis(lo, hi, support_radius, periodic_x, D - 1)
     }
 
-    /// As [`new`](Self::new), with the cells ordered with physical axis
-    /// `slow` slowest (the other two keeping their order) in 3-D without
-    /// periodic x; elsewhere, or for `slow ≥ D`, the last axis is slowest.
+    /// As [`with_slow_axis`](Self::with_slow_axis) with a periodic x only.
     pub fn with_slow_axis(
         lo: SVector<f64, D>,
         hi: SVector<f64, D>,
@@ -75,12 +80,29 @@ impl<const D: usize> NeighbourGrid<D> {
         periodic_x: bool,
         slow: usize,
     ) -> Self {
+        let mut periodic = [false; D];
+        periodic[0] = periodic_x;
+        Self::with_periodic(lo, hi, support_radius, periodic, slow)
+    }
+
+    /// A grid over `[lo, hi]` periodic along each physical axis `d` with
+    /// `periodic[d]` (period `hi[d] − lo[d]`), the cells ordered with
+    /// physical axis `slow` slowest (the other two keeping their order) in
+    /// 3-D without periodic x; elsewhere, or for `slow ≥ D`, the last axis
+    /// is slowest.
+    pub fn with_periodic(
+        lo: SVector<f64, D>,
+        hi: SVector<f64, D>,
+        support_radius: f64,
+        periodic: [bool; D],
+        slow: usize,
+    ) -> Self {
         let mut n_of = [1usize; D];
         for (d, n) in n_of.iter_mut().enumerate() {
             let len = hi[d] - lo[d];
             *n = ((len / (0.5 * support_radius)).floor() as usize).max(1);
         }
-        let axes = Self::axis_order(slow, periodic_x);
+        let axes = Self::axis_order(slow, periodic[0]);
         let mut dims = [1usize; D];
         let mut lo_g = SVector::<f64, D>::zeros();
         let mut inv_cell = SVector::<f64, D>::zeros();
@@ -89,13 +111,21 @@ impl<const D: usize> NeighbourGrid<D> {
             lo_g[g] = lo[d];
             inv_cell[g] = n_of[d] as f64 / (hi[d] - lo[d]);
         }
+        let period = std::array::from_fn(|g| {
+            let d = axes[g];
+            if periodic[d] {
+                hi[d] - lo[d]
+            } else {
+                0.0
+            }
+        });
         let lo = lo_g;
         Self {
             axes,
             lo,
             inv_cell,
             dims,
-            periodic_length: periodic_x.then(|| hi[0] - lo[0]),
+            period,
             support2: support_radius * support_radius,
             band_layers: 2,
             cell_of: Vec::new(),
@@ -365,10 +395,11 @@ impl<const D: usize> NeighbourGrid<D> {
         f: &mut F,
     ) {
         self.for_each_segment(pa, |k0, k1, shift| {
+            let origin = shift.origin(pa);
             for &b in &self.sorted[k0..k1] {
                 let b = b as usize;
-                let mut r = pa - positions[b];
-                r[0] += shift;
+                let mut r = origin - positions[b];
+                r[0] += shift.x();
                 let r2 = r.norm_squared();
                 if r2 < self.support2 {
                     f(b, r, r2);
@@ -377,12 +408,12 @@ impl<const D: usize> NeighbourGrid<D> {
         });
     }
 
-    /// Calls `f(k0, k1, shift_x)` for each contiguous run `k0..k1` of
+    /// Calls `f(k0, k1, shift)` for each contiguous run `k0..k1` of
     /// candidate neighbours of a point in [`sorted`](Self::sorted) order
-    /// (at most `3·5^(D−1)` runs), with the x shift (m) to add to `r_ab` for
+    /// (at most `3·5^(D−1)` runs), with the [`Shift`] to add to `r_ab` for
     /// periodic images. Hot loops iterate these runs directly.
     #[inline(always)]
-    pub fn for_each_segment<F: FnMut(usize, usize, f64)>(&self, pa: &SVector<f64, D>, f: F) {
+    pub fn for_each_segment<F: FnMut(usize, usize, Shift)>(&self, pa: &SVector<f64, D>, f: F) {
         if let Some(ca) = self.coords_of(pa) {
             self.for_each_segment_of_cell(&ca, f);
         }
@@ -391,53 +422,86 @@ impl<const D: usize> NeighbourGrid<D> {
     /// The runs of [`for_each_segment`](Self::for_each_segment) for any
     /// point in the cell with coordinates `ca`.
     #[inline(always)]
-    pub fn for_each_segment_of_cell<F: FnMut(usize, usize, f64)>(&self, ca: &[usize; D], mut f: F) {
-        let ca = *ca;
+    pub fn for_each_segment_of_cell<F: FnMut(usize, usize, Shift)>(
+        &self,
+        ca: &[usize; D],
+        mut f: F,
+    ) {
         // Rows of cells over the higher dimensions (offsets −2..=2); within
         // a row, cells x−2..x+2 are contiguous in the sorted array.
         let rows = 5usize.pow(D as u32 - 1);
         for row in 0..rows {
-            let mut c = ca;
-            let mut code = row;
-            let mut valid = true;
-            for d in 1..D {
-                let off = (code % 5) as isize - 2;
-                code /= 5;
-                let v = ca[d] as isize + off;
-                if v < 0 || v >= self.dims[d] as isize {
-                    valid = false;
-                    break;
-                }
-                c[d] = v as usize;
+            if let Some((c, shift, _)) = self.row_of(ca, row) {
+                self.row_segments(&c, ca[0], shift, &mut f);
             }
-            if !valid {
-                continue;
-            }
-            self.row_segments(&c, ca[0], &mut f);
         }
     }
 
-    /// The runs of one row of cells `row` (its x coordinate ignored): cells
-    /// `x − 2 ..= x + 2`, split across a periodic boundary.
+    /// The cell coordinates of row `code` around cell `ca` (its offsets
+    /// −2..=2 along grid axes `1..D` as base-5 digits, the fastest first),
+    /// wrapped across periodic axes, with the shift of that image and the
+    /// last nonzero offset (the slowest axis's that moves); `None` past a
+    /// non-periodic edge.
     #[inline(always)]
-    fn row_segments<F: FnMut(usize, usize, f64)>(&self, row: &[usize; D], x: usize, f: &mut F) {
+    fn row_of(&self, ca: &[usize; D], code: usize) -> Option<([usize; D], Shift, isize)> {
+        let mut c = *ca;
+        let mut code = code;
+        let mut shift = Shift::NONE;
+        let mut lead = 0isize;
+        for d in 1..D {
+            let off = (code % 5) as isize - 2;
+            code /= 5;
+            if off != 0 {
+                lead = off;
+            }
+            let n = self.dims[d] as isize;
+            let mut v = ca[d] as isize + off;
+            if v < 0 || v >= n {
+                let len = self.period[d];
+                if len == 0.0 {
+                    return None;
+                }
+                // Below the first layer: the images of the last ones,
+                // shifted by −L, so r_ab gets +L (and −L above the last).
+                let (wrapped, sh) = if v < 0 { (v + n, len) } else { (v - n, -len) };
+                v = wrapped;
+                shift.0[self.axes[d]] = sh;
+            }
+            c[d] = v as usize;
+        }
+        Some((c, shift, lead))
+    }
+
+    /// The runs of one row of cells `row` (its x coordinate ignored): cells
+    /// `x − 2 ..= x + 2`, split across a periodic boundary, each with the
+    /// row's `shift` (and the split's along the fastest axis).
+    #[inline(always)]
+    fn row_segments<F: FnMut(usize, usize, Shift)>(
+        &self,
+        row: &[usize; D],
+        x: usize,
+        shift: Shift,
+        f: &mut F,
+    ) {
         let nx = self.dims[0] as isize;
         let x0 = x as isize - 2;
         let x1 = x as isize + 2;
         let lo = x0.max(0) as usize;
         let hi = x1.min(nx - 1) as usize;
-        match self.periodic_length {
-            None => self.segment(row, lo, hi, 0.0, f),
-            Some(len) => {
-                // nx >= 6 (period >= 3 support radii): no cell twice.
-                if x0 < 0 {
-                    // Images of the last columns, shifted by −L: r_ab gets +L.
-                    self.segment(row, (nx + x0) as usize, (nx - 1) as usize, len, f);
-                }
-                self.segment(row, lo, hi, 0.0, f);
-                if x1 >= nx {
-                    self.segment(row, 0, (x1 - nx) as usize, -len, f);
-                }
+        let len = self.period[0];
+        if len == 0.0 {
+            self.segment(row, lo, hi, shift, f);
+        } else {
+            // nx >= 6 (period >= 3 support radii): no cell twice.
+            let axis = self.axes[0];
+            if x0 < 0 {
+                // Images of the last columns, shifted by −L: r_ab gets +L.
+                let s = shift.with(axis, len);
+                self.segment(row, (nx + x0) as usize, (nx - 1) as usize, s, f);
+            }
+            self.segment(row, lo, hi, shift, f);
+            if x1 >= nx {
+                self.segment(row, 0, (x1 - nx) as usize, shift.with(axis, -len), f);
             }
         }
     }
@@ -470,14 +534,14 @@ impl<const D: usize> NeighbourGrid<D> {
         c1[0] = x1.min(nx - 1) as usize;
         let end = self.cell_start[self.linear(&c1) + 1] as usize;
         if end > k_a + 1 {
-            out.push(k_a + 1, end, 0.0);
+            out.push(k_a + 1, end, Shift::NONE);
         }
-        if let Some(len) = self.periodic_length {
-            if x1 >= nx {
-                self.segment(ca, 0, (x1 - nx) as usize, -len, &mut |k0, k1, shift| {
-                    out.push(k0, k1, shift)
-                });
-            }
+        let len = self.period[0];
+        if len != 0.0 && x1 >= nx {
+            let s = Shift::NONE.with(self.axes[0], -len);
+            self.segment(ca, 0, (x1 - nx) as usize, s, &mut |k0, k1, shift| {
+                out.push(k0, k1, shift)
+            });
         }
     }
 
@@ -486,29 +550,15 @@ impl<const D: usize> NeighbourGrid<D> {
     #[inline(always)]
     pub fn forward_rows_into(&self, ca: &[usize; D], out: &mut Runs) {
         out.clear();
-        let mut push = |k0: usize, k1: usize, shift: f64| out.push(k0, k1, shift);
+        let mut push = |k0: usize, k1: usize, shift: Shift| out.push(k0, k1, shift);
         let rows = 5usize.pow(D as u32 - 1);
         for row in 0..rows {
-            let mut c = *ca;
-            let mut code = row;
-            let mut valid = true;
-            let mut lead = 0isize;
-            for d in 1..D {
-                let off = (code % 5) as isize - 2;
-                code /= 5;
-                if off != 0 {
-                    // Digits run from the fastest axis to the slowest: the
-                    // last nonzero one decides the direction.
-                    lead = off;
+            // Digits run from the fastest axis to the slowest: the last
+            // nonzero one decides the direction.
+            if let Some((c, shift, lead)) = self.row_of(ca, row) {
+                if lead > 0 {
+                    self.row_segments(&c, ca[0], shift, &mut push);
                 }
-                let v = ca[d] as isize + off;
-                if v < 0 || v >= self.dims[d] as isize {
-                    valid = false;
-                }
-                c[d] = v.max(0) as usize;
-            }
-            if valid && lead > 0 {
-                self.row_segments(&c, ca[0], &mut push);
             }
         }
     }
@@ -622,12 +672,12 @@ impl<const D: usize> NeighbourGrid<D> {
     }
 
     #[inline(always)]
-    fn segment<F: FnMut(usize, usize, f64)>(
+    fn segment<F: FnMut(usize, usize, Shift)>(
         &self,
         row: &[usize; D],
         x_lo: usize,
         x_hi: usize,
-        shift: f64,
+        shift: Shift,
         f: &mut F,
     ) {
         let mut c0 = *row;
@@ -659,7 +709,21 @@ impl<const D: usize> NeighbourGrid<D> {
     /// Period along x (m), if periodic.
     #[inline(always)]
     pub fn periodic_length(&self) -> Option<f64> {
-        self.periodic_length
+        self.period_along(0)
+    }
+
+    /// Period along physical axis `axis` (m), if periodic.
+    #[inline(always)]
+    pub fn period_along(&self, axis: usize) -> Option<f64> {
+        let g = self.axes.iter().position(|&d| d == axis)?;
+        (self.period[g] != 0.0).then_some(self.period[g])
+    }
+
+    /// Whether the slowest grid axis (the bands' axis) is periodic: forward
+    /// pairs of its last layers then reach its first ones.
+    #[inline(always)]
+    pub fn wraps_slowest(&self) -> bool {
+        self.period[D - 1] != 0.0
     }
 
     /// Squared support radius (m²).
@@ -669,24 +733,72 @@ impl<const D: usize> NeighbourGrid<D> {
     }
 }
 
-/// Most runs one particle can have: 5² rows in 3-D, each split in three
-/// across a periodic boundary.
+/// Most runs one particle can have: 5² rows in 3-D (each wrapped, not
+/// split, across a periodic boundary of a slower axis), each split in
+/// three across a periodic boundary of the fastest.
 pub const MAX_RUNS: usize = 75;
 
+/// The periodic image of a run of candidates: the shift (m) added to
+/// `r_ab = x_a − x_b` along each physical axis (x, y, z; zero along the
+/// axes it does not cross). The pair loops add the x shift to each pair's
+/// `r_ab` and the others to `x_a` once per run
+/// ([`origin`](Self::origin)): `r_ab = (origin − x_b) + shift_x`, so that
+/// runs without a y or z image give the bits they gave before those axes
+/// could be periodic.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Shift(pub [f64; 3]);
+
+impl Shift {
+    /// No image.
+    pub const NONE: Shift = Shift([0.0; 3]);
+
+    /// The shift along x (m), added to each pair's `r_ab.x`.
+    #[inline(always)]
+    pub fn x(&self) -> f64 {
+        self.0[0]
+    }
+
+    /// Whether the run is no image (zero along every axis).
+    #[inline(always)]
+    pub fn is_none(&self) -> bool {
+        self.0 == [0.0; 3]
+    }
+
+    /// This shift with `value` (m) along physical axis `axis`.
+    #[inline(always)]
+    pub fn with(mut self, axis: usize, value: f64) -> Self {
+        self.0[axis] = value;
+        self
+    }
+
+    /// `x_a` moved by the shift along every axis but x (unchanged where it
+    /// is zero): the point the run's `r_ab` are measured from.
+    #[inline(always)]
+    pub fn origin<const D: usize>(&self, xa: &SVector<f64, D>) -> SVector<f64, D> {
+        let mut o = *xa;
+        for d in 1..D.min(3) {
+            if self.0[d] != 0.0 {
+                o[d] += self.0[d];
+            }
+        }
+        o
+    }
+}
+
 /// A fixed-capacity list of candidate runs `(k0, k1, shift)`: sorted-array
-/// range `k0..k1` and the shift (m) added to `r_ab.x` for periodic images.
+/// range `k0..k1` and the [`Shift`] added to `r_ab` for periodic images.
 /// One per worker task, reused from particle to particle (no allocation).
 #[derive(Debug, Clone, Copy)]
 pub struct Runs {
     len: usize,
-    runs: [(u32, u32, f64); MAX_RUNS],
+    runs: [(u32, u32, Shift); MAX_RUNS],
 }
 
 impl Default for Runs {
     fn default() -> Self {
         Self {
             len: 0,
-            runs: [(0, 0, 0.0); MAX_RUNS],
+            runs: [(0, 0, Shift::NONE); MAX_RUNS],
         }
     }
 }
@@ -698,16 +810,16 @@ impl Runs {
         self.len = 0;
     }
 
-    /// Appends run `k0..k1` with x shift `shift`.
+    /// Appends run `k0..k1` with its periodic `shift`.
     #[inline(always)]
-    pub(crate) fn push(&mut self, k0: usize, k1: usize, shift: f64) {
+    pub(crate) fn push(&mut self, k0: usize, k1: usize, shift: Shift) {
         self.runs[self.len] = (k0 as u32, k1 as u32, shift);
         self.len += 1;
     }
 
     /// The runs.
     #[inline(always)]
-    pub fn as_slice(&self) -> &[(u32, u32, f64)] {
+    pub fn as_slice(&self) -> &[(u32, u32, Shift)] {
         &self.runs[..self.len]
     }
 }
@@ -720,14 +832,28 @@ pub fn brute_force_pairs<const D: usize>(
     support_radius: f64,
     periodic_length: Option<f64>,
 ) -> Vec<(usize, usize)> {
+    let mut periods = [None; D];
+    periods[0] = periodic_length;
+    brute_force_pairs_periodic(positions, support_radius, periods)
+}
+
+/// [`brute_force_pairs`] periodic along each axis `d` with a period
+/// `periods[d]` (m).
+pub fn brute_force_pairs_periodic<const D: usize>(
+    positions: &[SVector<f64, D>],
+    support_radius: f64,
+    periods: [Option<f64>; D],
+) -> Vec<(usize, usize)> {
     let s2 = support_radius * support_radius;
     let mut out = Vec::new();
     for a in 0..positions.len() {
         for b in 0..positions.len() {
             let mut r = positions[a] - positions[b];
-            if let Some(l) = periodic_length {
-                // Nearest image along x.
-                r[0] -= l * (r[0] / l).round();
+            for (d, period) in periods.iter().enumerate() {
+                if let Some(l) = *period {
+                    // Nearest image along that axis.
+                    r[d] -= l * (r[d] / l).round();
+                }
             }
             if r.norm_squared() < s2 {
                 out.push((a, b));

@@ -37,8 +37,8 @@ fn forward_pairs<const D: usize>(
         for &(k0, k1, shift) in runs.as_slice() {
             for &b in &sorted[k0 as usize..k1 as usize] {
                 let b = b as usize;
-                let mut r = pos[a] - pos[b];
-                r[0] += shift;
+                let mut r = shift.origin(&pos[a]) - pos[b];
+                r[0] += shift.x();
                 if r.norm_squared() < g.support_squared() {
                     out.push((a, b));
                     out.push((b, a));

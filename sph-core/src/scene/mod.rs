@@ -4,12 +4,14 @@
 //! One file per kind of item, each an `impl` block of [`SceneBuilder`]
 //! over the shared rules of `placement` (lattices, overlap, clearance,
 //! domain, size): `boxes` (fluid and wall boxes), `moving_box`, `tank`,
-//! `polygons` (2-D polygons). This file holds the builder itself, the
+//! `polygons` (2-D polygons), and the rules of periodic axes (`periodic`).
+//! This file holds the builder itself, the
 //! scene-wide settings (gravity, periodicity, materials, motions, memory)
 //! and [`build`](SceneBuilder::build), the hydrostatic initial state.
 
 mod boxes;
 mod moving_box;
+mod periodic;
 mod placement;
 mod polygons;
 mod tank;
@@ -43,8 +45,14 @@ pub struct Scene<const D: usize, E, R> {
     pub domain_min: SVector<f64, D>,
     /// Domain upper corner (m).
     pub domain_max: SVector<f64, D>,
-    /// Whether x is periodic with period `domain_max.x − domain_min.x`.
-    pub periodic_x: bool,
+    /// Whether each axis is periodic, with period `domain_max − domain_min`
+    /// along it.
+    pub periodic: [bool; D],
+    /// Per periodic axis, the least distance (m) from its periodic faces to
+    /// a particle of a wall that does not span the whole period along it
+    /// (infinite where there is none, and along axes that do not wrap): the
+    /// solver refuses less than its kernel's support radius.
+    pub periodic_wall_gap: [f64; D],
     /// Lattice spacing Δx (m).
     pub particle_spacing: f64,
     /// Gravity (m/s²); the vertical axis is the last one.
@@ -81,18 +89,20 @@ pub struct SceneBuilder<const D: usize, E, R> {
     spacing: f64,
     domain_min: SVector<f64, D>,
     domain_max: SVector<f64, D>,
-    periodic_x: bool,
+    periodic: [bool; D],
     gravity: SVector<f64, D>,
     materials: Vec<Material<E, R>>,
     motions: Vec<LinearMotion<D>>,
     motion_names: Vec<String>,
     particles: Particles<D>,
     regions: Vec<Region<D>>,
-    /// The wall boxes and the particles each made (creation indices).
-    solids: Vec<(SolidBox<D>, std::ops::Range<usize>)>,
-    /// The polygons (2-D) and the particles each made, and whether they
+    /// The wall boxes, the particles each made (creation indices) and
+    /// their item names.
+    solids: Vec<(SolidBox<D>, std::ops::Range<usize>, String)>,
+    /// The polygons (2-D), the particles each made, whether they are walls
+    /// and their item names.
     /// are walls.
-    polygons: Vec<(Polygon, std::ops::Range<usize>, bool)>,
+    polygons: Vec<(Polygon, std::ops::Range<usize>, bool, String)>,
     memory_limit: MemoryLimit,
 }
 
@@ -131,7 +141,7 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
             spacing: particle_spacing,
             domain_min: lo,
             domain_max: hi,
-            periodic_x: false,
+            periodic: [false; D],
             gravity,
             materials: Vec::new(),
             motions: Vec::new(),
@@ -176,9 +186,19 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
         Ok(self)
     }
 
-    /// Makes x periodic with period `domain_max.x − domain_min.x`.
+    /// Makes x periodic with period `domain_max.x − domain_min.x` (or not):
+    /// the x entry of [`periodic`](Self::periodic).
     pub fn periodic_x(&mut self, periodic: bool) -> &mut Self {
-        self.periodic_x = periodic;
+        self.periodic[0] = periodic;
+        self
+    }
+
+    /// Makes each axis `d` with `periodic[d]` periodic, with period
+    /// `domain_max[d] − domain_min[d]`, and the others not. A periodic axis
+    /// must be at least 3 support radii long, and walls near its faces
+    /// must span the whole period along it (see [`build`](Self::build)).
+    pub fn periodic(&mut self, periodic: [bool; D]) -> &mut Self {
+        self.periodic = periodic;
         self
     }
 
@@ -226,21 +246,11 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
     /// phases). Boundary particles take the pressure extrapolated from the
     /// fluid around them, `p_w = Σ W (p_b + ρ_b |g| (z_b − z_w)) / Σ W`.
     pub fn build(self) -> Result<Scene<D, E, R>, SceneError> {
-        let mut particles = self.particles;
-        if !particles.kind.iter().any(|k| k.is_fluid()) {
+        if !self.particles.kind.iter().any(|k| k.is_fluid()) {
             return Err(SceneError::NoFluid);
         }
-        if self.periodic_x {
-            // Checked against the smallest sensible support (2 Δx); the
-            // solver re-checks with the kernel's support radius.
-            let len = self.domain_max[0] - self.domain_min[0];
-            if len < 6.0 * self.spacing {
-                return Err(SceneError::PeriodicTooShort {
-                    length: len,
-                    min: 6.0 * self.spacing,
-                });
-            }
-        }
+        let periodic_wall_gap = self.check_periodic()?;
+        let mut particles = self.particles;
         let n = particles.len();
         let z = D - 1;
         let g = self.gravity[z].abs();
@@ -306,11 +316,12 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
             value: dx,
         })?;
         let support = kernel.support_radius();
-        let mut grid = crate::grid::NeighbourGrid::new(
+        let mut grid = crate::grid::NeighbourGrid::with_periodic(
             self.domain_min,
             self.domain_max,
             support,
-            self.periodic_x,
+            self.periodic,
+            D - 1,
         );
         grid.build(&particles.position)
             .map_err(|e| SceneError::OutsideDomain {
@@ -345,12 +356,12 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
         // Wall-face geometry (see `wall_geometry`): the ghost of each
         // boundary particle; ties between opposite faces go to the side with
         // more fluid within the support of the builder's kernel.
-        let boxes: Vec<SolidBox<D>> = self.solids.iter().map(|(b, _)| *b).collect();
+        let boxes: Vec<SolidBox<D>> = self.solids.iter().map(|(b, _, _)| *b).collect();
         let walls: Vec<(SVector<f64, D>, usize)> = self
             .solids
             .iter()
             .enumerate()
-            .flat_map(|(j, (_, range))| range.clone().map(move |i| (i, j)))
+            .flat_map(|(j, (_, range, _))| range.clone().map(move |i| (i, j)))
             .map(|(i, j)| (particles.position[i], j))
             .collect();
         let fluid_near = |point: &SVector<f64, D>| {
@@ -365,20 +376,20 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
             &boxes,
             (self.domain_min, self.domain_max),
             dx,
-            self.periodic_x,
+            self.periodic,
             fluid_near,
         );
         let mut wall_ghost = vec![SVector::zeros(); n];
         for (i, off) in self
             .solids
             .iter()
-            .flat_map(|(_, range)| range.clone())
+            .flat_map(|(_, range, _)| range.clone())
             .zip(offsets)
         {
             wall_ghost[i] = off;
         }
         // Polygon walls: the mirror image through the nearest boundary point.
-        for (poly, range, wall) in &self.polygons {
+        for (poly, range, wall, _) in &self.polygons {
             if *wall {
                 for i in range.clone() {
                     let p = particles.position[i];
@@ -396,7 +407,8 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
             motion_names: self.motion_names,
             domain_min: self.domain_min,
             domain_max: self.domain_max,
-            periodic_x: self.periodic_x,
+            periodic: self.periodic,
+            periodic_wall_gap,
             particle_spacing: dx,
             gravity: self.gravity,
         })

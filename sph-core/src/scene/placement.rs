@@ -202,7 +202,7 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
             let polygon_particles: Vec<usize> = self
                 .polygons
                 .iter()
-                .flat_map(|(_, r, _)| r.clone())
+                .flat_map(|(_, r, _, _)| r.clone())
                 .collect();
             self.check_clearance(item, &pts, &polygon_particles)?;
         }
@@ -216,6 +216,7 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
                     (kind == ParticleKind::MovingWall).then_some(motion),
                 ),
                 first..first + pts.len(),
+                item.to_string(),
             ));
         }
         for p in &pts {

@@ -91,7 +91,7 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
     ) -> Result<usize, SceneError> {
         let (poly, pts, ph) = self.polygon_points(name, phase, vertices, f64::INFINITY)?;
         let rm = self.particle_mass(phase)?;
-        self.push_polygon(poly, &pts, rm, ph, false);
+        self.push_polygon(name, poly, &pts, rm, ph, false);
         Ok(pts.len())
     }
 
@@ -111,12 +111,13 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
         let depth = layers as f64 * self.spacing;
         let (poly, pts, ph) = self.polygon_points(name, phase, vertices, depth)?;
         let rm = self.particle_mass(phase)?;
-        self.push_polygon(poly, &pts, rm, ph, true);
+        self.push_polygon(name, poly, &pts, rm, ph, true);
         Ok(pts.len())
     }
 
     fn push_polygon(
         &mut self,
+        name: &str,
         poly: Polygon,
         pts: &[SVector<f64, D>],
         (rho0, mass): (f64, f64),
@@ -132,6 +133,6 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
         for p in pts {
             self.particles.push(*p, rho0, mass, ph, kind, NO_MOTION);
         }
-        self.polygons.push((poly, first..first + pts.len(), wall));
+        self.polygons.push((poly, first..first + pts.len(), wall, name.to_string()));
     }
 }

@@ -117,7 +117,7 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
     }
 
     fn last_solid_wet(&mut self, wet: [[bool; 2]; D]) {
-        if let Some((b, _)) = self.solids.last_mut() {
+        if let Some((b, _, _)) = self.solids.last_mut() {
             b.wet = wet;
         }
     }

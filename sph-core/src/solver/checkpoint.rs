@@ -96,7 +96,13 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             self.spacing,
             self.domain_min.as_slice(),
             self.domain_max.as_slice(),
-            self.periodic_x,
+            // A periodic x alone keeps the fingerprint it had before any
+            // axis could be periodic (its checkpoints still resume).
+            if self.periodic[1..].iter().any(|&p| p) {
+                format!("{:?}", self.periodic)
+            } else {
+                self.periodic[0].to_string()
+            },
             self.gravity.as_slice(),
             self.materials,
             self.motions,

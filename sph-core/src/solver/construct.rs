@@ -67,16 +67,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
                 value: kernel.smoothing_length(),
             });
         }
-        if scene.periodic_x {
-            let len = scene.domain_max[0] - scene.domain_min[0];
-            if len < 3.0 * support {
-                return Err(SolverError::InvalidConfig {
-                    name: "periodic length",
-                    requirement: "at least 3 kernel support radii (m)",
-                    value: len,
-                });
-            }
-        }
+        check_periodic(&scene, support)?;
         // Size before allocation: the grid's cells for this kernel, the
         // overburden columns and the per-particle arrays against the limit.
         let n = scene.particles.len();
@@ -165,15 +156,21 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             .any(|m| m.rheology.max_viscosity() > 0.0);
         // The sweep's bands cut the axis the fluid spans the most cells of
         // (3-D; see the grid's module doc).
-        let slow = NeighbourGrid::widest_axis(&fluid_lo, &fluid_hi, support);
+        let mut slow = NeighbourGrid::widest_axis(&fluid_lo, &fluid_hi, support);
+        if scene.periodic[slow] {
+            // A periodic bands' axis makes one band: cut another if any.
+            if let Some(d) = (0..D).rev().find(|&d| !scene.periodic[d]) {
+                slow = d;
+            }
+        }
         let mut s = Self {
             kernel,
             grid: {
-                let mut g = NeighbourGrid::with_slow_axis(
+                let mut g = NeighbourGrid::with_periodic(
                     scene.domain_min,
                     scene.domain_max,
                     support,
-                    scene.periodic_x,
+                    scene.periodic,
                     slow,
                 );
                 g.set_band_layers(config.band_layers_for(g.layers_spanned(&fluid_lo, &fluid_hi)));
@@ -192,7 +189,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             filter: Box::new(NoFilter),
             domain_min: scene.domain_min,
             domain_max: scene.domain_max,
-            periodic_x: scene.periodic_x,
+            periodic: scene.periodic,
             spacing: scene.particle_spacing,
             gravity: scene.gravity,
             phases,
@@ -397,4 +394,43 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         self.set_fixed_viscosity();
         Ok(())
     }
+}
+
+/// Names of the per-axis refusals (`&'static str` for `InvalidConfig`).
+const PERIODIC_LENGTH: [&str; 3] = [
+    "periodic length along x",
+    "periodic length along y",
+    "periodic length along z",
+];
+const PERIODIC_WALL_GAP: [&str; 3] = [
+    "periodic wall gap along x",
+    "periodic wall gap along y",
+    "periodic wall gap along z",
+];
+
+/// Refuses a periodic axis shorter than 3 support radii (the grid then
+/// holds a cell twice in a particle's block) and one that a wall comes
+/// within a support radius of without going on across it (its particles
+/// would act through the periodic face on the fluid of the other side;
+/// [`Scene::periodic_wall_gap`]).
+fn check_periodic<E, R, const D: usize>(scene: &Scene<D, E, R>, support: f64) -> Result<(), SolverError> {
+    for d in (0..D).filter(|&d| scene.periodic[d]) {
+        let len = scene.domain_max[d] - scene.domain_min[d];
+        if len < 3.0 * support {
+            return Err(SolverError::InvalidConfig {
+                name: PERIODIC_LENGTH[d.min(2)],
+                requirement: "at least 3 kernel support radii (m)",
+                value: len,
+            });
+        }
+        let gap = scene.periodic_wall_gap[d];
+        if gap < support {
+            return Err(SolverError::InvalidConfig {
+                name: PERIODIC_WALL_GAP[d.min(2)],
+                requirement: "at least one kernel support radius from the periodic faces to a wall that does not go on across them (m)",
+                value: gap,
+            });
+        }
+    }
+    Ok(())
 }

@@ -156,7 +156,8 @@ pub struct Solver<K, E, R, const D: usize> {
     columns: Columns<D>,
     domain_min: SVector<f64, D>,
     domain_max: SVector<f64, D>,
-    periodic_x: bool,
+    /// Periodic along each axis (period `domain_max − domain_min`).
+    periodic: [bool; D],
     spacing: f64,
     gravity: SVector<f64, D>,
     phases: PhaseTable,

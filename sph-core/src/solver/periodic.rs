@@ -1,5 +1,5 @@
-//! The periodic wrap of positions along x into `[x_min, x_max)`. Writes
-//! positions only: one given, or the half state's.
+//! The periodic wrap of positions into `[min, max)` along each periodic
+//! axis. Writes positions only: one given, or the half state's.
 
 use super::Solver;
 use nalgebra::SVector;
@@ -8,26 +8,55 @@ use sph_kernels::Kernel;
 use sph_rheology::Rheology;
 
 impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
-    pub(super) fn wrap(&self, x: &mut SVector<f64, D>) {
-        wrap_x(x, self.domain_min[0], self.domain_max[0]);
+    /// Whether any axis is periodic.
+    pub(super) fn any_periodic(&self) -> bool {
+        self.periodic.iter().any(|&p| p)
+    }
+
+    /// The periodic box of the wrap, `None` without a periodic axis.
+    pub(super) fn period_box(&self) -> Option<PeriodBox<D>> {
+        self.any_periodic().then_some(PeriodBox {
+            periodic: self.periodic,
+            lo: self.domain_min,
+            hi: self.domain_max,
+        })
     }
 
     pub(super) fn wrap_periodic_half(&mut self) {
-        if self.periodic_x {
-            let mut pos = std::mem::take(&mut self.half.position);
-            pos.iter_mut().for_each(|x| self.wrap(x));
-            self.half.position = pos;
+        if let Some(b) = self.period_box() {
+            self.half.position.iter_mut().for_each(|x| b.wrap(x));
         }
     }
 }
 
-/// Wraps `x` into `[lo, hi)` along the periodic x axis.
+/// The periodic axes of the domain `[lo, hi]` (m).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct PeriodBox<const D: usize> {
+    pub periodic: [bool; D],
+    pub lo: SVector<f64, D>,
+    pub hi: SVector<f64, D>,
+}
+
+impl<const D: usize> PeriodBox<D> {
+    /// Wraps `x` into `[lo, hi)` along every periodic axis (one period at
+    /// most: a particle moves less than a support radius in a step).
+    #[inline(always)]
+    pub fn wrap(&self, x: &mut SVector<f64, D>) {
+        for d in 0..D {
+            if self.periodic[d] {
+                wrap_axis(x, d, self.lo[d], self.hi[d]);
+            }
+        }
+    }
+}
+
+/// Wraps `x[d]` into `[lo, hi)`.
 #[inline(always)]
-pub(super) fn wrap_x<const D: usize>(x: &mut SVector<f64, D>, lo: f64, hi: f64) {
+fn wrap_axis<const D: usize>(x: &mut SVector<f64, D>, d: usize, lo: f64, hi: f64) {
     let len = hi - lo;
-    if x[0] < lo {
-        x[0] += len;
-    } else if x[0] >= hi {
-        x[0] -= len;
+    if x[d] < lo {
+        x[d] += len;
+    } else if x[d] >= hi {
+        x[d] -= len;
     }
 }

@@ -15,10 +15,8 @@ use sph_rheology::Rheology;
 
 impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
     pub(super) fn validate_next(&mut self) -> Result<(), SolverError> {
-        if self.periodic_x {
-            let mut pos = std::mem::take(&mut self.next.position);
-            pos.iter_mut().for_each(|x| self.wrap(x));
-            self.next.position = pos;
+        if let Some(b) = self.period_box() {
+            self.next.position.iter_mut().for_each(|x| b.wrap(x));
         }
         let p = &self.particles;
         let next = &self.next;

@@ -1,8 +1,7 @@
 //! Leap-frog Verlet with a periodic Euler step: the next state from the
-//! current rates, wrapped along a periodic x and checked in the same pass.
+//! current rates, wrapped along the periodic axes and checked in the same pass.
 //! Reads the particles and the rates; writes only the next state.
 
-use super::periodic::wrap_x;
 use super::validate::StateCheck;
 use super::wall_motion::boundary_state;
 use super::Solver;
@@ -30,9 +29,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             lo: self.domain_min,
             hi: self.domain_max,
         };
-        let period = self
-            .periodic_x
-            .then_some((self.domain_min[0], self.domain_max[0]));
+        let period = self.period_box();
         let next = &mut self.next;
         let len = part_len(p.len());
         let parts = next
@@ -68,8 +65,8 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
                 if !p.kind[i].is_fluid() {
                     *rho = rho.max(rho0[p.phase[i] as usize]);
                 }
-                if let Some((lo, hi)) = period {
-                    wrap_x(x, lo, hi);
+                if let Some(b) = &period {
+                    b.wrap(x);
                 }
                 if bad.is_none() && !check.ok(x, v, *rho, p.phase[i]) {
                     bad = Some(i);

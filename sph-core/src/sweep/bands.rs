@@ -48,14 +48,16 @@ pub(crate) fn plan_bands<'t, const D: usize>(
     bands: &mut [Vec<Band>; MAX_COLOURS],
     band_ns: &'t mut Vec<AtomicU64>,
 ) -> Timing<'t> {
-    // One band (one task) in 1-D, where a periodic x wraps the slowest axis.
+    // One band (one task) where the slowest axis is periodic (its last
+    // layers' forward pairs reach its first ones), as in 1-D.
+    let one_band = D == 1 || grid.wraps_slowest();
     let layers = grid.layers();
-    let band_layers = if D == 1 {
+    let band_layers = if one_band {
         layers.max(1)
     } else {
         grid.band_layers()
     };
-    let colours = if D == 1 {
+    let colours = if one_band {
         1
     } else {
         1 + REACH.div_ceil(band_layers)

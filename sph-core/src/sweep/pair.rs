@@ -139,12 +139,15 @@ fn pair_sums<
         if !fa && p.fluid.dry(k0, k1) {
             continue;
         }
+        // The run's periodic image along y and z moves x_a, along x each
+        // pair's r_ab (see `grid::Shift`).
+        let origin = shift.origin(&pos_a);
         let mut k = k0;
         while k < k1 {
             let rem = k1 - k;
             let i = k - base;
             let full = rem >= lanes || i + lanes <= o.drho.len();
-            let (r, r2, mut active) = L::separation(p, &pos_a, k, rem, shift, support2);
+            let (r, r2, mut active) = L::separation(p, &origin, k, rem, shift.x(), support2);
             let tag_b = L::load(p.tag, k);
             let fb = tag_b.simd_ge(zero);
             if !fa {

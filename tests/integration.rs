@@ -9,6 +9,7 @@ mod dam_break;
 mod dam_break_bed;
 mod failure;
 mod granular;
+mod periodic;
 mod guards;
 mod hydrostatic;
 mod pictures;

@@ -224,7 +224,7 @@ mod tests {
     fn ghost(p: [f64; 2], own: usize, boxes: &[SolidBox<2>]) -> Vector2<f64> {
         let domain = (Vector2::new(-0.5, -0.5), Vector2::new(1.5, 1.5));
         let rb = Vector2::from(p);
-        rb + ghost_offsets(&[(rb, own)], boxes, domain, 0.1, false, |_| 0)[0]
+        rb + ghost_offsets(&[(rb, own)], boxes, domain, 0.1, [false; 2], |_| 0)[0]
     }
 
     fn close(a: Vector2<f64>, b: [f64; 2]) -> bool {
@@ -276,10 +276,10 @@ mod tests {
         let domain = (Vector2::new(-0.5, -0.5), Vector2::new(1.5, 1.5));
         let rb = Vector2::new(0.55, 0.5);
         let wet_right = |p: &Vector2<f64>| usize::from(p[0] > 0.55);
-        let g = rb + ghost_offsets(&[(rb, 0)], &b, domain, 0.1, false, wet_right)[0];
+        let g = rb + ghost_offsets(&[(rb, 0)], &b, domain, 0.1, [false; 2], wet_right)[0];
         assert!(close(g, [0.85, 0.5]));
         let wet_left = |p: &Vector2<f64>| usize::from(p[0] < 0.55);
-        let g = rb + ghost_offsets(&[(rb, 0)], &b, domain, 0.1, false, wet_left)[0];
+        let g = rb + ghost_offsets(&[(rb, 0)], &b, domain, 0.1, [false; 2], wet_left)[0];
         assert!(close(g, [0.25, 0.5]));
     }
 }

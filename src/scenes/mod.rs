@@ -11,6 +11,7 @@ mod granular_column;
 mod inclined_layer;
 mod lobovsky;
 mod spheric_test2;
+mod taylor_green;
 mod two_fluids;
 
 pub use benchmarks::{Channel, ChannelDrive, HydrostaticTank, MartinMoyce, TwoLayerTank, G};
@@ -23,6 +24,7 @@ pub use granular_column::{ColumnSolver, Deposit, GranularColumn};
 pub use inclined_layer::InclinedLayer;
 pub use lobovsky::Lobovsky;
 pub use spheric_test2::SphericTest2;
+pub use taylor_green::TaylorGreen;
 pub use two_fluids::{Contents, Difference, FluidGauges, GaugeTrace, Separation, TwoFluidsWall};
 
 use crate::output::ColourBy;

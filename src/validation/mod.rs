@@ -18,7 +18,8 @@
 //!
 //! The cases: `hydrostatic`, `poiseuille`, `couette`,
 //! `bingham_poiseuille`, `martin_moyce`, `stoker_wet_bed`,
-//! `lobovsky_sensor1`, `bingham_runout` and `stability`. The solvers step
+//! `lobovsky_sensor1`, `bingham_runout`, `granular_slope`,
+//! `granular_collapse`, `taylor_green` and `stability`. The solvers step
 //! on rayon's global pool; progress goes to stdout.
 //!
 //! The `validate` example writes it:
@@ -37,6 +38,7 @@ mod lobovsky;
 mod martin_moyce;
 mod stability;
 mod stoker;
+mod taylor_green;
 
 use crate::core::{BoundaryModel, Precision, Scene, Slip, Solver, SolverConfig, SolverError};
 use crate::eos::Tait;
@@ -183,7 +185,7 @@ fn order(rows: &[&Row]) -> Option<f64> {
 }
 
 /// The case names, in the report's order (for [`ValidationOptions::only`]).
-pub const CASES: [&str; 11] = [
+pub const CASES: [&str; 12] = [
     "hydrostatic",
     "poiseuille",
     "couette",
@@ -194,6 +196,7 @@ pub const CASES: [&str; 11] = [
     "bingham_runout",
     "granular_slope",
     "granular_collapse",
+    "taylor_green",
     "stability",
 ];
 
@@ -268,6 +271,9 @@ fn cases_and_files(
     }
     if want("granular_collapse") {
         cases.push(granular::granular_collapse(q, &mut notes)?);
+    }
+    if want("taylor_green") {
+        cases.push(taylor_green::taylor_green(q, &mut notes)?);
     }
 
     let mut csv = String::from(

@@ -95,6 +95,48 @@ proptest! {
 }
 
 proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+    /// Periodic along any set of axes (y alone, x and y, all three) and
+    /// any slowest axis: the pairs, and each pair once in the forward runs,
+    /// against the nearest-image brute force.
+    #[test]
+    fn grid_matches_brute_force_any_periodic_axes(
+        pts in prop::collection::vec((0.0f64..0.5, 0.0f64..0.4, 0.0f64..0.3), 1..200),
+        support in 0.05f64..0.1,
+        periodic in prop::array::uniform3(any::<bool>()),
+        slow in 0usize..3,
+    ) {
+        let hi = Vector3::new(0.5, 0.4, 0.3);
+        let pos: Vec<_> = pts.iter().map(|&(x, y, z)| Vector3::new(x, y, z)).collect();
+        let mut g = NeighbourGrid::with_periodic(Vector3::zeros(), hi, support, periodic, slow);
+        g.build(&pos).unwrap();
+        let periods: [Option<f64>; 3] = std::array::from_fn(|d| periodic[d].then_some(hi[d]));
+        let mut bf = brute_force_pairs_periodic(&pos, support, periods);
+        bf.sort();
+        prop_assert_eq!(grid_pairs(&g, &pos), bf.clone());
+        prop_assert_eq!(forward_pairs(&g, &pos), bf);
+    }
+
+    #[test]
+    fn grid_matches_brute_force_periodic_2d(
+        pts in prop::collection::vec((0.0f64..1.0, 0.0f64..0.6), 1..300),
+        support in 0.05f64..0.2,
+        periodic in prop::array::uniform2(any::<bool>()),
+    ) {
+        let hi = Vector2::new(1.0, 0.6);
+        let pos: Vec<_> = pts.iter().map(|&(x, y)| Vector2::new(x, y)).collect();
+        let mut g = NeighbourGrid::with_periodic(Vector2::zeros(), hi, support, periodic, 1);
+        g.build(&pos).unwrap();
+        prop_assert_eq!(g.wraps_slowest(), periodic[1]);
+        let periods: [Option<f64>; 2] = std::array::from_fn(|d| periodic[d].then_some(hi[d]));
+        let mut bf = brute_force_pairs_periodic(&pos, support, periods);
+        bf.sort();
+        prop_assert_eq!(grid_pairs(&g, &pos), bf.clone());
+        prop_assert_eq!(forward_pairs(&g, &pos), bf);
+    }
+}
+
+proptest! {
     #![proptest_config(ProptestConfig::with_cases(32))]
     /// A first build (the counting sort) equals a stable comparison sort by cell,
     /// `rank` is its inverse and every cell range holds its particles.

@@ -186,11 +186,7 @@ fn taylor_green_kinetic_energy_decays_at_the_viscous_rate() {
     );
 }
 
-fn water_builder(
-    dx: f64,
-    lo: [f64; 2],
-    hi: [f64; 2],
-) -> (SceneBuilder<2, Tait, Newtonian>, usize) {
+fn water_builder(dx: f64, lo: [f64; 2], hi: [f64; 2]) -> (SceneBuilder<2, Tait, Newtonian>, usize) {
     let mut b = SceneBuilder::<2, Tait, Newtonian>::new(dx, lo, hi).unwrap();
     let water = b
         .add_material(Material::new(

@@ -592,6 +592,22 @@ fn malformed_files_are_refused_with_the_place_named() {
             vec!["bingham and viscoplastic"],
         ),
         (
+            "periodic axis unknown",
+            BASE.replace("spacing = 0.01", "spacing = 0.01\nperiodic = [\"w\"]"),
+            vec!["scene.periodic", "\"w\""],
+        ),
+        (
+            "periodic axis the dimension lacks",
+            BASE.replace("spacing = 0.01", "spacing = 0.01\nperiodic = [\"x\", \"z\"]"),
+            vec!["scene.periodic", "\"z\"", "2-D"],
+        ),
+        (
+            "periodic y across the tank's floor",
+            BASE.replace("spacing = 0.01", "spacing = 0.01\nperiodic = [\"y\"]")
+                .replace("min = [-0.05, -0.05]", "min = [-0.05, -0.03]"),
+            vec!["tank floor", "along y"],
+        ),
+        (
             "unknown key, misspelt",
             BASE.replace("spacing = 0.01", "spacng = 0.01"),
             vec!["line 4", "spacng", "did you mean `spacing`?"],

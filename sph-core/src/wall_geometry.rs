@@ -116,9 +116,8 @@ pub(crate) fn ghost_offsets<const D: usize>(
                                 out[d] += eps * off.signum();
                             }
                         }
-                        let in_domain = (0..D).all(|d| {
-                            periodic[d] || (out[d] > dlo[d] && out[d] < dhi[d])
-                        });
+                        let in_domain =
+                            (0..D).all(|d| periodic[d] || (out[d] > dlo[d] && out[d] < dhi[d]));
                         if !in_domain {
                             continue;
                         }

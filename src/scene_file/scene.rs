@@ -55,11 +55,9 @@ impl Case<'_> {
                 "x" => 0,
                 "y" => 1,
                 "z" => 2,
-                _ => {
-                    return Err(self.err(format!(
-                        "scene.periodic: no axis named {name:?} (the axes are \"x\", \"y\" and \"z\")"
-                    )))
-                }
+                _ => return Err(self.err(format!(
+                    "scene.periodic: no axis named {name:?} (the axes are \"x\", \"y\" and \"z\")"
+                ))),
             };
             if d >= D {
                 return Err(self.err(format!(

@@ -109,10 +109,7 @@ pub(super) fn taylor_green(quick: bool, notes: &mut String) -> Result<Case, BoxE
             )?;
             let d = run_decay(&mut s, &series, t_end);
             let err = d.l2();
-            let rate = d
-                .ratios
-                .get(1)
-                .map_or(f64::NAN, |&(t, e, _)| -e.ln() / t);
+            let rate = d.ratios.get(1).map_or(f64::NAN, |&(t, e, _)| -e.ln() / t);
             let exact_rate = -tg.energy_ratio(0.1).ln() / 0.1;
             let &(t_last, e_last, a_last) = d.ratios.last().expect("t = 0");
             let _ = writeln!(

@@ -59,9 +59,7 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
                 .iter()
                 .filter(|(_, _, wall, _)| *wall)
                 .map(|(_, range, _, name)| (gap_of(range.clone()), name.as_str()));
-            let nearest = boxes
-                .chain(polygons)
-                .min_by(|a, b| a.0.total_cmp(&b.0));
+            let nearest = boxes.chain(polygons).min_by(|a, b| a.0.total_cmp(&b.0));
             if let Some((gap, item)) = nearest {
                 if gap < min_support {
                     return Err(SceneError::WallAcrossPeriodic {

@@ -133,6 +133,7 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
         for p in pts {
             self.particles.push(*p, rho0, mass, ph, kind, NO_MOTION);
         }
-        self.polygons.push((poly, first..first + pts.len(), wall, name.to_string()));
+        self.polygons
+            .push((poly, first..first + pts.len(), wall, name.to_string()));
     }
 }

@@ -413,7 +413,10 @@ const PERIODIC_WALL_GAP: [&str; 3] = [
 /// within a support radius of without going on across it (its particles
 /// would act through the periodic face on the fluid of the other side;
 /// [`Scene::periodic_wall_gap`]).
-fn check_periodic<E, R, const D: usize>(scene: &Scene<D, E, R>, support: f64) -> Result<(), SolverError> {
+fn check_periodic<E, R, const D: usize>(
+    scene: &Scene<D, E, R>,
+    support: f64,
+) -> Result<(), SolverError> {
     for d in (0..D).filter(|&d| scene.periodic[d]) {
         let len = scene.domain_max[d] - scene.domain_min[d];
         if len < 3.0 * support {

@@ -55,9 +55,11 @@ impl Case<'_> {
                 "x" => 0,
                 "y" => 1,
                 "z" => 2,
-                _ => return Err(self.err(format!(
+                _ => {
+                    return Err(self.err(format!(
                     "scene.periodic: no axis named {name:?} (the axes are \"x\", \"y\" and \"z\")"
-                ))),
+                )))
+                }
             };
             if d >= D {
                 return Err(self.err(format!(

@@ -74,7 +74,7 @@ pub(crate) fn ghost_offsets<const D: usize>(
     boxes: &[SolidBox<D>],
     domain: (SVector<f64, D>, SVector<f64, D>),
     spacing: f64,
-    periodic_x: bool,
+    periodic: [bool; D],
     fluid_near: impl Fn(&SVector<f64, D>) -> usize,
 ) -> Vec<SVector<f64, D>> {
     let eps = 1e-6 * spacing;
@@ -97,11 +97,11 @@ pub(crate) fn ghost_offsets<const D: usize>(
                             q[d] = q[d].clamp(bx.lo[d], bx.hi[d]);
                         }
                         q[axis] = if side == 0 { bx.lo[axis] } else { bx.hi[axis] };
-                        // Along a periodic x the domain's ends are no faces:
-                        // the box goes on past them.
-                        if axis == 0
-                            && periodic_x
-                            && ((q[0] - dlo[0]).abs() < eps || (q[0] - dhi[0]).abs() < eps)
+                        // Along a periodic axis the domain's ends are no
+                        // faces: the box goes on past them.
+                        if periodic[axis]
+                            && ((q[axis] - dlo[axis]).abs() < eps
+                                || (q[axis] - dhi[axis]).abs() < eps)
                         {
                             continue;
                         }
@@ -116,9 +116,8 @@ pub(crate) fn ghost_offsets<const D: usize>(
                                 out[d] += eps * off.signum();
                             }
                         }
-                        let in_domain = (0..D).all(|d| {
-                            (d == 0 && periodic_x) || (out[d] > dlo[d] && out[d] < dhi[d])
-                        });
+                        let in_domain =
+                            (0..D).all(|d| periodic[d] || (out[d] > dlo[d] && out[d] < dhi[d]));
                         if !in_domain {
                             continue;
                         }
@@ -224,7 +223,7 @@ mod tests {
     fn ghost(p: [f64; 2], own: usize, boxes: &[SolidBox<2>]) -> Vector2<f64> {
         let domain = (Vector2::new(-0.5, -0.5), Vector2::new(1.5, 1.5));
         let rb = Vector2::from(p);
-        rb + ghost_offsets(&[(rb, own)], boxes, domain, 0.1, false, |_| 0)[0]
+        rb + ghost_offsets(&[(rb, own)], boxes, domain, 0.1, [false; 2], |_| 0)[0]
     }
 
     fn close(a: Vector2<f64>, b: [f64; 2]) -> bool {
@@ -276,10 +275,10 @@ mod tests {
         let domain = (Vector2::new(-0.5, -0.5), Vector2::new(1.5, 1.5));
         let rb = Vector2::new(0.55, 0.5);
         let wet_right = |p: &Vector2<f64>| usize::from(p[0] > 0.55);
-        let g = rb + ghost_offsets(&[(rb, 0)], &b, domain, 0.1, false, wet_right)[0];
+        let g = rb + ghost_offsets(&[(rb, 0)], &b, domain, 0.1, [false; 2], wet_right)[0];
         assert!(close(g, [0.85, 0.5]));
         let wet_left = |p: &Vector2<f64>| usize::from(p[0] < 0.55);
-        let g = rb + ghost_offsets(&[(rb, 0)], &b, domain, 0.1, false, wet_left)[0];
+        let g = rb + ghost_offsets(&[(rb, 0)], &b, domain, 0.1, [false; 2], wet_left)[0];
         assert!(close(g, [0.25, 0.5]));
     }
 }

@@ -103,9 +103,13 @@ pub struct SceneSection {
     /// Gravity (m/s²; default −9.81 along the last axis).
     #[serde(default)]
     pub gravity: Option<Vec<Num>>,
-    /// Periodic along x.
+    /// Periodic along x (the same as `"x"` in `periodic`).
     #[serde(default)]
     pub periodic_x: bool,
+    /// The periodic axes, by name: `["x"]`, `["x", "y"]`, … (none by
+    /// default).
+    #[serde(default)]
+    pub periodic: Vec<String>,
     /// Particle masses: `"tiled"` (default, `m = ρ Δx^D` with the
     /// hydrostatic initial density, so the volumes tile the lattice) or
     /// `"rest"` (`m = ρ0 Δx^D`, as DualSPHysics sets them).
@@ -447,6 +451,7 @@ const KEYS: &[&str] = &[
     "domain",
     "gravity",
     "periodic_x",
+    "periodic",
     "particle_mass",
     "min",
     "max",

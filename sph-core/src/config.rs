@@ -206,6 +206,63 @@ pub enum CellOrder {
     Id,
 }
 
+/// What a fluid particle that leaves the domain (crosses a face of a
+/// non-periodic axis) does to the run. Boundary particles never leave: a
+/// wall outside the domain always stops the run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum LeavePolicy {
+    /// The run stops with [`SolverError::LeftDomain`], the state before
+    /// the step kept (the behaviour before the option).
+    Stop,
+    /// The particle is taken out between two steps: at the end of the
+    /// step in which its position (or, under the Symplectic scheme, its
+    /// half-step position) left the domain, in storage order, ids of the
+    /// others unchanged. Its count and mass are kept per phase
+    /// ([`Solver::removed`](crate::Solver::removed)), and the run stops
+    /// with [`SolverError::RemovedMassLimit`] before the step whose
+    /// removals would take a phase's removed mass above
+    /// `max_removed_fraction` of its initial fluid mass. The default,
+    /// with 1 %: one droplet above an open tank should not end a run, and
+    /// a run that loses more than a percent of a fluid has lost the flow
+    /// it models (DualSPHysics excludes such particles and counts them the
+    /// same way, with no limit).
+    Remove {
+        /// The largest removed share of a phase's initial fluid mass, in
+        /// `[0, 1]` (0.01).
+        max_removed_fraction: f64,
+    },
+}
+
+impl Default for LeavePolicy {
+    fn default() -> Self {
+        Self::Remove {
+            max_removed_fraction: Self::DEFAULT_LIMIT,
+        }
+    }
+}
+
+impl LeavePolicy {
+    /// The default limit of [`Remove`](Self::Remove): 1 % of a phase's mass.
+    pub const DEFAULT_LIMIT: f64 = 0.01;
+
+    /// Parses `stop` or `remove` (with the default limit).
+    pub fn parse(s: &str) -> Option<Self> {
+        match s {
+            "stop" => Some(Self::Stop),
+            "remove" => Some(Self::default()),
+            _ => None,
+        }
+    }
+
+    /// The name [`parse`](Self::parse) reads.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Stop => "stop",
+            Self::Remove { .. } => "remove",
+        }
+    }
+}
+
 /// Numerical options of the solver. Physical parameters live in the
 /// materials; this holds what is numerics.
 #[derive(Debug, Clone, PartialEq)]
@@ -260,6 +317,12 @@ pub struct SolverConfig {
     /// sums, so the choice changes results in their last bits, never with
     /// the thread count.
     pub band_layers: Option<usize>,
+
+    // --- Particles that leave the domain ---
+    /// What a fluid particle that leaves the domain does to the run
+    /// ([`LeavePolicy::default`]: removed and counted, up to 1 % of a
+    /// phase's mass).
+    pub leave_domain: LeavePolicy,
 }
 
 impl Default for SolverConfig {
@@ -284,6 +347,7 @@ impl Default for SolverConfig {
             precision: Precision::F64,
             cell_order: CellOrder::Storage,
             band_layers: None,
+            leave_domain: LeavePolicy::default(),
         }
     }
 }
@@ -329,6 +393,18 @@ impl SolverConfig {
 
     /// Checks every option; names the first bad one.
     pub fn validate(&self) -> Result<(), SolverError> {
+        if let LeavePolicy::Remove {
+            max_removed_fraction: f,
+        } = self.leave_domain
+        {
+            if !(f.is_finite() && (0.0..=1.0).contains(&f)) {
+                return Err(bad(
+                    "removed_mass_limit",
+                    "in [0, 1] (a fraction of a phase's initial fluid mass)",
+                    f,
+                ));
+            }
+        }
         if let Some(n) = self.band_layers {
             if !(1..=2).contains(&n) {
                 return Err(bad("band_layers", "1 or 2", n as f64));

@@ -169,6 +169,26 @@ pub enum SolverError {
         /// Position (m).
         position: Vec<f64>,
     },
+    /// The fluid mass removed from a phase
+    /// ([`LeavePolicy::Remove`](crate::LeavePolicy::Remove)) would pass its
+    /// limit with this step's removals.
+    #[error("step {step}, t = {time:.6e} s: removed mass limit: {count} particles of phase {phase} out of the domain, {removed:.6e} kg ({share_percent:.4} % of the phase's mass) above its limit of {limit_percent} % (solver.removed_mass_limit); last good state kept")]
+    RemovedMassLimit {
+        /// Step number that failed.
+        step: u64,
+        /// Simulated time at the start of that step (s).
+        time: f64,
+        /// The phase.
+        phase: usize,
+        /// Particles of the phase removed, this step's included.
+        count: u64,
+        /// Their mass (kg; kg/m in 2-D).
+        removed: f64,
+        /// That mass in per cent of the phase's initial fluid mass.
+        share_percent: f64,
+        /// The limit (per cent).
+        limit_percent: f64,
+    },
     /// The implicit viscous step did not converge.
     #[error("step {step}, t = {time:.6e} s: the implicit viscous solve stopped after {iterations} iterations at relative residual {residual:.3e} (raise viscous_step.max_iterations or the tolerance, or reduce the time step); last good state kept")]
     ViscousSolve {

@@ -284,6 +284,9 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             evaluations_per_step: self.evaluations_per_step(),
             integrator: self.config().integrator,
             precision: self.config().precision,
+            removed_particles: self.removed().total_count(),
+            removed_mass: self.removed().total_mass(),
+            removed_share: self.removed().largest_share(),
         }
     }
 }
@@ -307,6 +310,13 @@ pub struct RunSummary {
     pub integrator: Integrator,
     /// The pair sweep's arithmetic (named in the line when `f32`).
     pub precision: Precision,
+    /// Fluid particles removed out of the domain
+    /// ([`Solver::removed`]).
+    pub removed_particles: u64,
+    /// Their mass (kg; kg/m in 2-D).
+    pub removed_mass: f64,
+    /// The largest share of a phase's initial fluid mass removed (0 to 1).
+    pub removed_share: f64,
 }
 
 impl RunSummary {
@@ -323,7 +333,7 @@ impl fmt::Display for RunSummary {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
-            "particles {}, steps {}, simulated {:.4} s, wall {:.2} s, {:.0} ns/particle/step ({}, {} force evaluations/step{}), threads {}",
+            "particles {}, steps {}, simulated {:.4} s, wall {:.2} s, {:.0} ns/particle/step ({}, {} force evaluations/step{}), threads {}, removed {} ({:.3e} kg, {:.4} % of a phase)",
             self.particles,
             self.steps,
             self.simulated_time,
@@ -339,7 +349,10 @@ impl fmt::Display for RunSummary {
                 Precision::F64 => "",
                 Precision::F32 => ", pair sweep in f32",
             },
-            self.threads
+            self.threads,
+            self.removed_particles,
+            self.removed_mass,
+            100.0 * self.removed_share,
         )
     }
 }
@@ -359,13 +372,16 @@ pub struct ProbeReadings {
 /// suffixed `_p<N>` when there is more than one phase), then
 /// `level_<x>_m` for every level probe ([`Solver::level_at`]), then
 /// `pressure_<x>_<y>_pa` for every wall pressure sensor
-/// ([`Solver::wall_pressure_at`]); each name is followed by the gauge's
-/// definition in parentheses.
+/// ([`Solver::wall_pressure_at`]), then (with
+/// [`with_removed_mass`](Self::with_removed_mass)) `removed_mass_kg` per
+/// phase; each name is followed by the gauge's definition in parentheses.
 pub struct GaugeWriter {
     out: BufWriter<File>,
     phases: usize,
     probes: Vec<Vec<f64>>,
     pressure_probes: Vec<Vec<f64>>,
+    /// Whether the removed-mass columns are written.
+    removed: bool,
 }
 
 impl GaugeWriter {
@@ -397,6 +413,20 @@ impl GaugeWriter {
         level_probes: &[Vec<f64>],
         pressure_probes: &[Vec<f64>],
     ) -> std::io::Result<Self> {
+        Self::with_removed_mass(path, phases, level_probes, pressure_probes, false)
+    }
+
+    /// As [`with_probes`](Self::with_probes), with `removed` one
+    /// `removed_mass_kg` column per phase last (suffixed `_p<N>` with more
+    /// than one phase): the fluid mass taken out of the domain so far
+    /// ([`Solver::removed`]; kg, kg/m in 2-D).
+    pub fn with_removed_mass(
+        path: &Path,
+        phases: usize,
+        level_probes: &[Vec<f64>],
+        pressure_probes: &[Vec<f64>],
+        removed: bool,
+    ) -> std::io::Result<Self> {
         if let Some(dir) = path.parent() {
             std::fs::create_dir_all(dir)?;
         }
@@ -427,12 +457,25 @@ impl GaugeWriter {
                 coords.join("_")
             ));
         }
+        if removed {
+            for p in 0..phases {
+                let sfx = if phases > 1 {
+                    format!("_p{p}")
+                } else {
+                    String::new()
+                };
+                header.push(format!(
+                    "removed_mass_kg{sfx} (fluid mass taken out of the domain so far)"
+                ));
+            }
+        }
         writeln!(out, "{}", header.join(","))?;
         Ok(Self {
             out,
             phases,
             probes: level_probes.to_vec(),
             pressure_probes: pressure_probes.to_vec(),
+            removed,
         })
     }
 
@@ -470,6 +513,12 @@ impl GaugeWriter {
             let pressure = solver.wall_pressure_at(&point_of(p));
             row.push(pressure.map_or(String::new(), |v| format!("{v:.6e}")));
             readings.pressures.push(pressure.unwrap_or(f64::NAN));
+        }
+        if self.removed {
+            let r = solver.removed();
+            for p in 0..self.phases {
+                row.push(format!("{:.9e}", r.mass.get(p).copied().unwrap_or(0.0)));
+            }
         }
         writeln!(self.out, "{}", row.join(","))?;
         Ok(readings)

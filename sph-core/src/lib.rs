@@ -59,8 +59,8 @@ mod sweep;
 mod wall_geometry;
 
 pub use config::{
-    BoundaryModel, CellOrder, Integrator, Precision, Slip, SolverConfig, ViscousForm, ViscousStep,
-    FEW_LAYERS, MAX_THREADS,
+    BoundaryModel, CellOrder, Integrator, LeavePolicy, Precision, Slip, SolverConfig, ViscousForm,
+    ViscousStep, FEW_LAYERS, MAX_THREADS,
 };
 pub use cost_log::{CostWindow, STEPS_PER_CHUNK};
 pub use error::{CheckpointError, SceneError, SolverError};
@@ -73,5 +73,8 @@ pub use mdbc::MdbcStats;
 pub use memory::{MemoryEstimate, MemoryLimit};
 pub use motion::LinearMotion;
 pub use particles::{ParticleKind, Particles, NO_MOTION};
-pub use scene::{Scene, SceneBuilder};
-pub use solver::{FilterStats, Rates, Solver, StepProfile, TimeStepLimits, CHECKPOINT_VERSION};
+pub use scene::{Scene, SceneBuilder, DEFAULT_ROOM_ABOVE};
+pub use solver::{
+    FilterStats, FirstRemoval, Rates, RemovedParticles, Solver, StepProfile, TimeStepLimits,
+    CHECKPOINT_VERSION,
+};

@@ -97,22 +97,30 @@ impl<const D: usize> Particles<D> {
     /// `order` must be a permutation of `0..len()`.
     pub fn permute(&mut self, order: &[u32]) {
         assert_eq!(order.len(), self.len(), "permutation length");
-        let mut sv = Vec::with_capacity(self.len());
-        permute_vec(&mut self.position, order, &mut sv);
-        permute_vec(&mut self.velocity, order, &mut sv);
-        permute_vec(&mut self.velocity_prev, order, &mut sv);
-        let mut sf = Vec::with_capacity(self.len());
-        permute_vec(&mut self.density, order, &mut sf);
-        permute_vec(&mut self.density_prev, order, &mut sf);
-        permute_vec(&mut self.mass, order, &mut sf);
-        let mut s8 = Vec::with_capacity(self.len());
-        permute_vec(&mut self.phase, order, &mut s8);
-        let mut sk = Vec::with_capacity(self.len());
-        permute_vec(&mut self.kind, order, &mut sk);
-        let mut s16 = Vec::with_capacity(self.len());
-        permute_vec(&mut self.motion, order, &mut s16);
-        let mut s32 = Vec::with_capacity(self.len());
-        permute_vec(&mut self.id, order, &mut s32);
+        self.select(order);
+    }
+
+    /// Keeps the particles `keep` (indices below `len()`, each at most
+    /// once), in that order: new index `i` holds old particle `keep[i]`.
+    /// Ids stay with their particles. [`permute`](Self::permute) is the
+    /// case that keeps them all.
+    pub fn select(&mut self, keep: &[u32]) {
+        let mut sv = Vec::with_capacity(keep.len());
+        permute_vec(&mut self.position, keep, &mut sv);
+        permute_vec(&mut self.velocity, keep, &mut sv);
+        permute_vec(&mut self.velocity_prev, keep, &mut sv);
+        let mut sf = Vec::with_capacity(keep.len());
+        permute_vec(&mut self.density, keep, &mut sf);
+        permute_vec(&mut self.density_prev, keep, &mut sf);
+        permute_vec(&mut self.mass, keep, &mut sf);
+        let mut s8 = Vec::with_capacity(keep.len());
+        permute_vec(&mut self.phase, keep, &mut s8);
+        let mut sk = Vec::with_capacity(keep.len());
+        permute_vec(&mut self.kind, keep, &mut sk);
+        let mut s16 = Vec::with_capacity(keep.len());
+        permute_vec(&mut self.motion, keep, &mut s16);
+        let mut s32 = Vec::with_capacity(keep.len());
+        permute_vec(&mut self.id, keep, &mut s32);
     }
 
     /// Bytes of per-particle storage held by these arrays.

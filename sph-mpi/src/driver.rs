@@ -6,8 +6,8 @@ use crate::record::{self, Set};
 use crate::slabs::Slabs;
 use nalgebra::SVector;
 use sph_core::{
-    BoundaryModel, CellOrder, DensityFilter, Integrator, Particles, PhaseGauges, Scene, Solver,
-    SolverConfig, ViscousStep,
+    BoundaryModel, CellOrder, DensityFilter, Integrator, LeavePolicy, Particles, PhaseGauges,
+    Scene, Solver, SolverConfig, ViscousStep,
 };
 use sph_eos::Eos;
 use sph_io::vtk::{write_pvtu, write_vtu, PointData, PvdSeries};
@@ -128,6 +128,13 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, C: Comm, const D: usize> Distributed<K, 
                 name: "viscous_step",
                 requirement: "Explicit (the implicit step solves one system over the domain)",
                 value: format!("{:?}", config.viscous_step),
+            });
+        }
+        if !matches!(config.leave_domain, LeavePolicy::Stop) {
+            return Err(DistributedError::Unsupported {
+                name: "leave_domain",
+                requirement: "Stop (removing particles is not distributed: a removal would have to agree across ranks)",
+                value: format!("{:?}", config.leave_domain),
             });
         }
         if !(options.imbalance.is_finite() && options.imbalance >= 0.0) {

@@ -80,6 +80,8 @@ fn config(integrator: Integrator, boundary: BoundaryModel) -> SolverConfig {
         boundary,
         density_diffusion: Some(0.1),
         threads: Some(1),
+        // Removal is not distributed (the driver refuses it).
+        leave_domain: sph_core::LeavePolicy::Stop,
         ..SolverConfig::default()
     }
 }

@@ -47,6 +47,11 @@ enum Command {
         /// checkpoint to resume from (as Ctrl-C does).
         #[arg(long, value_name = "SECONDS")]
         stop_at: Option<f64>,
+        /// What a fluid particle that leaves the domain does: `remove`
+        /// (counted, up to solver.removed_mass_limit of a phase's mass) or
+        /// `stop` (as `--set solver.leave_domain="…"`).
+        #[arg(long, value_name = "POLICY", value_parser = ["remove", "stop"])]
+        leave_domain: Option<String>,
     },
     /// Validates a scene file, prints its particle counts, first time step and an estimate of the run time.
     Check {
@@ -178,7 +183,12 @@ fn dispatch(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             out,
             threads,
             stop_at,
+            leave_domain,
         } => {
+            let mut sets = sets;
+            if let Some(policy) = leave_domain {
+                sets.push(format!("solver.leave_domain=\"{policy}\""));
+            }
             let (file, text) = SceneFile::load_effective(&scene, &sets)?;
             let folder = out.clone().unwrap_or_else(|| {
                 PathBuf::from(
@@ -209,6 +219,7 @@ fn dispatch(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             for (name, fluid, wall) in &r.particles {
                 println!("  material {name:?}: {fluid} fluid and {wall} boundary particles");
             }
+            println!("  domain {:?} to {:?} m", r.domain.0, r.domain.1);
             println!("  solver storage about {}", r.memory);
             println!(
                 "  first time step {:.3e} s, limited by the {} criterion",

@@ -36,7 +36,8 @@ mod groups;
 pub use groups::{BedArgs, ColumnArgs, ColumnRun, ProbeArgs};
 
 use crate::core::{
-    BoundaryModel, DensityFilter, Integrator, MemoryLimit, Mls, Precision, Shepard, SolverConfig,
+    BoundaryModel, DensityFilter, Integrator, LeavePolicy, MemoryLimit, Mls, Precision, Shepard,
+    SolverConfig,
 };
 use crate::runner::{GifOptions, Runner};
 use crate::threads::{init_global_pool, ThreadSetupError};
@@ -131,6 +132,10 @@ pub struct CommonArgs {
     /// integration stay `f64`).
     #[arg(long)]
     pub f32: bool,
+    /// What a fluid particle that leaves the domain does: remove (counted,
+    /// up to 1 % of a phase's mass; the default) or stop.
+    #[arg(long, value_name = "POLICY", value_parser = leave_domain)]
+    pub leave_domain: Option<LeavePolicy>,
     /// Number of VTK frames.
     #[arg(
         long,
@@ -199,6 +204,7 @@ impl CommonArgs {
         SolverConfig {
             precision: self.precision(),
             boundary: self.boundary_or(BoundaryModel::Dbc),
+            leave_domain: self.leave_domain.unwrap_or(base.leave_domain),
             ..base
         }
     }
@@ -274,6 +280,11 @@ pub fn point(v: &str) -> Result<Vec<f64>, String> {
 pub fn boundary(v: &str) -> Result<BoundaryModel, String> {
     BoundaryModel::parse(v)
         .ok_or_else(|| format!("expected dbc, mdbc, mdbc-noslip or mdbc-freeslip, got {v:?}"))
+}
+
+/// A policy for particles that leave the domain.
+pub fn leave_domain(v: &str) -> Result<LeavePolicy, String> {
+    LeavePolicy::parse(v).ok_or_else(|| format!("expected remove or stop, got {v:?}"))
 }
 
 /// Runs an example's body: an error is printed as `<name>: <error>` and

@@ -69,6 +69,9 @@ impl MpiRun {
         t_end: f64,
     ) -> Result<(), BoxErr> {
         config.threads = Some(self.threads);
+        // Removing particles that leave is not distributed (the driver
+        // refuses it): the distributed run and its plain comparison stop.
+        config.leave_domain = crate::core::LeavePolicy::Stop;
         let (rank, size) = (comm.rank(), comm.size());
         let kernel = WendlandC2::<D>::new(h)?;
         if self.plain {

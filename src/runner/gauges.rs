@@ -30,7 +30,8 @@ impl History {
     /// front, height, kinetic energy and mass, then `levels` level probes
     /// and the pressure probes).
     /// The history a run wrote to its `gauges.csv` (`phases` phases, then
-    /// `levels` level columns, then pressures), at the file's precision
+    /// `levels` level columns, then pressures; the removed-mass columns
+    /// that may close a row are left out), at the file's precision
     /// (7 significant digits); particle counts are not in the file (0).
     pub fn read_gauges(
         path: &std::path::Path,
@@ -39,17 +40,23 @@ impl History {
     ) -> std::io::Result<Self> {
         let text = std::fs::read_to_string(path)?;
         let mut h = Self::default();
-        for row in text.lines().skip(1) {
-            h.push_row(row, phases, levels);
+        let mut lines = text.lines();
+        // The removed-mass columns close a row.
+        let trailing = lines
+            .next()
+            .map_or(0, |head| head.matches("removed_mass_kg").count());
+        for row in lines {
+            h.push_row(row, phases, levels, trailing);
         }
         Ok(h)
     }
 
-    fn push_row(&mut self, row: &str, phases: usize, levels: usize) {
-        let v: Vec<f64> = row
+    fn push_row(&mut self, row: &str, phases: usize, levels: usize, trailing: usize) {
+        let mut v: Vec<f64> = row
             .split(',')
             .map(|c| c.parse().unwrap_or(f64::NAN))
             .collect();
+        v.truncate(v.len().saturating_sub(trailing));
         let Some(&t) = v.first() else { return };
         let at = |k: usize| v.get(k).copied().unwrap_or(f64::NAN);
         self.time.push(t);
@@ -180,12 +187,22 @@ impl Gauges {
         } else {
             Vec::new()
         };
-        let mut writer =
-            GaugeWriter::with_probes(&gauge_path, nphase, &level, &runner.pressure_probes)?;
+        let removed = matches!(
+            solver.config().leave_domain,
+            crate::core::LeavePolicy::Remove { .. }
+        );
+        let mut writer = GaugeWriter::with_removed_mass(
+            &gauge_path,
+            nphase,
+            &level,
+            &runner.pressure_probes,
+            removed,
+        )?;
         let mut history = History::default();
+        let trailing = if removed { nphase } else { 0 };
         for row in &kept {
             writer.write_row(row)?;
-            history.push_row(row, nphase, level.len());
+            history.push_row(row, nphase, level.len(), trailing);
         }
         Ok(Self {
             writer,

@@ -274,9 +274,21 @@ impl Runner {
             progress.past(t0 + eps);
         }
         let mut checkpoints = Checkpoints::new(self, t0 + eps);
+        let mut first_reported = solver.removed().first.is_some();
         let result = solver.run_until_break(t_end, |s| {
             let mut io_error: Option<Box<dyn std::error::Error>> = None;
             each_step(s);
+            if !first_reported {
+                if let Some(f) = &s.removed().first {
+                    first_reported = true;
+                    if self.progress {
+                        eprintln!(
+                            "\rfirst particle removed: id {} (phase {}) left the domain at {:?} m, t = {:.6} s (step {}); the run goes on",
+                            f.id, f.phase, f.position, f.time, f.step
+                        );
+                    }
+                }
+            }
             gauges.count_pairs(s);
             let t = s.time();
             gauges.sample(s, t + eps, t_end, &mut io_error);

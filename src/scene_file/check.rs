@@ -22,6 +22,9 @@ pub struct CheckReport {
     pub estimate: (f64, f64),
     /// The memory estimate of the scene.
     pub memory: String,
+    /// The domain's corners as built (m): its top raised for the room
+    /// above an open tank (`scene.room_above`).
+    pub domain: (Vec<f64>, Vec<f64>),
 }
 
 /// Validates a file, builds its solver and measures a few steps.
@@ -51,6 +54,8 @@ fn check_typed<K: NewKernel<D>, R: SceneRheology, const D: usize>(
             first = Some((l.dt, limiting(&l)));
         }
     }
+    let (lo, hi) = solver.domain();
+    let domain = (lo.iter().copied().collect(), hi.iter().copied().collect());
     let per_step = started.elapsed().as_secs_f64() / steps.max(1) as f64;
     let (dt, which) = first.unwrap_or((f64::NAN, "none"));
     let est_steps = t_end / solver.time() * steps as f64;
@@ -60,6 +65,7 @@ fn check_typed<K: NewKernel<D>, R: SceneRheology, const D: usize>(
         seconds_per_step: per_step,
         estimate: (est_steps, est_steps * per_step),
         memory,
+        domain,
     })
 }
 

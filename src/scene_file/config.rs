@@ -8,8 +8,8 @@ use super::dispatch::NewKernel;
 use super::expr::Num;
 use super::SceneFileError;
 use crate::core::{
-    BoundaryModel, Integrator, Mls, Precision, Shepard, Solver, SolverConfig, ViscousForm,
-    ViscousStep,
+    BoundaryModel, Integrator, LeavePolicy, Mls, Precision, Shepard, Solver, SolverConfig,
+    ViscousForm, ViscousStep,
 };
 use crate::eos::Tait;
 use crate::scenes::SceneRheology;
@@ -92,12 +92,39 @@ impl Case<'_> {
             viscous_form,
             precision,
             band_layers: s.band_layers,
+            leave_domain: self.leave_domain()?,
             ..d
         };
         config
             .validate()
             .map_err(|e| self.err(format!("[solver]: {e}")))?;
         Ok(config)
+    }
+
+    /// `solver.leave_domain` with `solver.removed_mass_limit` (refused
+    /// under `stop`).
+    fn leave_domain(&self) -> Result<LeavePolicy, SceneFileError> {
+        let s = &self.file.solver;
+        match s.leave_domain.as_deref() {
+            None | Some("remove") => Ok(LeavePolicy::Remove {
+                max_removed_fraction: self.opt(
+                    "solver.removed_mass_limit",
+                    &s.removed_mass_limit,
+                    LeavePolicy::DEFAULT_LIMIT,
+                )?,
+            }),
+            Some("stop") => {
+                if s.removed_mass_limit.is_some() {
+                    return Err(self.err(
+                        "solver.removed_mass_limit needs leave_domain = \"remove\"".to_string(),
+                    ));
+                }
+                Ok(LeavePolicy::Stop)
+            }
+            Some(o) => Err(self.err(format!(
+                "solver.leave_domain must be \"remove\" or \"stop\", got {o:?}"
+            ))),
+        }
     }
 
     /// `solver.integrator` (with Verlet's `euler_interval`, 40).

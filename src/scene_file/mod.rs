@@ -106,6 +106,12 @@ pub struct SceneSection {
     /// Periodic along x.
     #[serde(default)]
     pub periodic_x: bool,
+
+    // --- Room above open tanks ---
+    /// The room above a scene with a tank, over the height of its
+    /// particles (0.5; 0: none; `SceneBuilder::room_above`).
+    #[serde(default)]
+    pub room_above: Option<Num>,
 }
 
 /// Two corners `min`, `max` (m).
@@ -283,6 +289,14 @@ pub struct SolverSpec {
     /// Cell layers per band of the parallel pair passes (1 or 2; the
     /// dimension's default when absent).
     pub band_layers: Option<usize>,
+
+    // --- Particles that leave the domain ---
+    /// `remove` (default) or `stop`: what a fluid particle that leaves the
+    /// domain does (`LeavePolicy`).
+    pub leave_domain: Option<String>,
+    /// The largest share of a phase's fluid mass `remove` may take out
+    /// before the run stops (0.01).
+    pub removed_mass_limit: Option<Num>,
 }
 
 /// `[run]`.
@@ -475,6 +489,9 @@ const KEYS: &[&str] = &[
     "viscous_form",
     "precision",
     "band_layers",
+    "leave_domain",
+    "removed_mass_limit",
+    "room_above",
     "t_end",
     "threads",
     "folder",

@@ -35,6 +35,11 @@ impl Case<'_> {
                 .map_err(|e| self.err(format!("scene.gravity: {e}")))?;
         }
         b.periodic_x(f.scene.periodic_x);
+        if let Some(room) = &f.scene.room_above {
+            let room = self.num("scene.room_above", room)?;
+            b.room_above(room)
+                .map_err(|e| self.err(format!("scene.room_above: {e}")))?;
+        }
         self.add_materials(&mut b)?;
         for (k, g) in f.geometry.iter().enumerate() {
             self.add_item(&mut b, k, g)?;

@@ -94,7 +94,18 @@ pub struct SceneBuilder<const D: usize, E, R> {
     /// are walls.
     polygons: Vec<(Polygon, std::ops::Range<usize>, bool)>,
     memory_limit: MemoryLimit,
+
+    // --- Room above open tanks ---
+    /// The room kept above an open tank, over the height of the scene's
+    /// particles ([`room_above`](Self::room_above)).
+    room_above: f64,
+    /// Whether a tank (open at the top) was added.
+    open_top: bool,
 }
+
+/// The room above an open tank's scene, over the height of its particles:
+/// 50 %, as DualSPHysics gives its 2-D dam break.
+pub const DEFAULT_ROOM_ABOVE: f64 = 0.5;
 
 fn vec_of<const D: usize>(v: &SVector<f64, D>) -> Vec<f64> {
     v.iter().copied().collect()
@@ -141,7 +152,47 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
             solids: Vec::new(),
             polygons: Vec::new(),
             memory_limit: MemoryLimit::default(),
+            room_above: DEFAULT_ROOM_ABOVE,
+            open_top: false,
         })
+    }
+
+    /// Sets the room kept above a scene with an open tank
+    /// ([`add_tank`](Self::add_tank)), as a fraction `f` of the height of
+    /// its particles (default [`DEFAULT_ROOM_ABOVE`], 0.5; 0: none): the
+    /// domain's top is raised at [`build`](Self::build) to at least
+    /// `z_top + f (z_top − z_bottom)`, with `z_top` and `z_bottom` the
+    /// highest and lowest particle faces (centres ± Δx/2), so that
+    /// splashes stay inside. A domain already that tall is unchanged.
+    pub fn room_above(&mut self, fraction: f64) -> Result<&mut Self, SceneError> {
+        if !(fraction.is_finite() && (0.0..=100.0).contains(&fraction)) {
+            return Err(SceneError::InvalidParameter {
+                name: "room_above",
+                requirement: "in [0, 100] (a fraction of the scene's height)",
+                value: fraction,
+            });
+        }
+        self.room_above = fraction;
+        Ok(self)
+    }
+
+    /// The domain's top with the room above an open tank
+    /// ([`room_above`](Self::room_above)) for the particles so far (m).
+    pub(super) fn top_with_room(&self) -> f64 {
+        let z = D - 1;
+        let top = self.domain_max[z];
+        if !self.open_top || self.room_above == 0.0 || self.particles.is_empty() {
+            return top;
+        }
+        let half = 0.5 * self.spacing;
+        let (lo, hi) = self
+            .particles
+            .position
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+                (lo.min(x[z] - half), hi.max(x[z] + half))
+            });
+        top.max(hi + self.room_above * (hi - lo))
     }
 
     /// Sets the memory the scene may use (default: [`MemoryLimit::default`],
@@ -218,14 +269,17 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
         Ok(self.motions.len() - 1)
     }
 
-    /// Validates everything and sets the hydrostatic initial state:
+    /// Validates everything and sets the hydrostatic initial state (after
+    /// raising the domain's top for the room above an open tank,
+    /// [`room_above`](Self::room_above)):
     /// the pressure of each fluid particle is the weight of the fluid above
     /// it in its column, `p = |g| Σ_above m_b/Δx^(D−1)` (half its own weight
     /// included), so a layered tank starts in equilibrium; its density is
     /// the EOS inverse of that pressure (with the overburden χ for bed
     /// phases). Boundary particles take the pressure extrapolated from the
     /// fluid around them, `p_w = Σ W (p_b + ρ_b |g| (z_b − z_w)) / Σ W`.
-    pub fn build(self) -> Result<Scene<D, E, R>, SceneError> {
+    pub fn build(mut self) -> Result<Scene<D, E, R>, SceneError> {
+        self.domain_max[D - 1] = self.top_with_room();
         let mut particles = self.particles;
         if !particles.kind.iter().any(|k| k.is_fluid()) {
             return Err(SceneError::NoFluid);

@@ -21,7 +21,9 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
     /// particles filling `extra_volume` (m^D).
     pub(super) fn estimate(&self, extra: f64, extra_volume: f64) -> MemoryEstimate {
         let dx = self.spacing;
-        let len = self.domain_max - self.domain_min;
+        let mut len = self.domain_max - self.domain_min;
+        // The room above an open tank is part of the domain.
+        len[D - 1] = self.top_with_room() - self.domain_min[D - 1];
         let cells_along = |d: usize, width: f64| (len[d] / width).floor().max(1.0);
         let grid: f64 = (0..D).map(|d| cells_along(d, 1.5 * dx)).product();
         let columns: f64 = (0..D - 1).map(|d| cells_along(d, dx)).product();

@@ -12,7 +12,8 @@ use sph_rheology::Rheology;
 impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
     /// An open-topped tank around the inner box `[lo, hi]`: a floor and
     /// side walls (and in 3-D front/back walls) of `layers` particle layers
-    /// outside it.
+    /// outside it. The scene then gets room above it
+    /// ([`room_above`](Self::room_above)).
     pub fn add_tank(
         &mut self,
         name: &str,
@@ -22,6 +23,7 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
         layers: usize,
     ) -> Result<usize, SceneError> {
         Self::check_layers(layers)?;
+        self.open_top = true;
         let t = layers as f64 * self.spacing;
         let z = D - 1;
         let mut count = 0;

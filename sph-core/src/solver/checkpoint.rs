@@ -11,7 +11,13 @@
 //! modified dynamic boundaries and the wall time are kept too, so that
 //! summaries go on counting.
 //!
-//! # Format (version 1, little-endian)
+//! Since version 2 a checkpoint also holds what the run removed
+//! ([`LeavePolicy::Remove`](crate::LeavePolicy::Remove)): the count and mass
+//! per phase and the first removal; its particles are those left, `n` at
+//! most the scene's count, each the scene's particle of its id. Version 1
+//! files (no removals) are still read.
+//!
+//! # Format (version 2, little-endian)
 //!
 //! | offset | bytes | content |
 //! |---|---|---|
@@ -24,7 +30,10 @@
 //! | 40 | 8 | wall time so far (`f64`, s) |
 //! | 48 | 8 | set-up fingerprint (`u64`, FNV-1a of the materials, motions, kernel and numerics) |
 //! | 56 | 48 | counters: filter applications, filtered, fallbacks; mDBC linear, Shepard, dry (`u64` each) |
-//! | 104 | … | `id` (`u32` × n), `phase` (`u8` × n), `kind` (`u8` × n), `motion` (`u16` × n), `mass` (`f64` × n), `position`, `velocity`, `velocity_prev` (`f64` × nD each), `density`, `density_prev` (`f64` × n each) |
+//! | 104 | 4 | phases `P` (`u32`; version 2 on) |
+//! | 108 | 16 P | per phase: particles removed (`u64`), their mass (`f64`, kg; kg/m in 2-D) |
+//! | 108 + 16 P | 24 + 8 D | first removal: id (`u32`, `u32::MAX`: none), phase (`u32`), step (`u64`), time (`f64`, s), position (`f64` × D) |
+//! | 132 + 16 P + 8 D | … | `id` (`u32` × n), `phase` (`u8` × n), `kind` (`u8` × n), `motion` (`u16` × n), `mass` (`f64` × n), `position`, `velocity`, `velocity_prev` (`f64` × nD each), `density`, `density_prev` (`f64` × n each) |
 //! | end − 4 | 4 | CRC-32 of every byte before it |
 //!
 //! The layout is written by hand rather than through a serialisation crate
@@ -46,7 +55,7 @@ use std::path::Path;
 
 const MAGIC: &[u8; 8] = b"SPHCKPT\0";
 /// The checkpoint format version this build writes and reads.
-pub const CHECKPOINT_VERSION: u32 = 1;
+pub const CHECKPOINT_VERSION: u32 = 2;
 const HEADER: usize = 104;
 
 /// FNV-1a, 64 bits: a stable hash (unlike `std`'s, whose algorithm may
@@ -105,6 +114,14 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             self.filter.interval(),
             config,
         );
+        // The policy for particles that leave the domain is not part of
+        // the set-up (a run may resume under another), and the text stays
+        // that of the releases before it.
+        let text = text.replacen(
+            &format!(", leave_domain: {:?}", self.config.leave_domain),
+            "",
+            1,
+        );
         fnv1a(text.as_bytes())
     }
 
@@ -113,7 +130,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
     pub fn checkpoint_bytes(&self) -> Vec<u8> {
         let p = &self.particles;
         let n = p.len();
-        let mut out = Vec::with_capacity(HEADER + n * (8 + 8 * (5 + 3 * D)) + 4);
+        let mut out = Vec::with_capacity(HEADER + 64 + n * (8 + 8 * (5 + 3 * D)) + 4);
         out.extend_from_slice(MAGIC);
         out.extend_from_slice(&CHECKPOINT_VERSION.to_le_bytes());
         out.extend_from_slice(&(D as u32).to_le_bytes());
@@ -135,6 +152,22 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             out.extend_from_slice(&c.to_le_bytes());
         }
         debug_assert_eq!(out.len(), HEADER);
+        let r = &self.removal.removed;
+        out.extend_from_slice(&(r.count.len() as u32).to_le_bytes());
+        for (c, m) in r.count.iter().zip(&r.mass) {
+            out.extend_from_slice(&c.to_le_bytes());
+            out.extend_from_slice(&m.to_le_bytes());
+        }
+        let (fid, fphase, fstep, ftime, fpos) = match &r.first {
+            Some(f) => (f.id, f.phase as u32, f.step, f.time, f.position.clone()),
+            None => (u32::MAX, 0, 0, 0.0, vec![0.0; D]),
+        };
+        out.extend_from_slice(&fid.to_le_bytes());
+        out.extend_from_slice(&fphase.to_le_bytes());
+        out.extend_from_slice(&fstep.to_le_bytes());
+        out.extend_from_slice(&ftime.to_le_bytes());
+        fpos.iter()
+            .for_each(|x| out.extend_from_slice(&x.to_le_bytes()));
         p.id.iter()
             .for_each(|v| out.extend_from_slice(&v.to_le_bytes()));
         out.extend_from_slice(&p.phase);
@@ -208,7 +241,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         }
         let mut r = Reader { bytes, at: 8 };
         let version = r.u32();
-        if version != CHECKPOINT_VERSION {
+        if version != CHECKPOINT_VERSION && version != 1 {
             return Err(CheckpointError::Version {
                 found: version,
                 supported: CHECKPOINT_VERSION,
@@ -227,11 +260,18 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         if dim != D {
             return mismatch("dimension", dim as u64, D as u64);
         }
-        if n != n_here as u64 {
+        // Version 1 holds every particle; version 2 those left.
+        if (version == 1 && n != n_here as u64) || n > n_here as u64 {
             return mismatch("particle count", n, n_here as u64);
         }
-        let n = n_here;
-        let expected = (HEADER + n * (4 + 1 + 1 + 2 + 8 + 8 * 3 * D + 8 * 2) + 4) as u64;
+        let n = n as usize;
+        let phases = self.materials.len();
+        let removals = if version == 1 {
+            0
+        } else {
+            4 + 16 * phases + 24 + 8 * D
+        };
+        let expected = (HEADER + removals + n * (4 + 1 + 1 + 2 + 8 + 8 * 3 * D + 8 * 2) + 4) as u64;
         if bytes.len() as u64 != expected {
             return Err(CheckpointError::Truncated {
                 expected,
@@ -251,6 +291,33 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             return mismatch("set-up fingerprint", fingerprint, self.setup_fingerprint());
         }
         let counters: Vec<u64> = (0..6).map(|_| r.u64()).collect();
+        let mut removed = super::RemovedParticles {
+            count: vec![0; phases],
+            mass: vec![0.0; phases],
+            initial_mass: self.removal.removed.initial_mass.clone(),
+            first: None,
+        };
+        if version >= 2 {
+            let p_file = r.u32() as usize;
+            if p_file != phases {
+                return mismatch("phases", p_file as u64, phases as u64);
+            }
+            for k in 0..phases {
+                removed.count[k] = r.u64();
+                removed.mass[k] = r.f64();
+            }
+            let (id, phase, step, time) = (r.u32(), r.u32() as usize, r.u64(), r.f64());
+            let position: Vec<f64> = (0..D).map(|_| r.f64()).collect();
+            if id != u32::MAX {
+                removed.first = Some(super::FirstRemoval {
+                    id,
+                    phase,
+                    step,
+                    time,
+                    position,
+                });
+            }
+        }
         let id: Vec<u32> = (0..n).map(|_| r.u32()).collect();
         let phase = r.take(n).to_vec();
         let kind_raw = r.take(n).to_vec();
@@ -274,11 +341,12 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         // Every particle must be the scene's particle of the same id: same
         // phase, kind, motion and mass.
         let p = &self.particles;
-        let mut by_id = vec![usize::MAX; n];
+        let ids = p.id.iter().map(|&k| k as usize + 1).max().unwrap_or(0);
+        let mut by_id = vec![usize::MAX; ids];
         for (i, &k) in p.id.iter().enumerate() {
             by_id[k as usize] = i;
         }
-        let mut seen = vec![false; n];
+        let mut seen = vec![false; ids];
         for k in 0..n {
             let kind = match kind_raw[k] {
                 0 => ParticleKind::Fluid,
@@ -287,8 +355,8 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
                 other => return mismatch("particle kind", other as u64, 0),
             };
             let j = id[k] as usize;
-            if j >= n || seen[j] {
-                return mismatch("particle id", id[k] as u64, n as u64);
+            if j >= ids || seen[j] || by_id[j] == usize::MAX {
+                return mismatch("particle id", id[k] as u64, ids as u64);
             }
             seen[j] = true;
             let i = by_id[j];
@@ -316,6 +384,10 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         p.velocity_prev = velocity_prev;
         p.density = density;
         p.density_prev = density_prev;
+        self.halo.clear();
+        self.pending = None;
+        self.fit_arrays(n);
+        self.removal.removed = removed;
         self.step = step;
         self.time = time;
         self.wall_time = wall_time;

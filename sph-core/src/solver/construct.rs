@@ -159,6 +159,8 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
                 .collect(),
         };
         let precision = config.precision;
+        let scene_fluid_mass =
+            super::removal::fluid_mass_by_phase(&scene.particles, scene.materials.len());
         let any_viscosity = scene
             .materials
             .iter()
@@ -231,6 +233,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             implicit: ImplicitViscosity::default(),
             halo: Vec::new(),
             pending: None,
+            removal: super::removal::Removal::new(&scene_fluid_mass),
         };
         if matches!(s.config.boundary, BoundaryModel::Mdbc { .. }) {
             let ids = s.particles.id.iter().map(|&i| i as usize + 1).max();
@@ -367,6 +370,21 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         self.particles = particles;
         self.halo = halo;
         self.pending = None;
+        self.fit_arrays(n);
+        self.rates.clear();
+        self.rates.extend(neighbours.iter().map(|&nb| Rates {
+            neighbours: nb,
+            ..Rates::default()
+        }));
+        self.set_fixed_viscosity();
+        Ok(())
+    }
+
+    /// Fits every per-particle array besides the particles to `n`
+    /// particles, keeping its allocation (the values of the first
+    /// `min(n, old)` entries kept): what a new particle count needs before
+    /// the next evaluation.
+    pub(super) fn fit_arrays(&mut self, n: usize) {
         for v in [
             &mut self.pressure,
             &mut self.overburden,
@@ -383,18 +401,12 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         if R::NEEDS_STRAIN_RATE {
             self.gradients.resize(n);
         }
-        self.rates.clear();
-        self.rates.extend(neighbours.iter().map(|&nb| Rates {
-            neighbours: nb,
-            ..Rates::default()
-        }));
+        self.rates.resize(n, Rates::default());
         self.rates_half.resize(n, Rates::default());
         self.half.resize(n);
         self.next.resize(n);
         if !self.mdbc.ghost.is_empty() {
             self.mdbc.cell_density.resize(n, 0.0);
         }
-        self.set_fixed_viscosity();
-        Ok(())
     }
 }

@@ -40,7 +40,7 @@
 //! `accessors.rs`, `step.rs` (the step and its time step), the integrators
 //! `symplectic.rs`, `verlet.rs` and `implicit_step.rs`, `evaluation.rs` (one
 //! force evaluation), `wall_motion.rs`, `periodic.rs`, `validate.rs` (state
-//! checks and their errors), `reorder.rs`, `filter_pass.rs`, `profile.rs`
+//! checks and their errors), `reorder.rs`, `removal.rs` (fluid particles that leave the domain), `filter_pass.rs`, `profile.rs`
 //! (what the solver reports of its steps) and `checkpoint.rs`. This file
 //! holds the `Solver` struct and the small types its rooms share.
 //!
@@ -56,6 +56,7 @@ mod filter_pass;
 mod implicit_step;
 mod periodic;
 mod profile;
+mod removal;
 mod reorder;
 mod step;
 mod symplectic;
@@ -64,6 +65,7 @@ mod verlet;
 mod wall_motion;
 pub use checkpoint::CHECKPOINT_VERSION;
 pub use profile::{FilterStats, StepProfile, TimeStepLimits};
+pub use removal::{FirstRemoval, RemovedParticles};
 
 use crate::config::SolverConfig;
 use crate::cost_log::CostLog;
@@ -200,6 +202,9 @@ pub struct Solver<K, E, R, const D: usize> {
     /// time and the band counters before it, until its
     /// [`finish_step`](Self::finish_step).
     pending: Option<Pending>,
+    /// Fluid particles taken out of the domain, and the scratch of the
+    /// step that takes them out (`removal.rs`).
+    removal: removal::Removal,
 }
 
 /// A step begun by [`Solver::begin_step`]: its time step (s), the wall

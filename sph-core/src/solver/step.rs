@@ -182,6 +182,9 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
                 self.next_error(bad)?;
             }
         }
+        // Fluid particles out of the domain (under removal), checked
+        // against the limit before anything is committed.
+        self.find_leaving()?;
         // Commit: the next state becomes current.
         let p = &mut self.particles;
         if matches!(self.config.integrator, Integrator::Verlet { .. }) {
@@ -193,6 +196,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         std::mem::swap(&mut p.density, &mut self.next.density);
         self.time += dt;
         self.step += 1;
+        self.take_out_leaving();
         Ok(dt)
     }
 

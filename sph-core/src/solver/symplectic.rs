@@ -42,6 +42,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
                 *rho = p.density[i] + r.density_rate * hdt;
             });
         self.wrap_periodic_half();
+        self.flag_half_leaving();
         self.evaluate_state(true, true)?;
         self.check_rates(true)?;
         let p = &self.particles;

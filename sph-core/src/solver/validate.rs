@@ -2,7 +2,8 @@
 //! (`StateCheck`), the first invalid particle of the next state
 //! (`validate_next`, `next_error`, found by `first_where` in parallel chunks),
 //! non-finite rates (`check_rates`) and a particle that left the domain
-//! (`left_domain`). Reads the state and the rates; writes only the next
+//! (`left_domain`; a fluid particle outside is valid under removal,
+//! `removal.rs`). Reads the state and the rates; writes only the next
 //! positions (their periodic wrap).
 
 use super::Solver;
@@ -29,6 +30,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
                 &next.velocity[i],
                 next.density[i],
                 p.phase[i],
+                p.kind[i].is_fluid(),
             )
         });
         self.next_error(bad)
@@ -40,6 +42,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             rest_density: &self.phases.rest_density,
             lo: self.domain_min,
             hi: self.domain_max,
+            fluid_may_leave: self.removes_leaving(),
         }
     }
 
@@ -145,11 +148,21 @@ pub(super) struct StateCheck<'a, const D: usize> {
     pub(super) rest_density: &'a [f64],
     pub(super) lo: SVector<f64, D>,
     pub(super) hi: SVector<f64, D>,
+    /// A fluid particle outside the domain is valid (it is removed,
+    /// [`LeavePolicy::Remove`](crate::LeavePolicy::Remove)).
+    pub(super) fluid_may_leave: bool,
 }
 
 impl<const D: usize> StateCheck<'_, D> {
     #[inline(always)]
-    pub(super) fn ok(&self, x: &SVector<f64, D>, v: &SVector<f64, D>, rho: f64, phase: u8) -> bool {
+    pub(super) fn ok(
+        &self,
+        x: &SVector<f64, D>,
+        v: &SVector<f64, D>,
+        rho: f64,
+        phase: u8,
+        fluid: bool,
+    ) -> bool {
         let r0 = self.rest_density[phase as usize];
         let (lo_f, hi_f) = self.density_limits;
         x.iter().all(|c| c.is_finite())
@@ -157,7 +170,8 @@ impl<const D: usize> StateCheck<'_, D> {
             && rho.is_finite()
             && rho >= lo_f * r0
             && rho <= hi_f * r0
-            && (0..D).all(|d| x[d] >= self.lo[d] && x[d] <= self.hi[d])
+            && ((fluid && self.fluid_may_leave)
+                || (0..D).all(|d| x[d] >= self.lo[d] && x[d] <= self.hi[d]))
     }
 }
 

@@ -29,6 +29,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             rest_density: &self.phases.rest_density,
             lo: self.domain_min,
             hi: self.domain_max,
+            fluid_may_leave: self.removes_leaving(),
         };
         let period = self
             .periodic_x
@@ -71,7 +72,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
                 if let Some((lo, hi)) = period {
                     wrap_x(x, lo, hi);
                 }
-                if bad.is_none() && !check.ok(x, v, *rho, p.phase[i]) {
+                if bad.is_none() && !check.ok(x, v, *rho, p.phase[i], p.kind[i].is_fluid()) {
                     bad = Some(i);
                 }
             }

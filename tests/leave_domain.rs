@@ -19,11 +19,13 @@ type Tank = Solver<WendlandC2<2>, Tait, Newtonian, 2>;
 
 const DX: f64 = 0.01;
 const G: f64 = 9.81;
+/// The height shot particles start at (m), 0.1 m above the surface.
+const LIFT: f64 = 0.2;
 
 /// A water layer 0.1 m deep at rest in an open tank 0.4 × 0.3 m (3 wall
 /// layers), the domain given 1 cm around it and raised by the default
-/// room above; the top particles at `x` in `shots` get the upward speed
-/// (m/s) beside it.
+/// room above; the top particles at `x` in `shots` are lifted to
+/// [`LIFT`] and get the upward speed (m/s) beside it.
 fn tank(shots: &[(f64, f64)]) -> (Scene<2, Tait, Newtonian>, Vec<u32>) {
     let mut b = SceneBuilder::<2, Tait, Newtonian>::new(DX, [-0.04, -0.04], [0.44, 0.31]).unwrap();
     let water = b
@@ -41,12 +43,15 @@ fn tank(shots: &[(f64, f64)]) -> (Scene<2, Tait, Newtonian>, Vec<u32>) {
     let mut ids = Vec::new();
     for &(x, v) in shots {
         let i = (0..p.len())
-            .filter(|&i| p.kind[i].is_fluid())
+            .filter(|&i| p.kind[i].is_fluid() && p.position[i][1] < LIFT)
             .min_by(|&a, &b| {
                 let d = |i: usize| (p.position[i][0] - x).abs() - p.position[i][1];
                 d(a).total_cmp(&d(b))
             })
             .unwrap();
+        // Lifted clear of the surface (beyond the kernel's support), so
+        // the water does not hold it back.
+        p.position[i][1] = LIFT;
         p.velocity[i][1] = v;
         ids.push(p.id[i]);
     }
@@ -114,8 +119,8 @@ fn the_domain_of_an_open_tank_reaches_half_its_height_above_it() {
 
 #[test]
 fn a_particle_shot_out_of_an_open_tank_is_removed_and_counted() {
-    // Shot at 4 m/s from the surface (0.095 m), it passes the top at
-    // 0.465 m after t = (v − sqrt(v² − 2 g Δz))/g = 0.106 s (ballistic),
+    // Shot at 4 m/s from 0.2 m, it passes the top at 0.465 m after
+    // t = (v − sqrt(v² − 2 g Δz))/g = 0.073 s (ballistic),
     // well before the 0.2 s run ends.
     let (scene, ids) = tank(&[(0.2, 4.0)]);
     let m0 = {
@@ -126,6 +131,13 @@ fn a_particle_shot_out_of_an_open_tank_is_removed_and_counted() {
             .sum::<f64>()
     };
     let n0 = scene.particles.len();
+    let k = scene
+        .particles
+        .id
+        .iter()
+        .position(|&k| k == ids[0])
+        .unwrap();
+    let m = scene.particles.mass[k];
     let top = scene.domain_max[1];
     let mut s = solver(scene, LeavePolicy::default(), 1);
     s.run_until(0.2, |_| {}).unwrap();
@@ -139,7 +151,7 @@ fn a_particle_shot_out_of_an_open_tank_is_removed_and_counted() {
     assert!(!s.particles().id.contains(&ids[0]), "the shot one");
     let first = r.first.as_ref().unwrap();
     assert_eq!(first.id, ids[0]);
-    let dz = top - 0.095;
+    let dz = top - LIFT;
     let t_ballistic = (4.0 - (16.0 - 2.0 * G * dz).sqrt()) / G;
     assert!(
         (first.time - t_ballistic).abs() < 0.01,
@@ -148,7 +160,6 @@ fn a_particle_shot_out_of_an_open_tank_is_removed_and_counted() {
     );
     assert!(first.position[1] > top, "above the top when removed");
     // Bookkeeping: the particle's own mass, and left + removed = initial.
-    let m = m0 / 400.0;
     assert_eq!(r.mass[0], m, "the removed mass is the particle's");
     let left = fluid_mass(&s);
     assert!(
@@ -240,10 +251,10 @@ fn assert_same(a: &Tank, b: &Tank, what: &str) {
 
 #[test]
 fn removal_gives_the_same_bits_on_1_and_2_threads_and_after_a_resume() {
-    // Three shots leave at about 0.065, 0.106 and 0.135 s (ballistic): the
-    // checkpoint at 0.1 s holds one removal, the resumed run makes two.
+    // Three shots leave at about 0.046, 0.073 and 0.090 s (ballistic): the
+    // checkpoint at 0.06 s holds one removal, the resumed run makes two.
     let shots = [(0.1, 6.0), (0.2, 4.0), (0.3, 3.4)];
-    let t_end = 0.22;
+    let t_end = 0.12;
     let run = |threads: usize| {
         let (scene, _) = tank(&shots);
         let mut s = solver(scene, LeavePolicy::default(), threads);
@@ -256,7 +267,16 @@ fn removal_gives_the_same_bits_on_1_and_2_threads_and_after_a_resume() {
     assert_same(&one, &two, "1 and 2 threads");
     let (scene, _) = tank(&shots);
     let mut first = solver(scene, LeavePolicy::default(), 2);
-    first.run_until(0.1, |_| {}).unwrap();
+    // Interrupted after the step that passes 0.06 s (no shortened step).
+    first
+        .run_until_break(t_end, |s| {
+            if s.time() >= 0.06 {
+                std::ops::ControlFlow::Break(())
+            } else {
+                std::ops::ControlFlow::Continue(())
+            }
+        })
+        .unwrap();
     assert_eq!(first.removed().total_count(), 1, "one removal before");
     let bytes = first.checkpoint_bytes();
     let (scene, _) = tank(&shots);

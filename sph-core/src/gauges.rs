@@ -333,7 +333,7 @@ impl fmt::Display for RunSummary {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
-            "particles {}, steps {}, simulated {:.4} s, wall {:.2} s, {:.0} ns/particle/step ({}, {} force evaluations/step{}), threads {}, removed {} ({:.3e} kg, {:.4} % of a phase)",
+            "particles {}, steps {}, simulated {:.4} s, wall {:.2} s, {:.0} ns/particle/step ({}, {} force evaluations/step{}), removed {} ({:.3e} kg, {:.4} % of a phase), threads {}",
             self.particles,
             self.steps,
             self.simulated_time,
@@ -349,10 +349,10 @@ impl fmt::Display for RunSummary {
                 Precision::F64 => "",
                 Precision::F32 => ", pair sweep in f32",
             },
-            self.threads,
             self.removed_particles,
             self.removed_mass,
             100.0 * self.removed_share,
+            self.threads,
         )
     }
 }

@@ -268,7 +268,7 @@ fn removal_gives_the_same_bits_on_1_and_2_threads_and_after_a_resume() {
     let (scene, _) = tank(&shots);
     let mut first = solver(scene, LeavePolicy::default(), 2);
     // Interrupted after the step that passes 0.06 s (no shortened step).
-    first
+    let stopped = first
         .run_until_break(t_end, |s| {
             if s.time() >= 0.06 {
                 std::ops::ControlFlow::Break(())
@@ -277,6 +277,7 @@ fn removal_gives_the_same_bits_on_1_and_2_threads_and_after_a_resume() {
             }
         })
         .unwrap();
+    assert!(stopped.is_break(), "stopped at 0.06 s");
     assert_eq!(first.removed().total_count(), 1, "one removal before");
     let bytes = first.checkpoint_bytes();
     let (scene, _) = tank(&shots);

@@ -461,6 +461,12 @@ proptest! {
             precision: if single { Precision::F32 } else { Precision::F64 },
             cell_order: if by_id { CellOrder::Id } else { CellOrder::Storage },
             band_layers: bands,
+            // Either policy, with limits in and out of [0, 1].
+            leave_domain: if by_id {
+                sph::core::LeavePolicy::Stop
+            } else {
+                sph::core::LeavePolicy::Remove { max_removed_fraction: cfl - 0.2 }
+            },
         };
         let h = h_over_dx * dx;
         let scene = small_scene(dx);

@@ -39,6 +39,11 @@ impl Case<'_> {
             super::ParticleMassSpec::Rest => crate::core::ParticleMass::Rest,
         });
         b.periodic(self.periodic_axes::<D>()?);
+        if let Some(room) = &f.scene.room_above {
+            let room = self.num("scene.room_above", room)?;
+            b.room_above(room)
+                .map_err(|e| self.err(format!("scene.room_above: {e}")))?;
+        }
         self.add_materials(&mut b)?;
         for (k, g) in f.geometry.iter().enumerate() {
             self.add_item(&mut b, k, g)?;

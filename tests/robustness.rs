@@ -461,6 +461,7 @@ proptest! {
             precision: if single { Precision::F32 } else { Precision::F64 },
             cell_order: if by_id { CellOrder::Id } else { CellOrder::Storage },
             band_layers: bands,
+            shifting: None,
         };
         let h = h_over_dx * dx;
         let scene = small_scene(dx);

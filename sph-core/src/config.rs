@@ -206,6 +206,68 @@ pub enum CellOrder {
     Id,
 }
 
+// ---- Particle shifting (issue 39, item 2) ----
+
+/// Fickian particle shifting (`solver/shifting_pass.rs`): after each step
+/// every fluid particle moves by `δr = −D ∇C` down the gradient of its
+/// particle concentration, with the coefficient of Skillen et al. (2013)
+/// `D = A h |u| Δt`, and its density and velocity are carried to first
+/// order. Only the tangential part is kept near a free surface or an
+/// interface between phases, none at an isolated particle, and `|δr|` is
+/// capped at `max_shift Δx`. Off (`None`) by default.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Shifting {
+    /// `A` in `D = A h |u| Δt` (2, as DualSPHysics; Skillen et al. use
+    /// 1–6). In (0, 6].
+    pub coefficient: f64,
+    /// The largest shift of one step, a fraction of Δx (0.1). In (0, 0.25].
+    pub max_shift: f64,
+    /// The smallest eigenvalue λ of the first-moment matrix below which a
+    /// particle is at a free surface or an interface (0.55; about 0.5 at a
+    /// flat surface, 1 inside). In [0.4, 0.9].
+    pub surface_threshold: f64,
+}
+
+impl Shifting {
+    /// `A` = 2, a cap of 0.1 Δx, λ_surface = 0.55.
+    pub const DEFAULT: Self = Self {
+        coefficient: 2.0,
+        max_shift: 0.1,
+        surface_threshold: 0.55,
+    };
+
+    /// Checks the coefficients; names the first bad one.
+    pub fn validate(&self) -> Result<(), SolverError> {
+        if !(self.coefficient.is_finite() && self.coefficient > 0.0 && self.coefficient <= 6.0) {
+            return Err(bad("shifting.coefficient", "in (0, 6]", self.coefficient));
+        }
+        if !(self.max_shift.is_finite() && self.max_shift > 0.0 && self.max_shift <= 0.25) {
+            return Err(bad(
+                "shifting.max_shift",
+                "in (0, 0.25] (a fraction of the particle spacing)",
+                self.max_shift,
+            ));
+        }
+        if !(self.surface_threshold.is_finite() && (0.4..=0.9).contains(&self.surface_threshold))
+        {
+            return Err(bad(
+                "shifting.surface_threshold",
+                "in [0.4, 0.9]",
+                self.surface_threshold,
+            ));
+        }
+        Ok(())
+    }
+}
+
+impl Default for Shifting {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
+
+// ---- end of particle shifting ----
+
 /// Numerical options of the solver. Physical parameters live in the
 /// materials; this holds what is numerics.
 #[derive(Debug, Clone, PartialEq)]
@@ -260,6 +322,10 @@ pub struct SolverConfig {
     /// sums, so the choice changes results in their last bits, never with
     /// the thread count.
     pub band_layers: Option<usize>,
+    // ---- Particle shifting (issue 39, item 2) ----
+    /// Fickian particle shifting after each step ([`Shifting`]); `None`
+    /// (the default) skips its pass.
+    pub shifting: Option<Shifting>,
 }
 
 impl Default for SolverConfig {
@@ -284,6 +350,7 @@ impl Default for SolverConfig {
             precision: Precision::F64,
             cell_order: CellOrder::Storage,
             band_layers: None,
+            shifting: None,
         }
     }
 }
@@ -404,6 +471,9 @@ impl SolverConfig {
             if t == 0 || t > MAX_THREADS {
                 return Err(bad("threads", "in 1..=1024 (MAX_THREADS)", t as f64));
             }
+        }
+        if let Some(sh) = &self.shifting {
+            sh.validate()?;
         }
         let (lo, hi) = self.density_limits;
         if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && lo < 1.0 && hi > 1.0) {

@@ -1,7 +1,7 @@
 //! `sph`: runs, checks and resumes scene files (`docs/scene-file.md`).
 //!
 //! ```text
-//! sph run scenes/dam_break.toml [--set run.t_end=0.1 …] [--out DIR]
+//! sph run scenes/dam_break.toml [--set run.t_end=0.1 …] [--out DIR] [--shifting]
 //! sph check scenes/dam_break.toml
 //! sph resume out/dam_break/checkpoint.ckpt
 //! sph validate --quick [--only couette,stability] [--out DIR]
@@ -47,6 +47,10 @@ enum Command {
         /// checkpoint to resume from (as Ctrl-C does).
         #[arg(long, value_name = "SECONDS")]
         stop_at: Option<f64>,
+        /// Fickian particle shifting with its default coefficients (the
+        /// same as `--set solver.shifting='"fickian"'`).
+        #[arg(long)]
+        shifting: bool,
     },
     /// Validates a scene file, prints its particle counts, first time step and an estimate of the run time.
     Check {
@@ -178,7 +182,12 @@ fn dispatch(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             out,
             threads,
             stop_at,
+            shifting,
         } => {
+            let mut sets = sets;
+            if shifting {
+                sets.push("solver.shifting=\"fickian\"".to_string());
+            }
             let (file, text) = SceneFile::load_effective(&scene, &sets)?;
             let folder = out.clone().unwrap_or_else(|| {
                 PathBuf::from(

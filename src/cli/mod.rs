@@ -28,7 +28,8 @@
 //! The common options: `--dx <m>`, `--t-end <s>`, `--out <dir>` (default
 //! `out/<example>`), `--kernel wendland|cubic`, `--quick`, `--threads N`,
 //! `--boundary dbc|mdbc|mdbc-freeslip`, `--memory-limit 8GB|none|available`,
-//! `--f32`, `--frames N`, `--no-vtk`, `--gif`, `--gif-every <ms>`. Unknown options and malformed values are
+//! `--f32`, `--frames N`, `--no-vtk`, `--gif`, `--gif-every <ms>`,
+//! `--shifting`. Unknown options and malformed values are
 //! refused by clap with the option's name and the value.
 
 mod groups;
@@ -36,7 +37,8 @@ mod groups;
 pub use groups::{BedArgs, ColumnArgs, ColumnRun, ProbeArgs};
 
 use crate::core::{
-    BoundaryModel, DensityFilter, Integrator, MemoryLimit, Mls, Precision, Shepard, SolverConfig,
+    BoundaryModel, DensityFilter, Integrator, MemoryLimit, Mls, Precision, Shepard, Shifting,
+    SolverConfig,
 };
 use crate::runner::{GifOptions, Runner};
 use crate::threads::{init_global_pool, ThreadSetupError};
@@ -148,6 +150,11 @@ pub struct CommonArgs {
     /// Simulated time between GIF frames (ms; at most 150 frames a run).
     #[arg(long, allow_hyphen_values = true, value_name = "MS", default_value_t = 20.0, value_parser = positive)]
     pub gif_every: f64,
+    // ---- Particle shifting (issue 39, item 2) ----
+    /// Fickian particle shifting after each step (`Shifting::DEFAULT`:
+    /// A = 2, at most 0.1 dx a step, surface below lambda = 0.55).
+    #[arg(long)]
+    pub shifting: bool,
 }
 
 impl CommonArgs {
@@ -193,12 +200,18 @@ impl CommonArgs {
         runner
     }
 
-    /// `base` with the pair sweep's precision (`--f32`) and the wall model
-    /// (`--boundary`, default DBC) of the options.
+    /// `base` with the pair sweep's precision (`--f32`), the wall model
+    /// (`--boundary`, default DBC) and, with `--shifting`, particle
+    /// shifting of the options.
     pub fn config(&self, base: SolverConfig) -> SolverConfig {
         SolverConfig {
             precision: self.precision(),
             boundary: self.boundary_or(BoundaryModel::Dbc),
+            shifting: if self.shifting {
+                Some(Shifting::DEFAULT)
+            } else {
+                base.shifting
+            },
             ..base
         }
     }

@@ -8,8 +8,8 @@ use super::dispatch::NewKernel;
 use super::expr::Num;
 use super::SceneFileError;
 use crate::core::{
-    BoundaryModel, Integrator, Mls, Precision, Shepard, Solver, SolverConfig, ViscousForm,
-    ViscousStep,
+    BoundaryModel, Integrator, Mls, Precision, Shepard, Shifting, Solver, SolverConfig,
+    ViscousForm, ViscousStep,
 };
 use crate::eos::Tait;
 use crate::scenes::SceneRheology;
@@ -92,6 +92,7 @@ impl Case<'_> {
             viscous_form,
             precision,
             band_layers: s.band_layers,
+            shifting: self.shifting()?,
             ..d
         };
         config
@@ -174,6 +175,45 @@ impl Case<'_> {
                 )))
             }
         })
+    }
+
+    /// `solver.shifting` with its coefficients (refused without it).
+    fn shifting(&self) -> Result<Option<Shifting>, SceneFileError> {
+        let s = &self.file.solver;
+        let d = Shifting::DEFAULT;
+        match s.shifting.as_deref() {
+            None | Some("none") => {
+                if s.shifting_coefficient.is_some()
+                    || s.shifting_max_shift.is_some()
+                    || s.shifting_surface_threshold.is_some()
+                {
+                    return Err(self.err(
+                        "solver.shifting_coefficient, shifting_max_shift and shifting_surface_threshold need shifting = \"fickian\"".to_string(),
+                    ));
+                }
+                Ok(None)
+            }
+            Some("fickian") => Ok(Some(Shifting {
+                coefficient: self.opt(
+                    "solver.shifting_coefficient",
+                    &s.shifting_coefficient,
+                    d.coefficient,
+                )?,
+                max_shift: self.opt(
+                    "solver.shifting_max_shift",
+                    &s.shifting_max_shift,
+                    d.max_shift,
+                )?,
+                surface_threshold: self.opt(
+                    "solver.shifting_surface_threshold",
+                    &s.shifting_surface_threshold,
+                    d.surface_threshold,
+                )?,
+            })),
+            Some(o) => Err(self.err(format!(
+                "solver.shifting must be \"none\" or \"fickian\", got {o:?}"
+            ))),
+        }
     }
 
     /// `solver.viscous_form`.

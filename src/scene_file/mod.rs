@@ -283,6 +283,15 @@ pub struct SolverSpec {
     /// Cell layers per band of the parallel pair passes (1 or 2; the
     /// dimension's default when absent).
     pub band_layers: Option<usize>,
+    // ---- Particle shifting (issue 39, item 2) ----
+    /// `none` (default) or `fickian` particle shifting.
+    pub shifting: Option<String>,
+    /// Shifting's `A` in `D = A h |u| Δt` (2).
+    pub shifting_coefficient: Option<Num>,
+    /// The largest shift of a step over Δx (0.1).
+    pub shifting_max_shift: Option<Num>,
+    /// λ below which a particle is at a free surface or interface (0.55).
+    pub shifting_surface_threshold: Option<Num>,
 }
 
 /// `[run]`.
@@ -475,6 +484,10 @@ const KEYS: &[&str] = &[
     "viscous_form",
     "precision",
     "band_layers",
+    "shifting",
+    "shifting_coefficient",
+    "shifting_max_shift",
+    "shifting_surface_threshold",
     "t_end",
     "threads",
     "folder",

@@ -154,7 +154,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             !self.mdbc.ghost.is_empty(),
             R::NEEDS_STRAIN_RATE,
             self.config.precision == Precision::F32,
-        )
+        ) + super::construct::shift_bytes::<D>(&self.config)
     }
 
     /// Force evaluations per step of the configured integrator.

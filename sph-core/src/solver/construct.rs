@@ -31,6 +31,15 @@ use sph_eos::Eos;
 use sph_kernels::Kernel;
 use sph_rheology::Rheology;
 
+/// Bytes per particle of the shifting pass's scratch (0 while it is off).
+pub(super) fn shift_bytes<const D: usize>(config: &SolverConfig) -> usize {
+    if config.shifting.is_some() {
+        super::shifting_pass::ShiftScratch::<D>::BYTES_PER_PARTICLE
+    } else {
+        0
+    }
+}
+
 impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
     /// Builds a solver for `scene` with `kernel` and numerical `config`.
     pub fn new(
@@ -92,11 +101,11 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         let estimate = crate::memory::MemoryEstimate::new(
             (
                 n as f64,
-                solver_bytes_per_particle::<D>(
+                (solver_bytes_per_particle::<D>(
                     mdbc,
                     R::NEEDS_STRAIN_RATE,
                     config.precision == Precision::F32,
-                ) as f64,
+                ) + shift_bytes::<D>(&config)) as f64,
             ),
             (grid_cells + columns, 4.0 * grid_cells + 8.0 * columns),
             (n as f64 * dx.powi(D as i32), 4.0 * grid_volume),
@@ -231,6 +240,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             implicit: ImplicitViscosity::default(),
             halo: Vec::new(),
             pending: None,
+            shifting: Default::default(),
         };
         if matches!(s.config.boundary, BoundaryModel::Mdbc { .. }) {
             let ids = s.particles.id.iter().map(|&i| i as usize + 1).max();
@@ -340,6 +350,16 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         }
         if !halo.is_empty() && halo.len() != n {
             return bad("halo", "empty or one flag per particle", halo.len() as f64);
+        }
+        if let Some(sh) = self.config.shifting {
+            if halo.iter().any(|&h| h) {
+                // A halo particle's shift needs neighbours beyond the halo.
+                return bad(
+                    "shifting",
+                    "off with halo particles (distributed runs): not treated",
+                    sh.coefficient,
+                );
+            }
         }
         if let Some(&ph) = p
             .phase

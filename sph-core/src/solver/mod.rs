@@ -40,7 +40,8 @@
 //! `accessors.rs`, `step.rs` (the step and its time step), the integrators
 //! `symplectic.rs`, `verlet.rs` and `implicit_step.rs`, `evaluation.rs` (one
 //! force evaluation), `wall_motion.rs`, `periodic.rs`, `validate.rs` (state
-//! checks and their errors), `reorder.rs`, `filter_pass.rs`, `profile.rs`
+//! checks and their errors), `reorder.rs`, `filter_pass.rs`,
+//! `shifting_pass.rs` (particle shifting at the end of a step), `profile.rs`
 //! (what the solver reports of its steps) and `checkpoint.rs`. This file
 //! holds the `Solver` struct and the small types its rooms share.
 //!
@@ -57,6 +58,7 @@ mod implicit_step;
 mod periodic;
 mod profile;
 mod reorder;
+mod shifting_pass;
 mod step;
 mod symplectic;
 mod validate;
@@ -200,6 +202,10 @@ pub struct Solver<K, E, R, const D: usize> {
     /// time and the band counters before it, until its
     /// [`finish_step`](Self::finish_step).
     pending: Option<Pending>,
+    // ---- Particle shifting (issue 39, item 2) ----
+    /// The shifting pass's scratch (`shifting_pass.rs`; empty while
+    /// [`SolverConfig::shifting`] is `None`).
+    shifting: shifting_pass::ShiftScratch<D>,
 }
 
 /// A step begun by [`Solver::begin_step`]: its time step (s), the wall

@@ -6,7 +6,10 @@
 //! Writes the time, the step count, the limits, the pending step, the wall
 //! time and the cost log (and `max_dt` for the length of a `run_until`
 //! step); the particle state only by swapping the next state in. The passes
-//! it calls (reorder, filter, evaluation, integrators) are in their rooms.
+//! it calls (reorder, filter, evaluation, integrators, shifting) are in
+//! their rooms. With [`SolverConfig::shifting`](crate::SolverConfig::shifting) set, the shift
+//! comes after the integrator (and its implicit viscous step) and the check
+//! of the next state, is checked in turn, and is committed with it.
 
 use super::{Pending, Solver, TimeStepLimits};
 use crate::config::{Integrator, ViscousStep};
@@ -182,6 +185,12 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
                 self.next_error(bad)?;
             }
         }
+        // Particle shifting: on the checked next state, checked again.
+        let shifting = self.config.shifting;
+        if let Some(sh) = shifting {
+            self.shift_next(sh, dt)?;
+            self.validate_next()?;
+        }
         // Commit: the next state becomes current.
         let p = &mut self.particles;
         if matches!(self.config.integrator, Integrator::Verlet { .. }) {
@@ -191,6 +200,9 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         std::mem::swap(&mut p.position, &mut self.next.position);
         std::mem::swap(&mut p.velocity, &mut self.next.velocity);
         std::mem::swap(&mut p.density, &mut self.next.density);
+        if shifting.is_some() && matches!(self.config.integrator, Integrator::Verlet { .. }) {
+            self.shift_previous();
+        }
         self.time += dt;
         self.step += 1;
         Ok(dt)

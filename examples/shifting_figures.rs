@@ -145,7 +145,11 @@ fn martin_moyce(
         dx: a / args.n as f64,
         a,
     };
-    let mut s = Solver::new(mm.build::<Newtonian>()?, WendlandC2::new(1.5 * mm.dx)?, config)?;
+    let mut s = Solver::new(
+        mm.build::<Newtonian>()?,
+        WendlandC2::new(1.5 * mm.dx)?,
+        config,
+    )?;
     let mut front = Vec::new();
     let mut closest = f64::INFINITY;
     s.run_until(0.19, |s| {

@@ -16,6 +16,7 @@ mod poiseuille;
 mod precision;
 mod robustness;
 mod scene_files;
+mod shifting;
 mod stability;
 mod three_d;
 mod two_fluids;

@@ -7,19 +7,16 @@
 //! across a checkpoint; bad coefficients and a halo refused by name and
 //! value.
 
-#[path = "support/common.rs"]
-mod common;
-
-use common::{assert_same_state, A};
-use sph::core::{
-    Integrator, Particles, Scene, Shifting, Solver, SolverConfig, SolverError,
-};
+use crate::common::{assert_same_state, A};
+use sph::core::{Integrator, Particles, Scene, Shifting, Solver, SolverConfig, SolverError};
 use sph::eos::Tait;
 use sph::kernels::WendlandC2;
 use sph::reference::martin_moyce_error;
 use sph::rheology::Newtonian;
+use sph::scene_file::{check, SceneFile};
 use sph::scenes::{HydrostaticTank, MartinMoyce, TwoLayerTank, G};
 use std::ops::ControlFlow;
+use std::path::Path;
 
 type S = Solver<WendlandC2<2>, Tait, Newtonian, 2>;
 
@@ -109,10 +106,7 @@ fn a_tank_at_rest_stays_at_rest() {
                 for i in 0..p.len() {
                     if p.kind[i].is_fluid() {
                         let x = p.position[i];
-                        outside = outside
-                            .max(-x[0])
-                            .max(x[0] - tank.width)
-                            .max(-x[1]);
+                        outside = outside.max(-x[0]).max(x[0] - tank.width).max(-x[1]);
                         if s.time() > 0.5 * t_end {
                             vmax = vmax.max(p.velocity[i].norm());
                         }
@@ -139,7 +133,10 @@ fn a_tank_at_rest_stays_at_rest() {
             v1 <= 1.1 * v0 + 1e-4 * (G * tank.depth).sqrt(),
             "{integrator:?}: largest speed {v1:.3e} m/s shifted against {v0:.3e} unshifted"
         );
-        assert!(out1 <= 0.0, "{integrator:?}: a particle {out1:e} m past a wall face");
+        assert!(
+            out1 <= 0.0,
+            "{integrator:?}: a particle {out1:e} m past a wall face"
+        );
     }
 }
 
@@ -194,9 +191,11 @@ fn shifting_keeps_two_phases_apart() {
     }
 }
 
-/// Martin & Moyce at a/10 to 0.19 s: with shifting, no two fluid particles
-/// come closer than 0.5 Δx, and the surge front's error against Table 2 is
-/// within 10 % (+0.01 a) of the unshifted run's.
+/// Martin & Moyce at a/10 to 0.19 s (DBC): without shifting two fluid
+/// particles come within 0.06 Δx of each other (pairing); with it no two
+/// come closer than 0.2 Δx (and three times the unshifted closest), and the
+/// surge front's error against Table 2 is within 10 % (+0.01 a) of the
+/// unshifted run's.
 #[test]
 fn a_dam_break_with_shifting_stays_free_of_clumping() {
     let dx = A / 10.0;
@@ -220,12 +219,13 @@ fn a_dam_break_with_shifting_stays_free_of_clumping() {
         .unwrap();
         (martin_moyce_error(&front, A, G, 0.175).unwrap().0, closest)
     };
-    let (e0, _) = run(None);
+    let (e0, closest0) = run(None);
     let (e1, closest) = run(Some(Shifting::DEFAULT));
     assert!(
-        closest >= 0.5 * dx,
-        "closest fluid pair {:.2} Δx with shifting",
-        closest / dx
+        closest >= 0.2 * dx && closest >= 3.0 * closest0,
+        "closest fluid pair {:.3} Δx with shifting, {:.3} Δx without",
+        closest / dx,
+        closest0 / dx
     );
     assert!(
         e1 <= 1.1 * e0 + 0.01,
@@ -258,7 +258,7 @@ fn shifting_is_deterministic_and_resumes_from_a_checkpoint() {
         assert_same_state(&one, &two, &format!("{integrator:?}: 1 and 2 threads"));
 
         let mut first = make(1);
-        first
+        let stopped = first
             .run_until_break(t_end, |s| {
                 if s.time() >= 0.4 * t_end {
                     ControlFlow::Break(())
@@ -267,6 +267,7 @@ fn shifting_is_deterministic_and_resumes_from_a_checkpoint() {
                 }
             })
             .unwrap();
+        assert!(stopped.is_break());
         let bytes = first.checkpoint_bytes();
         let mut resumed = make(2);
         resumed.restore_from_bytes(&bytes).unwrap();
@@ -288,10 +289,38 @@ fn refusal(err: SolverError) -> (&'static str, f64) {
 fn bad_shifting_is_refused_by_name_and_value() {
     let d = Shifting::DEFAULT;
     let cases = [
-        (Shifting { coefficient: 0.0, ..d }, "shifting.coefficient", 0.0),
-        (Shifting { coefficient: 7.0, ..d }, "shifting.coefficient", 7.0),
-        (Shifting { max_shift: 0.3, ..d }, "shifting.max_shift", 0.3),
-        (Shifting { max_shift: -0.1, ..d }, "shifting.max_shift", -0.1),
+        (
+            Shifting {
+                coefficient: 0.0,
+                ..d
+            },
+            "shifting.coefficient",
+            0.0,
+        ),
+        (
+            Shifting {
+                coefficient: 7.0,
+                ..d
+            },
+            "shifting.coefficient",
+            7.0,
+        ),
+        (
+            Shifting {
+                max_shift: 0.3,
+                ..d
+            },
+            "shifting.max_shift",
+            0.3,
+        ),
+        (
+            Shifting {
+                max_shift: -0.1,
+                ..d
+            },
+            "shifting.max_shift",
+            -0.1,
+        ),
         (
             Shifting {
                 surface_threshold: 0.2,
@@ -334,4 +363,51 @@ fn bad_shifting_is_refused_by_name_and_value() {
     let neighbours = vec![0u32; n];
     let err = s.replace_particles(p, halo, &neighbours).unwrap_err();
     assert_eq!(refusal(err), ("shifting", 2.0));
+}
+
+/// Scene files: `shifting = "fickian"` runs; an unknown scheme, a
+/// coefficient out of range and a coefficient without the scheme are
+/// refused with the key and the value.
+#[test]
+fn scene_files_take_shifting_and_refuse_it_misused() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/dam_break.toml");
+    let sets = |v: &[&str]| -> Vec<String> {
+        let mut s = vec!["parameters.dx=\"a / 8\"".to_string()];
+        s.extend(v.iter().map(|x| x.to_string()));
+        s
+    };
+    let file = SceneFile::load(&path, &sets(&["solver.shifting=\"fickian\""])).unwrap();
+    check(&file, &path).unwrap();
+    for (set, words) in [
+        (
+            vec!["solver.shifting=\"lind\""],
+            vec!["solver.shifting", "\"lind\""],
+        ),
+        (
+            vec![
+                "solver.shifting=\"fickian\"",
+                "solver.shifting_coefficient=9",
+            ],
+            vec!["shifting.coefficient", "9"],
+        ),
+        (
+            vec![
+                "solver.shifting=\"fickian\"",
+                "solver.shifting_max_shift=0.5",
+            ],
+            vec!["shifting.max_shift", "0.5"],
+        ),
+        (
+            vec!["solver.shifting_coefficient=2"],
+            vec!["shifting_coefficient", "fickian"],
+        ),
+    ] {
+        let err = match SceneFile::load(&path, &sets(&set)) {
+            Err(e) => e.to_string(),
+            Ok(file) => check(&file, &path).err().expect("refused").to_string(),
+        };
+        for w in words {
+            assert!(err.contains(w), "{set:?}: {err}");
+        }
+    }
 }

@@ -248,8 +248,7 @@ impl Shifting {
                 self.max_shift,
             ));
         }
-        if !(self.surface_threshold.is_finite() && (0.4..=0.9).contains(&self.surface_threshold))
-        {
+        if !(self.surface_threshold.is_finite() && (0.4..=0.9).contains(&self.surface_threshold)) {
             return Err(bad(
                 "shifting.surface_threshold",
                 "in [0.4, 0.9]",

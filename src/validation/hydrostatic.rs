@@ -1,8 +1,9 @@
 //! Hydrostatic tank at rest: the pressure at the bottom row against
-//! ρ0 g (H − Δx/2), with DBC and mDBC walls.
+//! ρ0 g (H − Δx/2), with DBC and mDBC walls, and mDBC with particle
+//! shifting.
 
 use super::{config, mdbc, row, BoxErr, Case};
-use crate::core::{BoundaryModel, SolverConfig};
+use crate::core::{BoundaryModel, Shifting, SolverConfig};
 use crate::kernels::WendlandC2;
 use crate::rheology::Newtonian;
 use crate::scenes::{HydrostaticTank, G};
@@ -12,9 +13,15 @@ use std::fmt::Write as _;
 pub(super) fn hydrostatic(quick: bool, notes: &mut String) -> Result<Case, BoxErr> {
     let mut rows = Vec::new();
     let t_end = if quick { 0.2 } else { 0.5 };
-    for (boundary, variant) in [
-        (BoundaryModel::Dbc, "wendland, δ-SPH, symplectic"),
-        (mdbc(), "wendland, δ-SPH, symplectic, mDBC"),
+    for (boundary, shifting, variant) in [
+        (BoundaryModel::Dbc, None, "wendland, δ-SPH, symplectic"),
+        (mdbc(), None, "wendland, δ-SPH, symplectic, mDBC"),
+        // Particle shifting (docs/accuracy.md).
+        (
+            mdbc(),
+            Some(Shifting::DEFAULT),
+            "wendland, δ-SPH, symplectic, mDBC, shifting",
+        ),
     ] {
         for n in if quick {
             vec![10, 20]
@@ -31,6 +38,7 @@ pub(super) fn hydrostatic(quick: bool, notes: &mut String) -> Result<Case, BoxEr
                 WendlandC2::new(1.5 * tank.dx)?,
                 SolverConfig {
                     boundary,
+                    shifting,
                     ..config()
                 },
             )?;

@@ -1,15 +1,19 @@
 //! Martin & Moyce (1952) dam break: the surge front against Table 2 over
-//! resolutions, wall models, kernels, density treatments and integrators;
+//! resolutions, wall models (mDBC also with particle shifting), kernels,
+//! density treatments and integrators;
 //! the floor gap and the self-convergence of the front in the notes.
 
 use super::{config, mdbc, row, BoxErr, Case, Row};
-use crate::core::{Integrator, Mls, Scene, Solver, SolverConfig};
+use crate::core::{Integrator, Mls, Scene, Shifting, Solver, SolverConfig};
 use crate::eos::Tait;
 use crate::kernels::{CubicSpline, Kernel, WendlandC2};
 use crate::reference::martin_moyce_error;
 use crate::rheology::{Newtonian, Rheology};
 use crate::scenes::{MartinMoyce, G};
 use std::fmt::Write as _;
+
+/// The variant with particle shifting (`Shifting::DEFAULT`) under mDBC.
+const SHIFTED: &str = "wendland, δ-SPH, symplectic, mDBC, shifting";
 
 fn martin_moyce_run<K: Kernel<2>>(
     variant: &str,
@@ -146,10 +150,41 @@ pub(super) fn martin_moyce(quick: bool, notes: &mut String) -> Result<Case, BoxE
         );
         rows.push(r);
     }
+    // Particle shifting under mDBC (docs/accuracy.md).
+    for n in if quick {
+        vec![10, 20]
+    } else {
+        vec![20, 40, 80]
+    } {
+        let mm = MartinMoyce {
+            dx: a / n as f64,
+            a,
+        };
+        let variant = SHIFTED;
+        let (r, un) = martin_moyce_run(
+            variant,
+            format!("a/{n}"),
+            mm.build()?,
+            WendlandC2::new(1.5 * mm.dx)?,
+            SolverConfig {
+                boundary: mdbc(),
+                shifting: Some(Shifting::DEFAULT),
+                ..base.clone()
+            },
+            false,
+        )?;
+        let _ = writeln!(
+            notes,
+            "- Martin & Moyce a/{n}, {variant}: {:.3} a shifted, {un:.3} a unshifted; floor gap at 0.19 s {:.2} Δx.",
+            r.error, r.gap
+        );
+        rows.push(r);
+    }
     // Self-convergence: successive resolutions of each series.
     for variant in [
         "wendland, δ-SPH, symplectic",
         "wendland, δ-SPH, symplectic, mDBC",
+        SHIFTED,
     ] {
         let series: Vec<&Row> = rows.iter().filter(|r| r.variant == variant).collect();
         let diffs: Vec<String> = series

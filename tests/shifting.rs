@@ -404,7 +404,10 @@ fn scene_files_take_shifting_and_refuse_it_misused() {
     ] {
         let err = match SceneFile::load(&path, &sets(&set)) {
             Err(e) => e.to_string(),
-            Ok(file) => check(&file, &path).err().expect("refused").to_string(),
+            Ok(file) => match check(&file, &path) {
+                Err(e) => e.to_string(),
+                Ok(_) => panic!("{set:?}: accepted"),
+            },
         };
         for w in words {
             assert!(err.contains(w), "{set:?}: {err}");

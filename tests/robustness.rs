@@ -467,6 +467,7 @@ proptest! {
             } else {
                 sph::core::LeavePolicy::Remove { max_removed_fraction: cfl - 0.2 }
             },
+            shifting: None,
         };
         let h = h_over_dx * dx;
         let scene = small_scene(dx);

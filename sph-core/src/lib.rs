@@ -58,6 +58,7 @@ mod strain_rate;
 mod sweep;
 mod wall_geometry;
 
+pub use config::Shifting;
 pub use config::{
     BoundaryModel, CellOrder, Integrator, LeavePolicy, Precision, Slip, SolverConfig, ViscousForm,
     ViscousStep, FEW_LAYERS, MAX_THREADS,

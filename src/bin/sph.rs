@@ -1,7 +1,7 @@
 //! `sph`: runs, checks and resumes scene files (`docs/scene-file.md`).
 //!
 //! ```text
-//! sph run scenes/dam_break.toml [--set run.t_end=0.1 …] [--out DIR]
+//! sph run scenes/dam_break.toml [--set run.t_end=0.1 …] [--out DIR] [--shifting]
 //! sph check scenes/dam_break.toml
 //! sph resume out/dam_break/checkpoint.ckpt
 //! sph validate --quick [--only couette,stability] [--out DIR]
@@ -52,6 +52,10 @@ enum Command {
         /// `stop` (as `--set solver.leave_domain="…"`).
         #[arg(long, value_name = "POLICY", value_parser = ["remove", "stop"])]
         leave_domain: Option<String>,
+        /// Fickian particle shifting with its default coefficients (the
+        /// same as `--set solver.shifting='"fickian"'`).
+        #[arg(long)]
+        shifting: bool,
     },
     /// Validates a scene file, prints its particle counts, first time step and an estimate of the run time.
     Check {
@@ -184,10 +188,14 @@ fn dispatch(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             threads,
             stop_at,
             leave_domain,
+            shifting,
         } => {
             let mut sets = sets;
             if let Some(policy) = leave_domain {
                 sets.push(format!("solver.leave_domain=\"{policy}\""));
+            }
+            if shifting {
+                sets.push("solver.shifting=\"fickian\"".to_string());
             }
             let (file, text) = SceneFile::load_effective(&scene, &sets)?;
             let folder = out.clone().unwrap_or_else(|| {

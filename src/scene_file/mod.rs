@@ -318,6 +318,15 @@ pub struct SolverSpec {
     /// The largest share of a phase's fluid mass `remove` may take out
     /// before the run stops (0.01).
     pub removed_mass_limit: Option<Num>,
+    // ---- Particle shifting (issue 39, item 2) ----
+    /// `none` (default) or `fickian` particle shifting.
+    pub shifting: Option<String>,
+    /// Shifting's `A` in `D = A h |u| Δt` (2).
+    pub shifting_coefficient: Option<Num>,
+    /// The largest shift of a step over Δx (0.1).
+    pub shifting_max_shift: Option<Num>,
+    /// λ below which a particle is at a free surface or interface (0.55).
+    pub shifting_surface_threshold: Option<Num>,
 }
 
 /// `[run]`.
@@ -515,6 +524,10 @@ const KEYS: &[&str] = &[
     "leave_domain",
     "removed_mass_limit",
     "room_above",
+    "shifting",
+    "shifting_coefficient",
+    "shifting_max_shift",
+    "shifting_surface_threshold",
     "t_end",
     "threads",
     "folder",

@@ -11,7 +11,7 @@
 //! falling as Δx), which is reported beside it.
 
 use super::{config, mdbc, row, BoxErr, Case};
-use crate::core::{BoundaryModel, SolverConfig};
+use crate::core::{BoundaryModel, Shifting, SolverConfig};
 use crate::kernels::WendlandC2;
 use crate::rheology::Newtonian;
 use crate::scenes::{HydrostaticTank, G};
@@ -31,9 +31,15 @@ struct Window {
 pub(super) fn hydrostatic(quick: bool, notes: &mut String) -> Result<Case, BoxErr> {
     let mut rows = Vec::new();
     let (t_mid, t_end) = if quick { (0.1, 0.2) } else { (0.5, 2.0) };
-    for (boundary, variant) in [
-        (BoundaryModel::Dbc, "wendland, δ-SPH, symplectic"),
-        (mdbc(), "wendland, δ-SPH, symplectic, mDBC"),
+    for (boundary, shifting, variant) in [
+        (BoundaryModel::Dbc, None, "wendland, δ-SPH, symplectic"),
+        (mdbc(), None, "wendland, δ-SPH, symplectic, mDBC"),
+        // Particle shifting (docs/accuracy.md).
+        (
+            mdbc(),
+            Some(Shifting::DEFAULT),
+            "wendland, δ-SPH, symplectic, mDBC, shifting",
+        ),
     ] {
         for n in if quick {
             vec![10, 20]
@@ -51,6 +57,7 @@ pub(super) fn hydrostatic(quick: bool, notes: &mut String) -> Result<Case, BoxEr
                 WendlandC2::new(1.5 * dx)?,
                 SolverConfig {
                     boundary,
+                    shifting,
                     ..config()
                 },
             )?;

@@ -206,6 +206,54 @@ pub enum CellOrder {
     Id,
 }
 
+/// The pressure term of the momentum equation's pair sum.
+///
+/// Both forms push particle `a` by
+/// `dv_a/dt = −Σ_b m_b (2 P*_ab/(ρ_a ρ_b)) ∇_a W_ab` (plus the artificial
+/// viscosity, unchanged). They differ in the pair pressure `P*_ab`.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum PressureTerm {
+    /// `P*_ab = (P_a + P_b)/2`: the symmetric form (Monaghan 1992). The
+    /// default; results bit-identical to releases before the option.
+    #[default]
+    Standard,
+    /// The linearised Riemann star pressure along the pair line with the
+    /// low-dissipation limiter of Zhang, Hu & Adams (2017, J. Comput.
+    /// Phys. 335:605–620; the limiter is their eq. 11):
+    /// `P*_ab = P̄ + ½ β ρ̄ ΔU`, with `P̄`, `ρ̄` the pair's arithmetic
+    /// means, the jump of the normal velocity along `e = (r_b − r_a)/r`,
+    /// `ΔU = U_L − U_R = −v_ab·r_ab/r` (positive when the pair closes),
+    /// and `β = min(η max(ΔU, 0), c̄)`. The dissipation acts in
+    /// compression only, grows as `½ η ρ̄ ΔU²` (a quadratic,
+    /// von Neumann–Richtmyer-like pressure) and is capped at the acoustic
+    /// impedance `½ ρ̄ c̄ ΔU`: it damps the acoustic waves a pressure jump
+    /// sends (impacts) and leaves slow, smooth flow almost untouched; a
+    /// fluid at rest sees no change. `ΔU` is regularised as
+    /// `−v_ab·r_ab r/(r² + 0.01 h²)` (as in the artificial viscosity), and
+    /// `c̄` is the smallest reference sound speed of the scene's phases
+    /// (the same for one fluid; the cap is reached only at approach speeds
+    /// above `c̄/η`). The density equation is unchanged (δ-SPH, when on,
+    /// plays the part of the paper's velocity dissipation).
+    Riemann {
+        /// The limiter's coefficient η (3 in the paper), > 0: larger
+        /// values reach the full Riemann dissipation `β = c̄` at smaller
+        /// approach speeds.
+        eta: f64,
+    },
+}
+
+impl PressureTerm {
+    /// The paper's limiter coefficient η = 3.
+    pub const PAPER_ETA: f64 = 3.0;
+
+    /// The Riemann term with the paper's η = 3.
+    pub fn riemann() -> Self {
+        Self::Riemann {
+            eta: Self::PAPER_ETA,
+        }
+    }
+}
+
 /// Numerical options of the solver. Physical parameters live in the
 /// materials; this holds what is numerics.
 #[derive(Debug, Clone, PartialEq)]
@@ -260,6 +308,12 @@ pub struct SolverConfig {
     /// sums, so the choice changes results in their last bits, never with
     /// the thread count.
     pub band_layers: Option<usize>,
+
+    // --- Impact pressures (issue 39, item 3) ---
+    /// The pressure term of the momentum equation
+    /// ([`PressureTerm::Standard`] by default; the Riemann term costs
+    /// nothing when off: the pair loop is specialised once per sweep).
+    pub pressure_term: PressureTerm,
 }
 
 impl Default for SolverConfig {
@@ -284,6 +338,7 @@ impl Default for SolverConfig {
             precision: Precision::F64,
             cell_order: CellOrder::Storage,
             band_layers: None,
+            pressure_term: PressureTerm::Standard,
         }
     }
 }
@@ -403,6 +458,11 @@ impl SolverConfig {
         if let Some(t) = self.threads {
             if t == 0 || t > MAX_THREADS {
                 return Err(bad("threads", "in 1..=1024 (MAX_THREADS)", t as f64));
+            }
+        }
+        if let PressureTerm::Riemann { eta } = self.pressure_term {
+            if !(eta.is_finite() && eta > 0.0) {
+                return Err(bad("pressure_term.eta", "finite and > 0", eta));
             }
         }
         let (lo, hi) = self.density_limits;

@@ -428,4 +428,11 @@ pub(crate) struct FluidParams<const D: usize> {
     pub any_viscosity: bool,
     /// Gravity, m/s².
     pub gravity: SVector<f64, D>,
+    /// The Riemann pressure term's limiter coefficient η
+    /// ([`PressureTerm::Riemann`](crate::PressureTerm::Riemann); 0: the
+    /// standard term).
+    pub riemann_eta: f64,
+    /// Its cap `c̄` on β: the smallest reference sound speed of the
+    /// phases, m/s.
+    pub riemann_cap: f64,
 }

@@ -59,8 +59,8 @@ mod sweep;
 mod wall_geometry;
 
 pub use config::{
-    BoundaryModel, CellOrder, Integrator, Precision, Slip, SolverConfig, ViscousForm, ViscousStep,
-    FEW_LAYERS, MAX_THREADS,
+    BoundaryModel, CellOrder, Integrator, Precision, PressureTerm, Slip, SolverConfig, ViscousForm,
+    ViscousStep, FEW_LAYERS, MAX_THREADS,
 };
 pub use cost_log::{CostWindow, STEPS_PER_CHUNK};
 pub use error::{CheckpointError, SceneError, SolverError};

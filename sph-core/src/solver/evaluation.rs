@@ -11,7 +11,7 @@
 //! and under mDBC the boundary densities of the evaluated state.
 
 use super::{PhaseTable, RateStats, Solver, StepProfile};
-use crate::config::{BoundaryModel, Precision, SolverConfig, ViscousStep};
+use crate::config::{BoundaryModel, Precision, PressureTerm, SolverConfig, ViscousStep};
 use crate::error::SolverError;
 use crate::forces::{
     for_each_neighbour, gather, tag_of, viscous_velocity_pass, FluidParams, Packed,
@@ -508,6 +508,16 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
         any_viscosity: ctx.any_viscosity
             && matches!(ctx.config.viscous_step, ViscousStep::Explicit),
         gravity: ctx.gravity,
+        riemann_eta: match ctx.config.pressure_term {
+            PressureTerm::Standard => 0.0,
+            PressureTerm::Riemann { eta } => eta,
+        },
+        riemann_cap: ctx
+            .phases
+            .sound_speed
+            .iter()
+            .copied()
+            .fold(f64::INFINITY, f64::min),
     };
     let pk = &*pk;
     let input = SweepInput {

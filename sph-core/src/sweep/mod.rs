@@ -158,10 +158,11 @@ fn sweep_colours<L: PairLanes, K: Kernel<D>, const D: usize>(
     band_ns: &mut Vec<AtomicU64>,
 ) -> BandLoad {
     let timing = plan_bands(inp.grid, bands, band_ns);
-    let (visc, delta, xsph) = (
+    let (visc, delta, xsph, riemann) = (
         inp.prm.any_viscosity,
         inp.prm.delta > 0.0,
         inp.prm.xsph > 0.0,
+        inp.prm.riemann_eta > 0.0,
     );
     for colour in 0..timing.colours {
         let view = out.view();
@@ -169,22 +170,26 @@ fn sweep_colours<L: PairLanes, K: Kernel<D>, const D: usize>(
         // flag is tested per pair, and the accumulators of an absent term
         // take no register.
         macro_rules! run {
-            ($($v:literal $d:literal $x:literal),*) => {
-                match (visc, delta, xsph) {
-                    $(($v, $d, $x) => sweep_bands(
+            ($($v:literal $d:literal $x:literal $r:literal),*) => {
+                match (visc, delta, xsph, riemann) {
+                    $(($v, $d, $x, $r) => sweep_bands(
                         inp.grid,
                         &inp.pk.fluid_before,
                         &bands[colour],
                         view,
                         &timing,
-                        |band, v| pair::sweep_band::<L, K, D, $v, $d, $x>(inp, src, band, v),
+                        |band, v| pair::sweep_band::<L, K, D, $v, $d, $x, $r>(inp, src, band, v),
                     ),)*
                 }
             };
         }
         run!(
-            false false false, false false true, false true false, false true true,
-            true false false, true false true, true true false, true true true
+            false false false false, false false true false, false true false false,
+            false true true false, true false false false, true false true false,
+            true true false false, true true true false,
+            false false false true, false false true true, false true false true,
+            false true true true, true false false true, true false true true,
+            true true false true, true true true true
         );
     }
     timing.load()

@@ -22,6 +22,7 @@ pub(super) fn sweep_band<
     const VISC: bool,
     const DELTA: bool,
     const XSPH: bool,
+    const RIEMANN: bool,
 >(
     inp: &SweepInput<'_, K, D>,
     src: &impl PairSource<L::Scalar, D>,
@@ -56,11 +57,11 @@ pub(super) fn sweep_band<
             // Fluid particles get every term; a wall only the terms of
             // its fluid neighbours and its own density rate.
             if p.tag[ka] >= L::Scalar::ZERO {
-                pair_sums::<L, K, D, true, VISC, DELTA, XSPH>(
+                pair_sums::<L, K, D, true, VISC, DELTA, XSPH, RIEMANN>(
                     inp, p, &mut o, base, ka, &own, &rows,
                 );
             } else {
-                pair_sums::<L, K, D, false, VISC, false, false>(
+                pair_sums::<L, K, D, false, VISC, false, false, RIEMANN>(
                     inp, p, &mut o, base, ka, &own, &rows,
                 );
             }
@@ -70,7 +71,8 @@ pub(super) fn sweep_band<
 
 /// Both contributions of every forward pair of particle `ka`: `FA` whether
 /// `ka` is fluid, `VISC`, `DELTA` and `XSPH` whether the viscous, δ-SPH and
-/// XSPH terms are on.
+/// XSPH terms are on, `RIEMANN` whether the pressure term is the Riemann
+/// one ([`PressureTerm::Riemann`](crate::PressureTerm::Riemann)).
 #[inline(always)]
 fn pair_sums<
     L: PairLanes,
@@ -80,6 +82,7 @@ fn pair_sums<
     const VISC: bool,
     const DELTA: bool,
     const XSPH: bool,
+    const RIEMANN: bool,
 >(
     inp: &SweepInput<'_, K, D>,
     p: &PairArrays<'_, L::Scalar, D>,
@@ -111,6 +114,12 @@ fn pair_sums<
     let two_inv_rhoa = s(two * inv_rho_a);
     let (h, eta2) = (c(prm.h), c(prm.eta2));
     let alpha_c0a = s(p.alpha_c[ka]);
+    // The Riemann term's η, its cap c̄ and 1/(2h) (unused when off).
+    let (r_eta, r_cap, half_inv_h) = (
+        c(prm.riemann_eta),
+        c(prm.riemann_cap),
+        c(0.5 / prm.h),
+    );
     let (diff_coef, hydro) = if use_delta {
         let phase = p.fluid.tag[ka] as usize;
         let rho0 = inp.rest_density[phase];
@@ -173,8 +182,17 @@ fn pair_sums<
                 // α c̄ 2/(ρ_a + ρ_b) = α (c_a + c_b)/(ρ_a + ρ_b).
                 let mu_ab = h * vdotr.fast_min(zero) * inv_r2e;
                 mu_a = mu_a.fast_min(active.select(mu_ab, zero));
-                let cv = (alpha_c0a + L::load(p.alpha_c, k)) * mu_ab * (inv * r2e);
+                let mut cv = (alpha_c0a + L::load(p.alpha_c, k)) * mu_ab * (inv * r2e);
                 let inv_rhob = L::load(p.inv_density, k);
+                if RIEMANN {
+                    // Zhang, Hu & Adams (2017): P* = P̄ + ½ β ρ̄ ΔU with
+                    // ΔU⁺ = max(−v·r, 0)/r = −μ_ab r/h (regularised) and
+                    // β = min(η ΔU⁺, c̄); its part of g is
+                    // −2 (½ β ρ̄ ΔU)/(ρ_a ρ_b) = β μ_ab (r/2h)(1/ρ_a + 1/ρ_b).
+                    let rh = rr * half_inv_h;
+                    let beta = (r_eta * (zero - mu_ab) * (rh + rh)).fast_min(r_cap);
+                    cv += beta * mu_ab * rh * (inv_rhoa + inv_rhob);
+                }
                 // Pressure and Π: with V = m/ρ, the ∇_a W coefficients are
                 // m_b g for a and −m_a g for b (∇_b W = −∇_a W), where
                 // g = (Π-part − (P_a + P_b)/(ρ_a ρ_b)) F.

@@ -232,8 +232,12 @@ pub enum PressureTerm {
     /// `−v_ab·r_ab r/(r² + 0.01 h²)` (as in the artificial viscosity), and
     /// `c̄` is the smallest reference sound speed of the scene's phases
     /// (the same for one fluid; the cap is reached only at approach speeds
-    /// above `c̄/η`). The density equation is unchanged (δ-SPH, when on,
-    /// plays the part of the paper's velocity dissipation).
+    /// above `c̄/η`). The term acts between fluid particles only: a wall
+    /// pair's line is slanted to the wall, and the term would drag fluid
+    /// that slides along it (the paper's wall pairs take the velocity
+    /// normal to the wall instead); wall pairs keep the standard term. The
+    /// density equation is unchanged (δ-SPH, when on, plays the part of
+    /// the paper's velocity dissipation).
     Riemann {
         /// The limiter's coefficient η (3 in the paper), > 0: larger
         /// values reach the full Riemann dissipation `β = c̄` at smaller

@@ -36,7 +36,8 @@ mod groups;
 pub use groups::{BedArgs, ColumnArgs, ColumnRun, ProbeArgs};
 
 use crate::core::{
-    BoundaryModel, DensityFilter, Integrator, MemoryLimit, Mls, Precision, Shepard, SolverConfig,
+    BoundaryModel, DensityFilter, Integrator, MemoryLimit, Mls, Precision, PressureTerm, Shepard,
+    SolverConfig,
 };
 use crate::runner::{GifOptions, Runner};
 use crate::threads::{init_global_pool, ThreadSetupError};
@@ -148,6 +149,13 @@ pub struct CommonArgs {
     /// Simulated time between GIF frames (ms; at most 150 frames a run).
     #[arg(long, allow_hyphen_values = true, value_name = "MS", default_value_t = 20.0, value_parser = positive)]
     pub gif_every: f64,
+
+    // --- Impact pressures (issue 39, item 3) ---
+    /// The Riemann pressure term of Zhang, Hu & Adams (2017) with the
+    /// limiter's coefficient η (3 in the paper; `PressureTerm::Riemann`);
+    /// the standard term when absent.
+    #[arg(long, allow_hyphen_values = true, value_name = "ETA", value_parser = positive)]
+    pub riemann: Option<f64>,
 }
 
 impl CommonArgs {
@@ -193,12 +201,16 @@ impl CommonArgs {
         runner
     }
 
-    /// `base` with the pair sweep's precision (`--f32`) and the wall model
-    /// (`--boundary`, default DBC) of the options.
+    /// `base` with the pair sweep's precision (`--f32`), the wall model
+    /// (`--boundary`, default DBC) and the pressure term (`--riemann`) of
+    /// the options.
     pub fn config(&self, base: SolverConfig) -> SolverConfig {
         SolverConfig {
             precision: self.precision(),
             boundary: self.boundary_or(BoundaryModel::Dbc),
+            pressure_term: self
+                .riemann
+                .map_or(base.pressure_term, |eta| PressureTerm::Riemann { eta }),
             ..base
         }
     }

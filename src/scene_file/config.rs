@@ -8,8 +8,8 @@ use super::dispatch::NewKernel;
 use super::expr::Num;
 use super::SceneFileError;
 use crate::core::{
-    BoundaryModel, Integrator, Mls, Precision, Shepard, Solver, SolverConfig, ViscousForm,
-    ViscousStep,
+    BoundaryModel, Integrator, Mls, Precision, PressureTerm, Shepard, Solver, SolverConfig,
+    ViscousForm, ViscousStep,
 };
 use crate::eos::Tait;
 use crate::scenes::SceneRheology;
@@ -66,6 +66,7 @@ impl Case<'_> {
         let viscous_step = self.viscous_step()?;
         let viscous_form = self.viscous_form()?;
         let precision = self.precision()?;
+        let pressure_term = self.pressure_term()?;
         let density_limits = self.density_limits(d.density_limits)?;
         let optional = |key: &str, n: &Option<Num>| -> Result<Option<f64>, SceneFileError> {
             n.as_ref().map(|n| self.num(key, n)).transpose()
@@ -92,6 +93,7 @@ impl Case<'_> {
             viscous_form,
             precision,
             band_layers: s.band_layers,
+            pressure_term,
             ..d
         };
         config
@@ -183,6 +185,31 @@ impl Case<'_> {
             Some("full_stress") => Ok(ViscousForm::FullStress),
             Some(o) => Err(self.err(format!(
                 "solver.viscous_form must be \"morris\" or \"full_stress\", got {o:?}"
+            ))),
+        }
+    }
+
+    /// `solver.pressure_term` (with the Riemann term's `solver.riemann_eta`,
+    /// 3, refused for the standard term).
+    fn pressure_term(&self) -> Result<PressureTerm, SceneFileError> {
+        let s = &self.file.solver;
+        match s.pressure_term.as_deref() {
+            None | Some("standard") => {
+                if s.riemann_eta.is_some() {
+                    return Err(self
+                        .err("solver.riemann_eta needs pressure_term = \"riemann\"".to_string()));
+                }
+                Ok(PressureTerm::Standard)
+            }
+            Some("riemann") => Ok(PressureTerm::Riemann {
+                eta: self.opt(
+                    "solver.riemann_eta",
+                    &s.riemann_eta,
+                    PressureTerm::PAPER_ETA,
+                )?,
+            }),
+            Some(o) => Err(self.err(format!(
+                "solver.pressure_term must be \"standard\" or \"riemann\", got {o:?}"
             ))),
         }
     }

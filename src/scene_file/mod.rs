@@ -283,6 +283,14 @@ pub struct SolverSpec {
     /// Cell layers per band of the parallel pair passes (1 or 2; the
     /// dimension's default when absent).
     pub band_layers: Option<usize>,
+
+    // --- Impact pressures (issue 39, item 3) ---
+    /// `standard` (default) or `riemann` pressure term of the momentum
+    /// equation.
+    pub pressure_term: Option<String>,
+    /// The Riemann term's limiter coefficient η (3; `pressure_term =
+    /// "riemann"` only).
+    pub riemann_eta: Option<Num>,
 }
 
 /// `[run]`.
@@ -475,6 +483,8 @@ const KEYS: &[&str] = &[
     "viscous_form",
     "precision",
     "band_layers",
+    "pressure_term",
+    "riemann_eta",
     "t_end",
     "threads",
     "folder",

@@ -1,8 +1,9 @@
 //! Lobovsky et al. (2014) dam break: the first impact at sensor 1 against
-//! the experiment, and a plot of the pressure series.
+//! the experiment (DBC, mDBC, and mDBC with the Riemann pressure term of
+//! Zhang, Hu & Adams 2017), and a plot of the pressure series.
 
 use super::{config, mdbc, row, BoxErr, Case};
-use crate::core::{BoundaryModel, SolverConfig};
+use crate::core::{BoundaryModel, PressureTerm, SolverConfig};
 use crate::io::image::{line_plot, PlotOptions, Series, SeriesStyle};
 use crate::kernels::WendlandC2;
 use crate::reference::{lobovsky_pressure, Impact};
@@ -44,17 +45,41 @@ pub(super) fn lobovsky(
     let mut rows = Vec::new();
     let mut plotted: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
     let ns: Vec<usize> = if quick { vec![10] } else { vec![15, 30, 60] };
-    for (boundary, variant) in [
-        (BoundaryModel::Dbc, "wendland, δ-SPH, symplectic"),
-        (mdbc(), "wendland, δ-SPH, symplectic, mDBC"),
+    // The Riemann pressure term (docs/accuracy.md, "Impact pressures") also
+    // at H/120.
+    let ns_riemann: Vec<usize> = if quick {
+        vec![10]
+    } else {
+        vec![15, 30, 60, 120]
+    };
+    for (boundary, pressure_term, variant, ns) in [
+        (
+            BoundaryModel::Dbc,
+            PressureTerm::Standard,
+            "wendland, δ-SPH, symplectic",
+            &ns,
+        ),
+        (
+            mdbc(),
+            PressureTerm::Standard,
+            "wendland, δ-SPH, symplectic, mDBC",
+            &ns,
+        ),
+        (
+            mdbc(),
+            PressureTerm::riemann(),
+            "wendland, δ-SPH, Riemann η = 3, symplectic, mDBC",
+            &ns_riemann,
+        ),
     ] {
-        for &n in &ns {
+        for &n in ns {
             let case = Lobovsky { dx: h / n as f64 };
             let mut s = super::new_solver(
                 case.build::<Newtonian>()?,
                 WendlandC2::new(1.5 * case.dx)?,
                 SolverConfig {
                     boundary,
+                    pressure_term,
                     ..config()
                 },
             )?;

@@ -115,11 +115,7 @@ fn pair_sums<
     let (h, eta2) = (c(prm.h), c(prm.eta2));
     let alpha_c0a = s(p.alpha_c[ka]);
     // The Riemann term's η, its cap c̄ and 1/(2h) (unused when off).
-    let (r_eta, r_cap, half_inv_h) = (
-        c(prm.riemann_eta),
-        c(prm.riemann_cap),
-        c(0.5 / prm.h),
-    );
+    let (r_eta, r_cap, half_inv_h) = (c(prm.riemann_eta), c(prm.riemann_cap), c(0.5 / prm.h));
     let (diff_coef, hydro) = if use_delta {
         let phase = p.fluid.tag[ka] as usize;
         let rho0 = inp.rest_density[phase];
@@ -184,14 +180,17 @@ fn pair_sums<
                 mu_a = mu_a.fast_min(active.select(mu_ab, zero));
                 let mut cv = (alpha_c0a + L::load(p.alpha_c, k)) * mu_ab * (inv * r2e);
                 let inv_rhob = L::load(p.inv_density, k);
-                if RIEMANN {
+                // Between fluid particles only: on a wall pair the pair
+                // line is slanted to the wall, and the term would drag
+                // fluid sliding along it.
+                if RIEMANN && FA {
                     // Zhang, Hu & Adams (2017): P* = P̄ + ½ β ρ̄ ΔU with
                     // ΔU⁺ = max(−v·r, 0)/r = −μ_ab r/h (regularised) and
                     // β = min(η ΔU⁺, c̄); its part of g is
                     // −2 (½ β ρ̄ ΔU)/(ρ_a ρ_b) = β μ_ab (r/2h)(1/ρ_a + 1/ρ_b).
                     let rh = rr * half_inv_h;
                     let beta = (r_eta * (zero - mu_ab) * (rh + rh)).fast_min(r_cap);
-                    cv += beta * mu_ab * rh * (inv_rhoa + inv_rhob);
+                    cv += fb.select(beta * mu_ab * rh * (inv_rhoa + inv_rhob), zero);
                 }
                 // Pressure and Π: with V = m/ρ, the ∇_a W coefficients are
                 // m_b g for a and −m_a g for b (∇_b W = −∇_a W), where

@@ -15,7 +15,7 @@ use proptest::prelude::*;
 use proptest::test_runner::RngSeed;
 use sph::core::{
     BoundaryModel, CellOrder, Integrator, LinearMotion, Material, MemoryLimit, Precision,
-    SceneBuilder, Slip, Solver, SolverConfig, ViscousForm, ViscousStep,
+    PressureTerm, SceneBuilder, Slip, Solver, SolverConfig, ViscousForm, ViscousStep,
 };
 use sph::eos::{Eos, Tait};
 use sph::kernels::{CubicSpline, Kernel, WendlandC2};
@@ -439,6 +439,7 @@ proptest! {
         single in any::<bool>(),
         by_id in any::<bool>(),
         bands in proptest::option::of(0usize..4),
+        riemann in optional(mostly(0.0..10.0)),
     ) {
         let dx = 0.01;
         let config = SolverConfig {
@@ -461,6 +462,7 @@ proptest! {
             precision: if single { Precision::F32 } else { Precision::F64 },
             cell_order: if by_id { CellOrder::Id } else { CellOrder::Storage },
             band_layers: bands,
+            pressure_term: riemann.map_or(PressureTerm::Standard, |eta| PressureTerm::Riemann { eta }),
         };
         let h = h_over_dx * dx;
         let scene = small_scene(dx);

@@ -241,6 +241,58 @@ impl Default for LeavePolicy {
     }
 }
 
+/// The pressure term of the momentum equation's pair sum.
+///
+/// Both forms push particle `a` by
+/// `dv_a/dt = −Σ_b m_b (2 P*_ab/(ρ_a ρ_b)) ∇_a W_ab` (plus the artificial
+/// viscosity, unchanged). They differ in the pair pressure `P*_ab`.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum PressureTerm {
+    /// `P*_ab = (P_a + P_b)/2`: the symmetric form (Monaghan 1992). The
+    /// default; results bit-identical to releases before the option.
+    #[default]
+    Standard,
+    /// The linearised Riemann star pressure along the pair line with the
+    /// low-dissipation limiter of Zhang, Hu & Adams (2017, J. Comput.
+    /// Phys. 335:605–620; the limiter is their eq. 11):
+    /// `P*_ab = P̄ + ½ β ρ̄ ΔU`, with `P̄`, `ρ̄` the pair's arithmetic
+    /// means, the jump of the normal velocity along `e = (r_b − r_a)/r`,
+    /// `ΔU = U_L − U_R = −v_ab·r_ab/r` (positive when the pair closes),
+    /// and `β = min(η max(ΔU, 0), c̄)`. The dissipation acts in
+    /// compression only, grows as `½ η ρ̄ ΔU²` (a quadratic,
+    /// von Neumann–Richtmyer-like pressure) and is capped at the acoustic
+    /// impedance `½ ρ̄ c̄ ΔU`: it damps the acoustic waves a pressure jump
+    /// sends (impacts) and leaves slow, smooth flow almost untouched; a
+    /// fluid at rest sees no change. `ΔU` is regularised as
+    /// `−v_ab·r_ab r/(r² + 0.01 h²)` (as in the artificial viscosity), and
+    /// `c̄` is the smallest reference sound speed of the scene's phases
+    /// (the same for one fluid; the cap is reached only at approach speeds
+    /// above `c̄/η`). The term acts between fluid particles only: a wall
+    /// pair's line is slanted to the wall, and the term would drag fluid
+    /// that slides along it (the paper's wall pairs take the velocity
+    /// normal to the wall instead); wall pairs keep the standard term. The
+    /// density equation is unchanged (δ-SPH, when on, plays the part of
+    /// the paper's velocity dissipation).
+    Riemann {
+        /// The limiter's coefficient η (3 in the paper), > 0: larger
+        /// values reach the full Riemann dissipation `β = c̄` at smaller
+        /// approach speeds.
+        eta: f64,
+    },
+}
+
+impl PressureTerm {
+    /// The paper's limiter coefficient η = 3.
+    pub const PAPER_ETA: f64 = 3.0;
+
+    /// The Riemann term with the paper's η = 3.
+    pub fn riemann() -> Self {
+        Self::Riemann {
+            eta: Self::PAPER_ETA,
+        }
+    }
+}
+
 impl LeavePolicy {
     /// The default limit of [`Remove`](Self::Remove): 1 % of a phase's mass.
     pub const DEFAULT_LIMIT: f64 = 0.01;
@@ -387,6 +439,11 @@ pub struct SolverConfig {
     /// Fickian particle shifting after each step ([`Shifting`]); `None`
     /// (the default) skips its pass.
     pub shifting: Option<Shifting>,
+    // --- Impact pressures (issue 39, item 3) ---
+    /// The pressure term of the momentum equation
+    /// ([`PressureTerm::Standard`] by default; the Riemann term costs
+    /// nothing when off: the pair loop is specialised once per sweep).
+    pub pressure_term: PressureTerm,
 }
 
 impl Default for SolverConfig {
@@ -413,6 +470,7 @@ impl Default for SolverConfig {
             band_layers: None,
             leave_domain: LeavePolicy::default(),
             shifting: None,
+            pressure_term: PressureTerm::Standard,
         }
     }
 }
@@ -548,6 +606,11 @@ impl SolverConfig {
         }
         if let Some(sh) = &self.shifting {
             sh.validate()?;
+        }
+        if let PressureTerm::Riemann { eta } = self.pressure_term {
+            if !(eta.is_finite() && eta > 0.0) {
+                return Err(bad("pressure_term.eta", "finite and > 0", eta));
+            }
         }
         let (lo, hi) = self.density_limits;
         if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && lo < 1.0 && hi > 1.0) {

@@ -37,9 +37,8 @@ mod groups;
 pub use groups::{BedArgs, ColumnArgs, ColumnRun, ProbeArgs};
 
 use crate::core::{
-    BoundaryModel, DensityFilter, Integrator, LeavePolicy, MemoryLimit, Mls, Precision, Shepard,
-    Shifting,
-    SolverConfig,
+    BoundaryModel, DensityFilter, Integrator, LeavePolicy, MemoryLimit, Mls, Precision,
+    PressureTerm, Shepard, Shifting, SolverConfig,
 };
 use crate::runner::{GifOptions, Runner};
 use crate::threads::{init_global_pool, ThreadSetupError};
@@ -160,6 +159,13 @@ pub struct CommonArgs {
     /// A = 2, at most 0.1 dx a step, surface below lambda = 0.55).
     #[arg(long)]
     pub shifting: bool,
+
+    // --- Impact pressures (issue 39, item 3) ---
+    /// The Riemann pressure term of Zhang, Hu & Adams (2017) with the
+    /// limiter's coefficient η (3 in the paper; `PressureTerm::Riemann`);
+    /// the standard term when absent.
+    #[arg(long, allow_hyphen_values = true, value_name = "ETA", value_parser = positive)]
+    pub riemann: Option<f64>,
 }
 
 impl CommonArgs {
@@ -206,8 +212,8 @@ impl CommonArgs {
     }
 
     /// `base` with the pair sweep's precision (`--f32`), the wall model
-    /// (`--boundary`, default DBC) and, with `--shifting`, particle
-    /// shifting of the options.
+    /// (`--boundary`, default DBC), with `--shifting` particle shifting and
+    /// the pressure term (`--riemann`) of the options.
     pub fn config(&self, base: SolverConfig) -> SolverConfig {
         SolverConfig {
             precision: self.precision(),
@@ -218,6 +224,9 @@ impl CommonArgs {
             } else {
                 base.shifting
             },
+            pressure_term: self
+                .riemann
+                .map_or(base.pressure_term, |eta| PressureTerm::Riemann { eta }),
             ..base
         }
     }

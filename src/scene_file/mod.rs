@@ -327,6 +327,13 @@ pub struct SolverSpec {
     pub shifting_max_shift: Option<Num>,
     /// λ below which a particle is at a free surface or interface (0.55).
     pub shifting_surface_threshold: Option<Num>,
+    // --- Impact pressures (issue 39, item 3) ---
+    /// `standard` (default) or `riemann` pressure term of the momentum
+    /// equation.
+    pub pressure_term: Option<String>,
+    /// The Riemann term's limiter coefficient η (3; `pressure_term =
+    /// "riemann"` only).
+    pub riemann_eta: Option<Num>,
 }
 
 /// `[run]`.
@@ -528,6 +535,8 @@ const KEYS: &[&str] = &[
     "shifting_coefficient",
     "shifting_max_shift",
     "shifting_surface_threshold",
+    "pressure_term",
+    "riemann_eta",
     "t_end",
     "threads",
     "folder",

@@ -280,8 +280,15 @@ fn each_phase_mass_is_conserved_exactly() {
                 "{}: mass changed",
                 r.name()
             );
+            // Tiled masses: ρ_i Δx² with the hydrostatic ρ_i, at or above
+            // ρ0 and compressed by a few per mille.
             let m = expected as f64 * rho0 * DX * DX;
-            assert!((r.mass[0][phase] - m).abs() <= 1e-9 * m.max(1.0));
+            assert!(
+                r.mass[0][phase] >= m && r.mass[0][phase] <= 1.02 * m,
+                "{}: phase {phase} mass {} against n ρ0 Δx² = {m}",
+                r.name(),
+                r.mass[0][phase]
+            );
         }
     }
 }

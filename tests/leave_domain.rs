@@ -193,7 +193,9 @@ fn the_removed_mass_limit_stops_a_run_with_its_name() {
             ..
         } => {
             assert_eq!((*phase, *count), (0, 1));
-            assert!((share_percent - 0.25).abs() < 1e-9, "{share_percent}");
+            // Tiled masses: the top particle is a little lighter than the
+            // mean (its hydrostatic density is the lowest).
+            assert!((share_percent - 0.25).abs() < 0.005, "{share_percent}");
             assert!((limit_percent - 0.2).abs() < 1e-12);
         }
         other => panic!("expected RemovedMassLimit, got {other}"),

@@ -2,10 +2,13 @@
 //! pressure against ρ0 g (H − Δx/2) over time, with each suspect switched
 //! off or measured in turn.
 //!
-//! `cargo run --release --example hydrostatic_budget -- --n 40 --t-end 2 [--mdbc] [--delta 0] [--av 0.02]`
+//! `cargo run --release --example hydrostatic_budget -- --n 40 --t-end 2 [--mdbc] [--delta 0] [--av 0.02] [--local-delta]`
 
 use nalgebra::Vector2;
-use sph::core::{BoundaryModel, Material, ParticleMass, SceneBuilder, Slip, Solver, SolverConfig};
+use sph::core::{
+    BoundaryModel, DiffusionHydrostatic, Material, ParticleMass, SceneBuilder, Slip, Solver,
+    SolverConfig,
+};
 use sph::eos::Tait;
 use sph::kernels::{Kernel, WendlandC2};
 use sph::rheology::Newtonian;
@@ -41,6 +44,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         artificial_viscosity: av,
         density_diffusion: (delta > 0.0).then_some(delta),
         boundary,
+        diffusion_hydrostatic: if flag("--local-delta") {
+            DiffusionHydrostatic::Local
+        } else {
+            DiffusionHydrostatic::Linear
+        },
         threads: Some(arg("--threads", 1.0) as usize),
         ..SolverConfig::default()
     };

@@ -160,3 +160,70 @@ fn tiled_masses_fill_the_lattice_and_carry_the_column() {
     let p = &rest.particles;
     assert!(p.mass.iter().all(|&m| m == 1000.0 * dx * dx));
 }
+
+/// The bottom row's pressure against the weight above it, mean over
+/// 0.4–0.5 s, in a tank 0.1 m × 0.2 m at 20 over the depth (the report's
+/// case), with δ-SPH's hydrostatic gradient `hydro`.
+fn bottom_row_error(hydro: sph::core::DiffusionHydrostatic) -> f64 {
+    let dx = 0.01;
+    let (depth, width, g) = (0.2, 0.1, 9.81);
+    let scene = HydrostaticTank { dx, depth, width }
+        .build::<Newtonian>()
+        .unwrap();
+    let config = SolverConfig {
+        artificial_viscosity: 0.02,
+        density_diffusion: Some(0.1),
+        diffusion_hydrostatic: hydro,
+        threads: Some(1),
+        ..SolverConfig::default()
+    };
+    let mut s = Solver::new(scene, WendlandC2::<2>::new(1.5 * dx).unwrap(), config).unwrap();
+    let (above, own) = {
+        let p = s.particles();
+        let m = |f: &dyn Fn(f64) -> bool| -> f64 {
+            (0..p.len())
+                .filter(|&i| p.kind[i].is_fluid() && f(p.position[i][1]))
+                .map(|i| p.mass[i])
+                .sum()
+        };
+        (m(&|y| y > dx), m(&|y| y < dx))
+    };
+    let exact = g * (above + 0.5 * own) / width;
+    let (mut sum, mut samples) = (0.0, 0);
+    s.run_until(0.5, |s| {
+        if s.time() <= 0.4 {
+            return;
+        }
+        let (p, pr) = (s.particles(), s.pressure());
+        let (mut row, mut m) = (0.0, 0);
+        for i in 0..p.len() {
+            let x = p.position[i];
+            if p.kind[i].is_fluid() && x[1] < dx && (x[0] - 0.5 * width).abs() < 0.25 * width {
+                row += pr[i];
+                m += 1;
+            }
+        }
+        sum += row / m as f64;
+        samples += 1;
+    })
+    .unwrap();
+    sum / samples as f64 / exact - 1.0
+}
+
+/// δ-SPH's hydrostatic correction linearised at rest (ρ0 g/c0²) is 5 %
+/// too steep at the floor for the Tait fluid, and its residual diffuses
+/// density downward: the bottom row is +0.63 % high at 0.5 s. The local
+/// gradient ρ g/c(ρ)² removes that part (+0.27 %, the lattice's first
+/// moment, 0.9974, being most of what is left).
+#[test]
+fn local_diffusion_hydrostatic_keeps_the_floor_pressure() {
+    use sph::core::DiffusionHydrostatic::{Linear, Local};
+    let (linear, local) = (bottom_row_error(Linear), bottom_row_error(Local));
+    println!(
+        "bottom row vs weight above, 0.4–0.5 s: linear {:+.3} %, local {:+.3} %",
+        100.0 * linear,
+        100.0 * local
+    );
+    assert!(local.abs() < 0.004, "local: {local}");
+    assert!(linear - local > 0.002, "linear {linear} vs local {local}");
+}

@@ -375,6 +375,55 @@ impl Default for Shifting {
 
 // ---- end of particle shifting ----
 
+// ---- δ-SPH's hydrostatic density (issue 39, item 1) ----
+
+/// The hydrostatic density difference that the δ-SPH term of Fourtakas et
+/// al. (2019) removes from `ρ_b − ρ_a` before diffusing it: the pair term is
+/// `−2 δ h c0 (ρ_b − ρ_a − s_ab g (z_a − z_b)) F_ab` with `s_ab` one of:
+///
+/// * [`Linear`](Self::Linear) (the default): `s = ρ0/c0²`, the gradient
+///   linearised at the rest state, as Fourtakas et al. write it.
+/// * [`Local`](Self::Local): the Tait fluid's own hydrostatic gradient
+///   `dρ/dz = −ρ g/c(ρ)²` at the pair, `s_ab = ½ (s_a + s_b)` with
+///   `s = ρ/c(ρ)²` from the equation of state, evaluated as
+///   `s_a + ½ s'_a (ρ_b − ρ_a)` (second order in `ρ_b − ρ_a`; `s'` by a
+///   central difference of the equation of state).
+///
+/// The linearised form is `(ρ/ρ0)^(γ−2)` too steep for the Tait fluid
+/// (`s/s0 = (ρ0/ρ)^(γ−2)`, 5 % at 1 % compression with γ = 7): in a tank at
+/// rest its residual diffuses density downward and lifts the floor
+/// pressure (+0.3 % at 0.5 s with c0 = 10 sqrt(gH), `docs/accuracy.md`).
+/// Both cost the same: one multiply-add per pair more than no correction.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum DiffusionHydrostatic {
+    /// `s = ρ0/c0²` per phase.
+    #[default]
+    Linear,
+    /// `s = ρ/c(ρ)²` per particle, from the equation of state.
+    Local,
+}
+
+impl DiffusionHydrostatic {
+    /// Parses `linear` or `local`.
+    pub fn parse(s: &str) -> Option<Self> {
+        match s {
+            "linear" => Some(Self::Linear),
+            "local" => Some(Self::Local),
+            _ => None,
+        }
+    }
+
+    /// The name [`parse`](Self::parse) reads.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Linear => "linear",
+            Self::Local => "local",
+        }
+    }
+}
+
+// ---- end of δ-SPH's hydrostatic density ----
+
 /// Numerical options of the solver. Physical parameters live in the
 /// materials; this holds what is numerics.
 #[derive(Debug, Clone, PartialEq)]
@@ -444,6 +493,10 @@ pub struct SolverConfig {
     /// ([`PressureTerm::Standard`] by default; the Riemann term costs
     /// nothing when off: the pair loop is specialised once per sweep).
     pub pressure_term: PressureTerm,
+    // --- δ-SPH's hydrostatic density (issue 39, item 1) ---
+    /// The hydrostatic part the δ-SPH term removes
+    /// ([`DiffusionHydrostatic::Linear`] by default).
+    pub diffusion_hydrostatic: DiffusionHydrostatic,
 }
 
 impl Default for SolverConfig {
@@ -471,6 +524,7 @@ impl Default for SolverConfig {
             leave_domain: LeavePolicy::default(),
             shifting: None,
             pressure_term: PressureTerm::Standard,
+            diffusion_hydrostatic: DiffusionHydrostatic::Linear,
         }
     }
 }

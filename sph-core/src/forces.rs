@@ -91,6 +91,11 @@ pub(crate) struct Packed<const D: usize> {
     /// Number of fluid particles before each sorted index (`n + 1`
     /// entries): a run `k0..k1` holds fluid iff the two counts differ.
     pub fluid_before: Vec<u32>,
+    /// δ-SPH's local hydrostatic gradient `|g| ρ/c(ρ)²` of each fluid
+    /// particle, s²/m^(D−1)·kg/m^D per m, and half its derivative in ρ,
+    /// `½ |g| d(ρ/c²)/dρ` ([`DiffusionHydrostatic::Local`]
+    /// (crate::DiffusionHydrostatic::Local) only; empty otherwise).
+    pub hydro: [Vec<f64>; 2],
 }
 
 /// Zeros after the positions: the single-precision sweep loads eight at a
@@ -113,6 +118,7 @@ impl<const D: usize> Packed<D> {
             alpha_c: v(),
             tag: v(),
             fluid_before: vec![0; n + 1],
+            hydro: [Vec::new(), Vec::new()],
         }
     }
 

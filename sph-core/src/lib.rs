@@ -60,8 +60,8 @@ mod wall_geometry;
 
 pub use config::Shifting;
 pub use config::{
-    BoundaryModel, CellOrder, Integrator, LeavePolicy, Precision, PressureTerm, Slip, SolverConfig,
-    ViscousForm, ViscousStep, FEW_LAYERS, MAX_THREADS,
+    BoundaryModel, CellOrder, DiffusionHydrostatic, Integrator, LeavePolicy, Precision,
+    PressureTerm, Slip, SolverConfig, ViscousForm, ViscousStep, FEW_LAYERS, MAX_THREADS,
 };
 pub use cost_log::{CostWindow, STEPS_PER_CHUNK};
 pub use error::{CheckpointError, SceneError, SolverError};

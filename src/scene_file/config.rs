@@ -8,8 +8,8 @@ use super::dispatch::NewKernel;
 use super::expr::Num;
 use super::SceneFileError;
 use crate::core::{
-    BoundaryModel, Integrator, LeavePolicy, Mls, Precision, PressureTerm, Shepard, Shifting,
-    Solver, SolverConfig, ViscousForm, ViscousStep,
+    BoundaryModel, DiffusionHydrostatic, Integrator, LeavePolicy, Mls, Precision, PressureTerm,
+    Shepard, Shifting, Solver, SolverConfig, ViscousForm, ViscousStep,
 };
 use crate::eos::Tait;
 use crate::scenes::SceneRheology;
@@ -96,6 +96,13 @@ impl Case<'_> {
             leave_domain: self.leave_domain()?,
             shifting: self.shifting()?,
             pressure_term,
+            diffusion_hydrostatic: self.choice(
+                "solver.diffusion_hydrostatic",
+                s.diffusion_hydrostatic.as_deref(),
+                d.diffusion_hydrostatic,
+                DiffusionHydrostatic::parse,
+                "\"linear\" or \"local\"",
+            )?,
             ..d
         };
         config

@@ -334,6 +334,10 @@ pub struct SolverSpec {
     /// The Riemann term's limiter coefficient η (3; `pressure_term =
     /// "riemann"` only).
     pub riemann_eta: Option<Num>,
+    // --- δ-SPH's hydrostatic density (issue 39, item 1) ---
+    /// `linear` (default) or `local`: the hydrostatic gradient δ-SPH
+    /// removes (`DiffusionHydrostatic`).
+    pub diffusion_hydrostatic: Option<String>,
 }
 
 /// `[run]`.
@@ -537,6 +541,7 @@ const KEYS: &[&str] = &[
     "shifting_surface_threshold",
     "pressure_term",
     "riemann_eta",
+    "diffusion_hydrostatic",
     "t_end",
     "threads",
     "folder",

@@ -11,7 +11,9 @@
 //! and under mDBC the boundary densities of the evaluated state.
 
 use super::{PhaseTable, RateStats, Solver, StepProfile};
-use crate::config::{BoundaryModel, Precision, PressureTerm, SolverConfig, ViscousStep};
+use crate::config::{
+    BoundaryModel, DiffusionHydrostatic, Precision, PressureTerm, SolverConfig, ViscousStep,
+};
 use crate::error::SolverError;
 use crate::forces::{
     for_each_neighbour, gather, tag_of, viscous_velocity_pass, FluidParams, Packed,
@@ -443,6 +445,46 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
             mats[phase[b] as usize].eos.pressure(rho[b], chi[b])
         });
     }
+    let local_hydro = ctx.config.density_diffusion.is_some_and(|d| d > 0.0)
+        && ctx.config.diffusion_hydrostatic == DiffusionHydrostatic::Local;
+    if local_hydro {
+        // s = |g| ρ/c(ρ)² and ½ |g| ds/dρ (a central difference of the
+        // equation of state, relative step 1e-4: truncation ~1e-7) of
+        // each fluid particle, for δ-SPH (`DiffusionHydrostatic::Local`).
+        let g = ctx.gravity[D - 1].abs();
+        let Packed {
+            density,
+            tag,
+            hydro,
+            ..
+        } = &mut *pk;
+        let [hs, hds] = hydro;
+        hs.resize(n, 0.0);
+        hds.resize(n, 0.0);
+        let (density, tag) = (&*density, &*tag);
+        let len = part_len(n);
+        let parts = hs[..n].chunks_mut(len).zip(hds[..n].chunks_mut(len));
+        run_parts(parts.enumerate(), |(c, (hs, hds))| {
+            for (j, (s, ds)) in hs.iter_mut().zip(hds.iter_mut()).enumerate() {
+                let k = c * len + j;
+                (*s, *ds) = if tag[k] >= 0.0 {
+                    let eos = &mats[phase[at(k)] as usize].eos;
+                    let slope = |r: f64| {
+                        let cs = eos.sound_speed(r);
+                        r / (cs * cs)
+                    };
+                    let r = density[k];
+                    let e = 1e-4 * r;
+                    (
+                        g * slope(r),
+                        0.5 * g * (slope(r + e) - slope(r - e)) / (2.0 * e),
+                    )
+                } else {
+                    (0.0, 0.0)
+                };
+            }
+        });
+    }
     lap(&mut prof.pressure);
     if viscous {
         // Under mDBC the pass above wrote the viscous-term velocities;
@@ -527,6 +569,7 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
         prm: &prm,
         rest_density: &ctx.phases.rest_density,
         sound_speed: &ctx.phases.sound_speed,
+        hydro: local_hydro.then_some(&pk.hydro),
     };
     let load = match ctx.config.precision {
         Precision::F64 => sweep(&input, sums),

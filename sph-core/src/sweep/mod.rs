@@ -115,6 +115,10 @@ pub(crate) struct SweepInput<'a, K, const D: usize> {
     pub rest_density: &'a [f64],
     /// Reference sound speed of each phase, m/s.
     pub sound_speed: &'a [f64],
+    /// δ-SPH's local hydrostatic gradient and half its derivative per
+    /// particle in cell order (`Packed::hydro`), or `None` for the
+    /// gradient linearised at rest, `|g| ρ0/c0²` per phase.
+    pub hydro: Option<&'a [Vec<f64>; 2]>,
 }
 
 /// Runs the sweep: fills `sums` (cell order) with the pair sums of every

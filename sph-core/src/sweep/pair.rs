@@ -116,16 +116,20 @@ fn pair_sums<
     let alpha_c0a = s(p.alpha_c[ka]);
     // The Riemann term's η, its cap c̄ and 1/(2h) (unused when off).
     let (r_eta, r_cap, half_inv_h) = (c(prm.riemann_eta), c(prm.riemann_cap), c(0.5 / prm.h));
-    let (diff_coef, hydro) = if use_delta {
+    // δ-SPH's hydrostatic gradient at the pair, `hydro + hydro_slope
+    // (ρ_b − ρ_a)` (`DiffusionHydrostatic`): linearised at rest, the slope
+    // 0 (and `x + 0·y` is `x`), or a's local one to second order.
+    let (diff_coef, hydro, hydro_slope) = if use_delta {
         let phase = p.fluid.tag[ka] as usize;
         let rho0 = inp.rest_density[phase];
         let c0a = inp.sound_speed[phase];
-        (
-            c(-2.0 * prm.delta * prm.h * c0a),
-            c(rho0 * prm.gravity[z].abs() / (c0a * c0a)),
-        )
+        let coef = c(-2.0 * prm.delta * prm.h * c0a);
+        match inp.hydro {
+            Some([s, ds]) => (coef, c(s[ka]), c(ds[ka])),
+            None => (coef, c(rho0 * prm.gravity[z].abs() / (c0a * c0a)), zero),
+        }
     } else {
-        (zero, zero)
+        (zero, zero, zero)
     };
     let tag_av = s(tag_a);
     let delta_a = L::density_ref(p, ka, rhoa);
@@ -236,14 +240,16 @@ fn pair_sums<
                 }
                 // Continuity ρ_a V_b v_ab·∇_a W (and ρ_b V_a v_ab·∇_a W for
                 // b), with the δ-SPH term u of Fourtakas et al. (2019):
-                // −2δhc0 (ρ_b − ρ_a − ρ0 g (z_a − z_b)/c0²) F, same phase
-                // only (the hydrostatic part of ρ_b − ρ_a removed).
+                // −2δhc0 (ρ_b − ρ_a − s_ab g (z_a − z_b)) F, same phase
+                // only (the hydrostatic part of ρ_b − ρ_a removed; s_ab
+                // = ρ0/c0², or local: see `DiffusionHydrostatic`).
                 let (mut dpa, mut dpb) = (rhoa * vdotr, rhob * vdotr);
                 if use_delta || use_xsph {
                     let same = tag_b.simd_eq(tag_av);
                     if use_delta {
                         let diff = L::density_difference(p, k, rhob, delta_a);
-                        let u = same.select(diff_coef * (diff - hydro * r[z]), zero);
+                        let hyd = hydro + hydro_slope * diff;
+                        let u = same.select(diff_coef * (diff - hyd * r[z]), zero);
                         dpa += u;
                         dpb -= u;
                     }

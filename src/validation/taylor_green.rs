@@ -7,8 +7,8 @@
 //! relative error `|E/E0 − a|/a` and the decay rate over the first 0.1 s
 //! against `4νk²`.
 //!
-//! Each variant is a name and a [`SolverConfig`] ([`variants`]): a
-//! variant with particle shifting is one more line there.
+//! Each variant is a name and a [`SolverConfig`] ([`variants`]): without
+//! and with particle shifting (Fickian, `Shifting::DEFAULT`).
 
 use super::{row, BoxErr, Case};
 use crate::core::{Solver, SolverConfig};
@@ -39,7 +39,16 @@ pub(super) fn unshifted() -> SolverConfig {
 
 /// The variants of the case, each a name and its solver options.
 fn variants() -> Vec<(&'static str, SolverConfig)> {
-    vec![("δ-SPH 0.1, α = 0, unshifted", unshifted())]
+    vec![
+        ("δ-SPH 0.1, α = 0, unshifted", unshifted()),
+        (
+            "δ-SPH 0.1, α = 0, shifting",
+            SolverConfig {
+                shifting: Some(crate::core::Shifting::DEFAULT),
+                ..unshifted()
+            },
+        ),
+    ]
 }
 
 /// What one run measured: `E/E0` at the series' instants it reached, and

@@ -111,10 +111,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let pp = s.pressure_at(&probe).unwrap_or(f64::NAN);
         let p = s.particles();
         let pr = s.pressure();
-        let (mut rsum, mut rn, mut vmax) = (0.0, 0, 0.0f64);
+        let (mut rsum, mut rn, mut vmax, mut at) = (0.0, 0, 0.0f64, [0.0; 2]);
         for i in 0..p.len() {
             if p.kind[i].is_fluid() {
-                vmax = vmax.max(p.velocity[i].norm());
+                let v = p.velocity[i].norm();
+                if v > vmax {
+                    (vmax, at) = (v, [p.position[i][0], p.position[i][1]]);
+                }
                 let x = p.position[i];
                 if x[1] < dx && (x[0] - 0.05).abs() < 0.25 * tank.width {
                     rsum += pr[i];
@@ -134,10 +137,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             next += 0.01;
             if flag("--series") {
                 println!(
-                    "t {t:.3} probe {:+.3} % row {:+.3} % vmax {:.3} %",
+                    "t {t:.3} probe {:+.3} % row {:+.3} % vmax {:.3} % at ({:.4}, {:.4}) m",
                     100.0 * (pp / exact - 1.0),
                     100.0 * (row / exact - 1.0),
-                    100.0 * vmax / (G * tank.depth).sqrt()
+                    100.0 * vmax / (G * tank.depth).sqrt(),
+                    at[0],
+                    at[1]
                 );
             }
         }

@@ -381,25 +381,28 @@ impl Default for Shifting {
 /// al. (2019) removes from `ρ_b − ρ_a` before diffusing it: the pair term is
 /// `−2 δ h c0 (ρ_b − ρ_a − s_ab g (z_a − z_b)) F_ab` with `s_ab` one of:
 ///
-/// * [`Linear`](Self::Linear) (the default): `s = ρ0/c0²`, the gradient
-///   linearised at the rest state, as Fourtakas et al. write it.
-/// * [`Local`](Self::Local): the Tait fluid's own hydrostatic gradient
+/// * [`Linear`](Self::Linear): `s = ρ0/c0²`, the gradient linearised at
+///   the rest state, as Fourtakas et al. write it (the DualSPHysics
+///   presets keep it).
+/// * [`Local`](Self::Local) (the default): the fluid's own hydrostatic gradient
 ///   `dρ/dz = −ρ g/c(ρ)²` at the pair, `s_ab = ½ (s_a + s_b)` with
 ///   `s = ρ/c(ρ)²` from the equation of state, evaluated as
-///   `s_a + ½ s'_a (ρ_b − ρ_a)` (second order in `ρ_b − ρ_a`; `s'` by a
-///   central difference of the equation of state).
+///   `s_a + ½ s'_a (ρ_b − ρ_a)` (second order in `ρ_b − ρ_a`; `s` and
+///   `s'` from [`Eos::compressibility`](sph_eos::Eos::compressibility)).
 ///
 /// The linearised form is `(ρ/ρ0)^(γ−2)` too steep for the Tait fluid
 /// (`s/s0 = (ρ0/ρ)^(γ−2)`, 5 % at 1 % compression with γ = 7): in a tank at
 /// rest its residual diffuses density downward and lifts the floor
-/// pressure (+0.3 % at 0.5 s with c0 = 10 sqrt(gH), `docs/accuracy.md`).
-/// Both cost the same: one multiply-add per pair more than no correction.
+/// pressure (+0.36 % at 0.5 s and +0.68 % at 2 s, 20 over the depth with
+/// c0 = 10 sqrt(gH), `docs/accuracy.md`). The pair term costs the same in
+/// both; the local form adds one pass over the fluid particles per force
+/// evaluation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum DiffusionHydrostatic {
     /// `s = ρ0/c0²` per phase.
-    #[default]
     Linear,
     /// `s = ρ/c(ρ)²` per particle, from the equation of state.
+    #[default]
     Local,
 }
 
@@ -495,7 +498,7 @@ pub struct SolverConfig {
     pub pressure_term: PressureTerm,
     // --- δ-SPH's hydrostatic density (issue 39, item 1) ---
     /// The hydrostatic part the δ-SPH term removes
-    /// ([`DiffusionHydrostatic::Linear`] by default).
+    /// ([`DiffusionHydrostatic::Local`] by default).
     pub diffusion_hydrostatic: DiffusionHydrostatic,
 }
 
@@ -524,7 +527,7 @@ impl Default for SolverConfig {
             leave_domain: LeavePolicy::default(),
             shifting: None,
             pressure_term: PressureTerm::Standard,
-            diffusion_hydrostatic: DiffusionHydrostatic::Linear,
+            diffusion_hydrostatic: DiffusionHydrostatic::Local,
         }
     }
 }

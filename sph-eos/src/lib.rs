@@ -46,4 +46,18 @@ pub trait Eos: Copy + Send + Sync + std::fmt::Debug {
     /// Sound speed `c = sqrt(dp/dρ)` in m/s at `density`; zero where
     /// `dp/dρ ≤ 0` (possible with a large cohesion term).
     fn sound_speed(&self, density: f64) -> f64;
+    /// `dp/dρ = c²` (m²/s², may be negative) and its derivative
+    /// `d²p/dρ²` (m^5/(kg s²)) at `density`: the hydrostatic density
+    /// gradient `ρ g/c²` and how it changes along a column. By default a
+    /// central difference of [`sound_speed`](Self::sound_speed)`²` with a
+    /// relative step of 1e-4 (truncation error about 1e-7 of the
+    /// derivative); [`Tait`] gives both in closed form.
+    fn compressibility(&self, density: f64) -> (f64, f64) {
+        let c2 = |r: f64| {
+            let c = self.sound_speed(r);
+            c * c
+        };
+        let e = 1e-4 * density;
+        (c2(density), (c2(density + e) - c2(density - e)) / (2.0 * e))
+    }
 }

@@ -314,4 +314,15 @@ impl Eos for Tait {
     fn sound_speed(&self, density: f64) -> f64 {
         self.dp_drho(density).max(0.0).sqrt()
     }
+
+    /// `dp/dρ = Bγ x^γ/ρ − 2Cρ` and `d²p/dρ² = Bγ(γ−1) x^γ/ρ² − 2C`,
+    /// `x = ρ/ρ0`.
+    #[inline(always)]
+    fn compressibility(&self, density: f64) -> (f64, f64) {
+        let bg = self.b * self.gamma * self.ratio_pow(density) / density;
+        (
+            bg - 2.0 * self.cohesion * density,
+            bg * (self.gamma - 1.0) / density - 2.0 * self.cohesion,
+        )
+    }
 }

@@ -370,3 +370,29 @@ fn constructor_rejections() {
     assert_eq!(eos.cohesion(), 0.01);
     assert!(rel(eos.stiffness(), 20.0 * 20.0 * 1000.0 / 7.0) <= 1e-15);
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(128))]
+
+    /// `compressibility` gives `dp/dρ = c²` and `d²p/dρ²`: the first equals
+    /// the sound speed squared, and the second a central difference of
+    /// `dp/dρ` (step 1e-5 ρ: truncation ~1e-10, rounding ~1e-10 relative),
+    /// with and without cohesion, γ from 1.5 to 7.
+    #[test]
+    fn compressibility_is_dp_drho_and_its_derivative(
+        (rho0, c0) in material(),
+        gamma in 1.5f64..7.0,
+        x in 0.95f64..1.05,
+        frac in prop_oneof![Just(0.0), 0.0f64..0.5],
+    ) {
+        let cohesion = safe_cohesion(rho0, c0, gamma, frac, 0.9, 1.1);
+        let eos = Tait::with_parameters(rho0, c0, gamma, 0.0, cohesion).unwrap();
+        let rho = x * rho0;
+        let (c2, dc2) = eos.compressibility(rho);
+        let c = eos.sound_speed(rho);
+        prop_assert!(rel(c2, c * c) < 1e-12, "c² {} vs {}", c2, c * c);
+        let e = 1e-5 * rho;
+        let fd = (eos.dp_drho(rho + e) - eos.dp_drho(rho - e)) / (2.0 * e);
+        prop_assert!((dc2 - fd).abs() < 1e-6 * fd.abs().max(c0 * c0 / rho0), "d²p/dρ² {} vs {}", dc2, fd);
+    }
+}

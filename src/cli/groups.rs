@@ -4,7 +4,7 @@
 //! parsers and choices of the parent module; touches no solver.
 
 use super::{finite, non_negative, point, positive, CommonArgs, DensityChoice, IntegratorChoice};
-use crate::core::SolverConfig;
+use crate::core::{DiffusionHydrostatic, SolverConfig};
 use crate::runner::Runner;
 
 /// Level and pressure probes.
@@ -174,6 +174,12 @@ impl ColumnArgs {
                 cfl: 0.2,
                 artificial_viscosity: self.alpha,
                 density_diffusion: self.density.diffusion(),
+                // DualSPHysics' δ-SPH is linearised at rest.
+                diffusion_hydrostatic: if dsph {
+                    DiffusionHydrostatic::Linear
+                } else {
+                    DiffusionHydrostatic::Local
+                },
                 ..SolverConfig::default()
             }),
         }

@@ -13,7 +13,9 @@
 //! shipped case uses Δx = 0.0085 m; the preset's default is 0.02 m.
 
 use super::G;
-use crate::core::{Integrator, Material, ParticleMass, Scene, SceneBuilder, SolverConfig};
+use crate::core::{
+    DiffusionHydrostatic, Integrator, Material, ParticleMass, Scene, SceneBuilder, SolverConfig,
+};
 use crate::eos::Tait;
 use crate::rheology::Newtonian;
 
@@ -51,6 +53,8 @@ impl DsphDamBreak3d {
             cfl: 0.2,
             artificial_viscosity: 0.1,
             density_diffusion: Some(0.1),
+            // DualSPHysics' δ-SPH is linearised at rest.
+            diffusion_hydrostatic: DiffusionHydrostatic::Linear,
             ..SolverConfig::default()
         }
     }

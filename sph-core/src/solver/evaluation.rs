@@ -448,9 +448,9 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
     let local_hydro = ctx.config.density_diffusion.is_some_and(|d| d > 0.0)
         && ctx.config.diffusion_hydrostatic == DiffusionHydrostatic::Local;
     if local_hydro {
-        // s = |g| ρ/c(ρ)² and ½ |g| ds/dρ (a central difference of the
-        // equation of state, relative step 1e-4: truncation ~1e-7) of
-        // each fluid particle, for δ-SPH (`DiffusionHydrostatic::Local`).
+        // s = |g| ρ/c² and ½ |g| ds/dρ = ½ |g| (c² − ρ dc²/dρ)/c⁴ of each
+        // fluid particle, for δ-SPH (`DiffusionHydrostatic::Local`); where
+        // dp/dρ ≤ 0 (cohesion), the rest state's ρ0/c0².
         let g = ctx.gravity[D - 1].abs();
         let Packed {
             density,
@@ -469,16 +469,14 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
                 let k = c * len + j;
                 (*s, *ds) = if tag[k] >= 0.0 {
                     let eos = &mats[phase[at(k)] as usize].eos;
-                    let slope = |r: f64| {
-                        let cs = eos.sound_speed(r);
-                        r / (cs * cs)
-                    };
                     let r = density[k];
-                    let e = 1e-4 * r;
-                    (
-                        g * slope(r),
-                        0.5 * g * (slope(r + e) - slope(r - e)) / (2.0 * e),
-                    )
+                    let (c2, dc2) = eos.compressibility(r);
+                    if c2 > 0.0 {
+                        (g * r / c2, 0.5 * g * (c2 - r * dc2) / (c2 * c2))
+                    } else {
+                        let c0 = eos.reference_sound_speed();
+                        (g * eos.rest_density() / (c0 * c0), 0.0)
+                    }
                 } else {
                     (0.0, 0.0)
                 };

@@ -334,6 +334,34 @@ pub struct Shifting {
     /// particle is at a free surface or an interface (0.55; about 0.5 at a
     /// flat surface, 1 inside). In [0.4, 0.9].
     pub surface_threshold: f64,
+    /// The speed in `D = A h |u| Δt` ([`ShiftingSpeed::Local`]).
+    pub speed: ShiftingSpeed,
+}
+
+/// The speed in Fickian shifting's coefficient `D = A h U Δt`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ShiftingSpeed {
+    /// `U = |u_i|`, the particle's own speed (Skillen et al. 2013): fluid
+    /// at rest is left at rest, and so are stagnation points.
+    #[default]
+    Local,
+    /// `U = max_j |u_j|`, the largest fluid speed of the state (δ+-SPH,
+    /// Sun et al. 2017: `D = CFL · Ma · (2h)²` is `4 h U_max Δt` at the
+    /// acoustic time step, i.e. `A = 4`): every particle is shifted,
+    /// stagnation points included, where a lattice breaks up first (the
+    /// saddle points of the Taylor–Green vortex).
+    Largest,
+}
+
+impl ShiftingSpeed {
+    /// Parses `local` or `largest`.
+    pub fn parse(s: &str) -> Option<Self> {
+        match s {
+            "local" => Some(Self::Local),
+            "largest" => Some(Self::Largest),
+            _ => None,
+        }
+    }
 }
 
 impl Shifting {
@@ -342,6 +370,7 @@ impl Shifting {
         coefficient: 2.0,
         max_shift: 0.1,
         surface_threshold: 0.55,
+        speed: ShiftingSpeed::Local,
     };
 
     /// Checks the coefficients; names the first bad one.

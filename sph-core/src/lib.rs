@@ -58,11 +58,11 @@ mod strain_rate;
 mod sweep;
 mod wall_geometry;
 
-pub use config::Shifting;
 pub use config::{
     BoundaryModel, CellOrder, DiffusionHydrostatic, Integrator, LeavePolicy, Precision,
     PressureTerm, Slip, SolverConfig, ViscousForm, ViscousStep, FEW_LAYERS, MAX_THREADS,
 };
+pub use config::{Shifting, ShiftingSpeed};
 pub use cost_log::{CostWindow, STEPS_PER_CHUNK};
 pub use error::{CheckpointError, SceneError, SolverError};
 pub use filter::{DensityFilter, FilterOutcome, FilterSample, Mls, NoFilter, Shepard};

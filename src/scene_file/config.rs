@@ -222,9 +222,10 @@ impl Case<'_> {
                 if s.shifting_coefficient.is_some()
                     || s.shifting_max_shift.is_some()
                     || s.shifting_surface_threshold.is_some()
+                    || s.shifting_speed.is_some()
                 {
                     return Err(self.err(
-                        "solver.shifting_coefficient, shifting_max_shift and shifting_surface_threshold need shifting = \"fickian\"".to_string(),
+                        "solver.shifting_coefficient, shifting_max_shift, shifting_surface_threshold and shifting_speed need shifting = \"fickian\"".to_string(),
                     ));
                 }
                 Ok(None)
@@ -244,6 +245,13 @@ impl Case<'_> {
                     "solver.shifting_surface_threshold",
                     &s.shifting_surface_threshold,
                     d.surface_threshold,
+                )?,
+                speed: self.choice(
+                    "solver.shifting_speed",
+                    s.shifting_speed.as_deref(),
+                    d.speed,
+                    ShiftingSpeed::parse,
+                    "\"local\" or \"largest\"",
                 )?,
             })),
             Some(o) => Err(self.err(format!(

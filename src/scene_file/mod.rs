@@ -327,6 +327,8 @@ pub struct SolverSpec {
     pub shifting_max_shift: Option<Num>,
     /// λ below which a particle is at a free surface or interface (0.55).
     pub shifting_surface_threshold: Option<Num>,
+    /// `local` (default) or `largest`: the speed in shifting's `D`.
+    pub shifting_speed: Option<String>,
     // --- Impact pressures (issue 39, item 3) ---
     /// `standard` (default) or `riemann` pressure term of the momentum
     /// equation.
@@ -539,6 +541,7 @@ const KEYS: &[&str] = &[
     "shifting_coefficient",
     "shifting_max_shift",
     "shifting_surface_threshold",
+    "shifting_speed",
     "pressure_term",
     "riemann_eta",
     "diffusion_hydrostatic",

@@ -11,7 +11,7 @@
 //! and with particle shifting (Fickian, `Shifting::DEFAULT`).
 
 use super::{row, BoxErr, Case};
-use crate::core::{Solver, SolverConfig};
+use crate::core::{Shifting, ShiftingSpeed, Solver, SolverConfig};
 use crate::eos::Tait;
 use crate::kernels::{Kernel, WendlandC2};
 use crate::reference::{validation_dir, Table};
@@ -44,7 +44,20 @@ fn variants() -> Vec<(&'static str, SolverConfig)> {
         (
             "δ-SPH 0.1, α = 0, shifting",
             SolverConfig {
-                shifting: Some(crate::core::Shifting::DEFAULT),
+                shifting: Some(Shifting::DEFAULT),
+                ..unshifted()
+            },
+        ),
+        // The δ+-SPH coefficient (Sun et al. 2017): A = 4 with the largest
+        // speed, so the saddle points, at rest, are shifted too.
+        (
+            "δ-SPH 0.1, α = 0, shifting δ+",
+            SolverConfig {
+                shifting: Some(Shifting {
+                    coefficient: 4.0,
+                    speed: ShiftingSpeed::Largest,
+                    ..Shifting::DEFAULT
+                }),
                 ..unshifted()
             },
         ),

@@ -19,7 +19,9 @@
 //!   tensile term `R = 0.2`, `n = 4` (as Lind et al. and the δ+-SPH of Sun,
 //!   Colagrossi, Marrone & Zhang 2017, Comput. Methods Appl. Mech. Engrg.
 //!   315:25–49): pairs closer than Δx push apart harder, against clumping;
-//! * `δr_i = −D_i ∇C_i`, `D_i = A h |u_i| Δt` (m², A = 2 by default);
+//! * `δr_i = −D_i ∇C_i`, `D_i = A h |u_i| Δt` (m², A = 2 by default), or
+//!   with [`ShiftingSpeed::Largest`](crate::ShiftingSpeed::Largest)
+//!   `D = A h max_j |u_j| Δt` (the δ+-SPH coefficient at A = 4);
 //! * `|δr_i| ≤ max_shift · Δx` (0.1 Δx by default): a particle cannot be
 //!   carried through a wall (three layers, and itself a neighbour in `∇C`)
 //!   in one step.
@@ -241,6 +243,14 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             })
             .collect_into_vec(&mut scratch.local);
         let local = &scratch.local;
+        // The largest fluid speed (a max: the same on any thread count).
+        let largest = (shifting.speed == crate::config::ShiftingSpeed::Largest).then(|| {
+            (0..p.len())
+                .into_par_iter()
+                .filter(|&i| p.kind[i].is_fluid())
+                .map(|i| vel[i].norm())
+                .reduce(|| 0.0, f64::max)
+        });
         let threshold = shifting.surface_threshold;
         let cap = shifting.max_shift * dx;
         // Pass 2: the surface band, the shift and the increments.
@@ -256,7 +266,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
                 if !p.kind[i].is_fluid() || l.lambda < ISOLATED_LAMBDA {
                     return none;
                 }
-                let speed = vel[i].norm();
+                let speed = largest.unwrap_or_else(|| vel[i].norm());
                 if speed == 0.0 {
                     return none;
                 }

@@ -2,10 +2,16 @@
 //! pressure against ρ0 g (H − Δx/2) over time, with each suspect switched
 //! off or measured in turn.
 //!
-//! `cargo run --release --example hydrostatic_budget -- --n 40 --t-end 2 [--mdbc] [--delta 0] [--av 0.02]`
+//! `cargo run --release --example hydrostatic_budget -- --n 40 --t-end 2 [--mdbc] [--delta 0] [--av 0.02] [--kgc [--kgc-lo 0.55 --kgc-hi 0.85]]`
+//!
+//! `--kgc`: the kernel-gradient-corrected pressure term
+//! (`GradientCorrection`, thresholds `--kgc-lo`, `--kgc-hi`).
 
 use nalgebra::Vector2;
-use sph::core::{BoundaryModel, Material, ParticleMass, SceneBuilder, Slip, Solver, SolverConfig};
+use sph::core::{
+    BoundaryModel, GradientCorrection, Material, ParticleMass, SceneBuilder, Slip, Solver,
+    SolverConfig,
+};
 use sph::eos::Tait;
 use sph::kernels::{Kernel, WendlandC2};
 use sph::rheology::Newtonian;
@@ -42,6 +48,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         density_diffusion: (delta > 0.0).then_some(delta),
         boundary,
         threads: Some(arg("--threads", 1.0) as usize),
+        gradient_correction: flag("--kgc").then(|| GradientCorrection {
+            lambda_identity: arg("--kgc-lo", GradientCorrection::DEFAULT.lambda_identity),
+            lambda_full: arg("--kgc-hi", GradientCorrection::DEFAULT.lambda_full),
+        }),
         ..SolverConfig::default()
     };
     // Suspects: sound speed factor (Mach), h/Δx, particle mass from the

@@ -25,10 +25,13 @@
 //!
 //! Variants: `standard` (`PressureTerm::Standard`), `riemann:η`
 //! (`PressureTerm::Riemann { eta: η }`), either followed by `,a=α` and/or
-//! `,d=δ` (`d=0`: no δ-SPH) and `,f32`. Every line also gives the steps and
+//! `,d=δ` (`d=0`: no δ-SPH), `,kgc` (the kernel-gradient-corrected
+//! pressure term, `GradientCorrection::DEFAULT`) and `,f32`. Every line also gives the steps and
 //! the solver's wall time per particle and step.
 
-use sph::core::{BoundaryModel, Precision, PressureTerm, Slip, Solver, SolverConfig};
+use sph::core::{
+    BoundaryModel, GradientCorrection, Precision, PressureTerm, Slip, Solver, SolverConfig,
+};
 use sph::kernels::WendlandC2;
 use sph::reference::{lobovsky_pressure, martin_moyce_error, Impact};
 use sph::rheology::Newtonian;
@@ -58,6 +61,8 @@ fn config(variant: &str) -> Result<SolverConfig, BoxErr> {
         } else if let Some(d) = part.strip_prefix("d=") {
             let d: f64 = d.parse()?;
             c.density_diffusion = (d > 0.0).then_some(d);
+        } else if part == "kgc" {
+            c.gradient_correction = Some(GradientCorrection::DEFAULT);
         } else if part == "f32" {
             c.precision = Precision::F32;
         } else {

@@ -375,6 +375,63 @@ impl Default for Shifting {
 
 // ---- end of particle shifting ----
 
+// ---- Kernel-gradient correction (issue 39, item 3) ----
+
+/// The kernel-gradient correction of the pressure term (Bonet & Lok 1999,
+/// Comput. Methods Appl. Mech. Engrg. 180:97–115; `gradient_correction.rs`):
+/// each fluid particle's first-moment matrix
+/// `M_a = Σ_b V_b (x_b − x_a) ⊗ ∇_a W_ab` (fluid of every phase and walls)
+/// gives `L_a = M_a⁻¹`, and the pressure term of a pair reads
+/// `½ (L_a + L_b) ∇_a W_ab` instead of `∇_a W_ab` (`L_a` alone against a
+/// wall). Where `M_a` is ill-conditioned (a free surface, spray) `L_a`
+/// blends to the identity over the smallest eigenvalue `λ_a` of `M_a`:
+/// `L_a = I + s (M_a⁻¹ − I)`, `s = t² (3 − 2t)`,
+/// `t = (λ_a − lambda_identity)/(lambda_full − lambda_identity)` clamped to
+/// [0, 1]. Off (`None`) by default.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GradientCorrection {
+    /// At and below this `λ` the particle keeps the uncorrected gradient
+    /// (`L = I`). In [0, 1).
+    pub lambda_identity: f64,
+    /// At and above this `λ` the particle takes the whole correction
+    /// (`L = M⁻¹`). In (`lambda_identity`, 1].
+    pub lambda_full: f64,
+}
+
+impl GradientCorrection {
+    /// Identity at and below λ = 0.55 (the shifting pass's free-surface
+    /// threshold), the whole correction from λ = 0.85.
+    pub const DEFAULT: Self = Self {
+        lambda_identity: 0.55,
+        lambda_full: 0.85,
+    };
+
+    /// Checks the thresholds; names the first bad one.
+    pub fn validate(&self) -> Result<(), SolverError> {
+        let lo = self.lambda_identity;
+        if !(lo.is_finite() && (0.0..1.0).contains(&lo)) {
+            return Err(bad("gradient_correction.lambda_identity", "in [0, 1)", lo));
+        }
+        let hi = self.lambda_full;
+        if !(hi.is_finite() && hi > lo && hi <= 1.0) {
+            return Err(bad(
+                "gradient_correction.lambda_full",
+                "in (lambda_identity, 1]",
+                hi,
+            ));
+        }
+        Ok(())
+    }
+}
+
+impl Default for GradientCorrection {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
+
+// ---- end of kernel-gradient correction ----
+
 /// Numerical options of the solver. Physical parameters live in the
 /// materials; this holds what is numerics.
 #[derive(Debug, Clone, PartialEq)]
@@ -444,6 +501,11 @@ pub struct SolverConfig {
     /// ([`PressureTerm::Standard`] by default; the Riemann term costs
     /// nothing when off: the pair loop is specialised once per sweep).
     pub pressure_term: PressureTerm,
+    // ---- Kernel-gradient correction (issue 39, item 3) ----
+    /// The kernel-gradient correction of the pressure term
+    /// ([`GradientCorrection`]); `None` (the default) skips its pass and
+    /// runs the uncorrected pair loop.
+    pub gradient_correction: Option<GradientCorrection>,
 }
 
 impl Default for SolverConfig {
@@ -471,6 +533,7 @@ impl Default for SolverConfig {
             leave_domain: LeavePolicy::default(),
             shifting: None,
             pressure_term: PressureTerm::Standard,
+            gradient_correction: None,
         }
     }
 }
@@ -611,6 +674,9 @@ impl SolverConfig {
             if !(eta.is_finite() && eta > 0.0) {
                 return Err(bad("pressure_term.eta", "finite and > 0", eta));
             }
+        }
+        if let Some(gc) = &self.gradient_correction {
+            gc.validate()?;
         }
         let (lo, hi) = self.density_limits;
         if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && lo < 1.0 && hi > 1.0) {

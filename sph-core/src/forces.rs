@@ -91,6 +91,12 @@ pub(crate) struct Packed<const D: usize> {
     /// Number of fluid particles before each sorted index (`n + 1`
     /// entries): a run `k0..k1` holds fluid iff the two counts differ.
     pub fluid_before: Vec<u32>,
+    // ---- Kernel-gradient correction (issue 39, item 3) ----
+    /// The correction matrix `L` of each particle's pressure gradient, its
+    /// `D(D+1)/2` upper-triangle components
+    /// (`gradient_correction::sym`), each padded by [`LANES`]; empty
+    /// while the correction is off.
+    pub correction: Vec<Vec<f64>>,
 }
 
 /// Zeros after the positions: the single-precision sweep loads eight at a
@@ -113,7 +119,16 @@ impl<const D: usize> Packed<D> {
             alpha_c: v(),
             tag: v(),
             fluid_before: vec![0; n + 1],
+            correction: Vec::new(),
         }
+    }
+
+    /// Allocates the correction arrays for `n` particles (the kernel-
+    /// gradient correction is on).
+    pub fn enable_correction(&mut self, n: usize) {
+        self.correction = (0..crate::gradient_correction::components::<D>())
+            .map(|_| vec![0.0; n + LANES])
+            .collect();
     }
 
     /// Number of `f64` arrays (for the memory report).
@@ -140,6 +155,9 @@ impl<const D: usize> Packed<D> {
             refit(v, n, LANES);
         }
         refit(&mut self.fluid_before, n, 1);
+        for v in &mut self.correction {
+            refit(v, n, LANES);
+        }
     }
 
     /// Every array over its first `n + LANES − 1` entries (one common
@@ -437,4 +455,8 @@ pub(crate) struct FluidParams<const D: usize> {
     /// Its cap `c̄` on β: the smallest reference sound speed of the
     /// phases, m/s.
     pub riemann_cap: f64,
+    // ---- Kernel-gradient correction (issue 39, item 3) ----
+    /// Whether the pressure term reads the corrected gradient
+    /// ([`Packed::correction`]).
+    pub gradient_correction: bool,
 }

@@ -37,9 +37,11 @@ mod config;
 mod cost_log;
 mod error;
 pub mod filter;
+mod first_moment;
 mod footprint;
 mod forces;
 mod gauges;
+mod gradient_correction;
 pub mod grid;
 mod implicit_viscosity;
 mod material;
@@ -59,6 +61,7 @@ mod sweep;
 mod wall_geometry;
 
 pub use config::Shifting;
+pub use config::GradientCorrection;
 pub use config::{
     BoundaryModel, CellOrder, Integrator, LeavePolicy, Precision, PressureTerm, Slip, SolverConfig,
     ViscousForm, ViscousStep, FEW_LAYERS, MAX_THREADS,

@@ -1,7 +1,7 @@
 //! `sph`: runs, checks and resumes scene files (`docs/scene-file.md`).
 //!
 //! ```text
-//! sph run scenes/dam_break.toml [--set run.t_end=0.1 …] [--out DIR] [--shifting]
+//! sph run scenes/dam_break.toml [--set run.t_end=0.1 …] [--out DIR] [--shifting] [--kgc]
 //! sph check scenes/dam_break.toml
 //! sph resume out/dam_break/checkpoint.ckpt
 //! sph validate --quick [--only couette,stability] [--out DIR]
@@ -56,6 +56,11 @@ enum Command {
         /// same as `--set solver.shifting='"fickian"'`).
         #[arg(long)]
         shifting: bool,
+        /// The kernel-gradient-corrected pressure term with its default
+        /// thresholds (the same as `--set
+        /// solver.gradient_correction='"bonet_lok"'`).
+        #[arg(long)]
+        kgc: bool,
     },
     /// Validates a scene file, prints its particle counts, first time step and an estimate of the run time.
     Check {
@@ -189,6 +194,7 @@ fn dispatch(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             stop_at,
             leave_domain,
             shifting,
+            kgc,
         } => {
             let mut sets = sets;
             if let Some(policy) = leave_domain {
@@ -196,6 +202,9 @@ fn dispatch(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             }
             if shifting {
                 sets.push("solver.shifting=\"fickian\"".to_string());
+            }
+            if kgc {
+                sets.push("solver.gradient_correction=\"bonet_lok\"".to_string());
             }
             let (file, text) = SceneFile::load_effective(&scene, &sets)?;
             let folder = out.clone().unwrap_or_else(|| {

@@ -39,6 +39,7 @@ pub use groups::{BedArgs, ColumnArgs, ColumnRun, ProbeArgs};
 use crate::core::{
     BoundaryModel, DensityFilter, Integrator, LeavePolicy, MemoryLimit, Mls, Precision,
     PressureTerm, Shepard, Shifting, SolverConfig,
+    GradientCorrection,
 };
 use crate::runner::{GifOptions, Runner};
 use crate::threads::{init_global_pool, ThreadSetupError};
@@ -166,6 +167,12 @@ pub struct CommonArgs {
     /// the standard term when absent.
     #[arg(long, allow_hyphen_values = true, value_name = "ETA", value_parser = positive)]
     pub riemann: Option<f64>,
+    // ---- Kernel-gradient correction (issue 39, item 3) ----
+    /// The kernel-gradient-corrected pressure term of Bonet & Lok (1999)
+    /// (`GradientCorrection::DEFAULT`: identity below lambda = 0.55, the
+    /// whole correction above 0.85).
+    #[arg(long)]
+    pub kgc: bool,
 }
 
 impl CommonArgs {
@@ -213,7 +220,8 @@ impl CommonArgs {
 
     /// `base` with the pair sweep's precision (`--f32`), the wall model
     /// (`--boundary`, default DBC), with `--shifting` particle shifting and
-    /// the pressure term (`--riemann`) of the options.
+    /// the pressure term (`--riemann`) and with `--kgc` its kernel-gradient
+    /// correction of the options.
     pub fn config(&self, base: SolverConfig) -> SolverConfig {
         SolverConfig {
             precision: self.precision(),
@@ -227,6 +235,11 @@ impl CommonArgs {
             pressure_term: self
                 .riemann
                 .map_or(base.pressure_term, |eta| PressureTerm::Riemann { eta }),
+            gradient_correction: if self.kgc {
+                Some(GradientCorrection::DEFAULT)
+            } else {
+                base.gradient_correction
+            },
             ..base
         }
     }

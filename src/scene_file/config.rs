@@ -8,7 +8,8 @@ use super::dispatch::NewKernel;
 use super::expr::Num;
 use super::SceneFileError;
 use crate::core::{
-    BoundaryModel, Integrator, LeavePolicy, Mls, Precision, PressureTerm, Shepard, Shifting,
+    BoundaryModel, GradientCorrection, Integrator, LeavePolicy, Mls, Precision, PressureTerm,
+    Shepard, Shifting,
     Solver, SolverConfig, ViscousForm, ViscousStep,
 };
 use crate::eos::Tait;
@@ -96,6 +97,7 @@ impl Case<'_> {
             leave_domain: self.leave_domain()?,
             shifting: self.shifting()?,
             pressure_term,
+            gradient_correction: self.gradient_correction()?,
             ..d
         };
         config
@@ -241,6 +243,40 @@ impl Case<'_> {
             })),
             Some(o) => Err(self.err(format!(
                 "solver.shifting must be \"none\" or \"fickian\", got {o:?}"
+            ))),
+        }
+    }
+
+    /// `solver.gradient_correction` with its thresholds (refused without
+    /// it).
+    fn gradient_correction(&self) -> Result<Option<GradientCorrection>, SceneFileError> {
+        let s = &self.file.solver;
+        let d = GradientCorrection::DEFAULT;
+        match s.gradient_correction.as_deref() {
+            None | Some("none") => {
+                if s.gradient_correction_lambda_identity.is_some()
+                    || s.gradient_correction_lambda_full.is_some()
+                {
+                    return Err(self.err(
+                        "solver.gradient_correction_lambda_identity and gradient_correction_lambda_full need gradient_correction = \"bonet_lok\"".to_string(),
+                    ));
+                }
+                Ok(None)
+            }
+            Some("bonet_lok") => Ok(Some(GradientCorrection {
+                lambda_identity: self.opt(
+                    "solver.gradient_correction_lambda_identity",
+                    &s.gradient_correction_lambda_identity,
+                    d.lambda_identity,
+                )?,
+                lambda_full: self.opt(
+                    "solver.gradient_correction_lambda_full",
+                    &s.gradient_correction_lambda_full,
+                    d.lambda_full,
+                )?,
+            })),
+            Some(o) => Err(self.err(format!(
+                "solver.gradient_correction must be \"none\" or \"bonet_lok\", got {o:?}"
             ))),
         }
     }

@@ -334,6 +334,14 @@ pub struct SolverSpec {
     /// The Riemann term's limiter coefficient η (3; `pressure_term =
     /// "riemann"` only).
     pub riemann_eta: Option<Num>,
+    // ---- Kernel-gradient correction (issue 39, item 3) ----
+    /// `none` (default) or `bonet_lok`: the kernel-gradient-corrected
+    /// pressure term.
+    pub gradient_correction: Option<String>,
+    /// λ at and below which the correction is the identity (0.55).
+    pub gradient_correction_lambda_identity: Option<Num>,
+    /// λ from which the whole correction applies (0.85).
+    pub gradient_correction_lambda_full: Option<Num>,
 }
 
 /// `[run]`.
@@ -537,6 +545,9 @@ const KEYS: &[&str] = &[
     "shifting_surface_threshold",
     "pressure_term",
     "riemann_eta",
+    "gradient_correction",
+    "gradient_correction_lambda_identity",
+    "gradient_correction_lambda_full",
     "t_end",
     "threads",
     "folder",

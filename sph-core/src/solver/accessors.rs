@@ -155,6 +155,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             R::NEEDS_STRAIN_RATE,
             self.config.precision == Precision::F32,
         ) + super::construct::shift_bytes::<D>(&self.config)
+            + super::construct::correction_bytes::<D>(&self.config)
     }
 
     /// Force evaluations per step of the configured integrator.

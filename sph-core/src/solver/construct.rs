@@ -40,6 +40,17 @@ pub(super) fn shift_bytes<const D: usize>(config: &SolverConfig) -> usize {
     }
 }
 
+/// Bytes per particle of the kernel-gradient correction's matrices (`f64`,
+/// and their `f32` copies in single precision; 0 while it is off).
+pub(super) fn correction_bytes<const D: usize>(config: &SolverConfig) -> usize {
+    if config.gradient_correction.is_some() {
+        let single = if config.precision == Precision::F32 { 4 } else { 0 };
+        crate::gradient_correction::components::<D>() * (8 + single)
+    } else {
+        0
+    }
+}
+
 impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
     /// Builds a solver for `scene` with `kernel` and numerical `config`.
     pub fn new(
@@ -96,7 +107,8 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
                     mdbc,
                     R::NEEDS_STRAIN_RATE,
                     config.precision == Precision::F32,
-                ) + shift_bytes::<D>(&config)) as f64,
+                ) + shift_bytes::<D>(&config)
+                    + correction_bytes::<D>(&config)) as f64,
             ),
             (grid_cells + columns, 4.0 * grid_cells + 8.0 * columns),
             (n as f64 * dx.powi(D as i32), 4.0 * grid_volume),
@@ -159,6 +171,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
                 .collect(),
         };
         let precision = config.precision;
+        let corrected = config.gradient_correction.is_some();
         let scene_fluid_mass =
             super::removal::fluid_mass_by_phase(&scene.particles, scene.materials.len());
         let any_viscosity = scene
@@ -209,7 +222,13 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             overburden: vec![0.0; n],
             viscosity: vec![0.0; n],
             visc_scratch: std::array::from_fn(|_| vec![0.0; n + LANES]),
-            packed: Packed::new(n),
+            packed: {
+                let mut pk = Packed::new(n);
+                if corrected {
+                    pk.enable_correction(n);
+                }
+                pk
+            },
             sums: Sums::new(n),
             single: if precision == Precision::F32 {
                 SinglePrecision::new(n)
@@ -358,6 +377,16 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
                     "shifting",
                     "off with halo particles (distributed runs): not treated",
                     sh.coefficient,
+                );
+            }
+        }
+        if let Some(gc) = self.config.gradient_correction {
+            if halo.iter().any(|&h| h) {
+                // A halo particle's L needs neighbours beyond the halo.
+                return bad(
+                    "gradient_correction",
+                    "off with halo particles (distributed runs): not treated",
+                    gc.lambda_identity,
                 );
             }
         }

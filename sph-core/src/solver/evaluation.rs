@@ -498,6 +498,12 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
         gather(&mut pk.viscosity, n, |k| viscosity[at(k)]);
     }
     lap(&mut prof.viscosity);
+    // ---- Kernel-gradient correction (issue 39, item 3) ----
+    // L_a of every particle from the volumes just packed (the mDBC walls'
+    // included); timed with the sweep.
+    if let Some(gc) = &ctx.config.gradient_correction {
+        crate::gradient_correction::correction_pass(kernel, grid, pk, gc);
+    }
     let h = kernel.smoothing_length();
     let prm = FluidParams {
         h,
@@ -518,6 +524,7 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
             .iter()
             .copied()
             .fold(f64::INFINITY, f64::min),
+        gradient_correction: ctx.config.gradient_correction.is_some(),
     };
     let pk = &*pk;
     let input = SweepInput {

@@ -68,6 +68,7 @@
 use super::Solver;
 use crate::config::Shifting;
 use crate::error::SolverError;
+use crate::first_moment::{smallest_eigenvalue, solve, FirstMoment};
 use nalgebra::{SMatrix, SVector};
 use rayon::prelude::*;
 use sph_eos::Eos;
@@ -116,73 +117,6 @@ impl<const D: usize> ShiftScratch<D> {
         std::mem::size_of::<Local<D>>() + std::mem::size_of::<Increment<D>>();
 }
 
-/// Smallest eigenvalue of a symmetric `D × D` matrix (D ≤ 3; closed forms,
-/// the trigonometric one of Smith 1961 in 3-D).
-fn smallest_eigenvalue<const D: usize>(m: &SMatrix<f64, D, D>) -> f64 {
-    match D {
-        1 => m[(0, 0)],
-        2 => {
-            let (a, b, d) = (m[(0, 0)], m[(0, 1)], m[(1, 1)]);
-            0.5 * (a + d) - (0.25 * (a - d) * (a - d) + b * b).sqrt()
-        }
-        _ => {
-            let p1 = m[(0, 1)].powi(2) + m[(0, 2)].powi(2) + m[(1, 2)].powi(2);
-            let q = (m[(0, 0)] + m[(1, 1)] + m[(2, 2)]) / 3.0;
-            let p2 = (m[(0, 0)] - q).powi(2)
-                + (m[(1, 1)] - q).powi(2)
-                + (m[(2, 2)] - q).powi(2)
-                + 2.0 * p1;
-            if p2 <= 0.0 {
-                return q;
-            }
-            let p = (p2 / 6.0).sqrt();
-            let mut b = *m;
-            for k in 0..3 {
-                b[(k, k)] -= q;
-            }
-            let b = b / p;
-            let r = (det3(&b) / 2.0).clamp(-1.0, 1.0);
-            let phi = r.acos() / 3.0;
-            // The smallest of q + 2p cos(φ + 2πk/3).
-            q + 2.0 * p * (phi + 2.0 * std::f64::consts::PI / 3.0).cos()
-        }
-    }
-}
-
-/// Determinant of the leading 3 × 3 block.
-fn det3<const D: usize>(m: &SMatrix<f64, D, D>) -> f64 {
-    m[(0, 0)] * (m[(1, 1)] * m[(2, 2)] - m[(1, 2)] * m[(2, 1)])
-        - m[(0, 1)] * (m[(1, 0)] * m[(2, 2)] - m[(1, 2)] * m[(2, 0)])
-        + m[(0, 2)] * (m[(1, 0)] * m[(2, 1)] - m[(1, 1)] * m[(2, 0)])
-}
-
-/// `m⁻¹ b` for a `D × D` matrix (D ≤ 3, Cramer's rule), `None` where `m`
-/// is singular to within 10⁻¹² of the product of its diagonal.
-fn solve<const D: usize>(m: &SMatrix<f64, D, D>, b: &SVector<f64, D>) -> Option<SVector<f64, D>> {
-    let det = match D {
-        1 => m[(0, 0)],
-        2 => m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(1, 0)],
-        _ => det3(m),
-    };
-    let scale = (0..D).map(|k| m[(k, k)].abs()).product::<f64>();
-    if !(det.abs() > 1e-12 * scale && det.is_finite()) {
-        return None;
-    }
-    let mut x = SVector::<f64, D>::zeros();
-    for c in 0..D {
-        let mut mc = *m;
-        for r in 0..D {
-            mc[(r, c)] = b[r];
-        }
-        x[c] = match D {
-            1 => mc[(0, 0)],
-            2 => mc[(0, 0)] * mc[(1, 1)] - mc[(0, 1)] * mc[(1, 0)],
-            _ => det3(&mc),
-        } / det;
-    }
-    Some(x)
-}
-
 impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
     /// Shifts the fluid particles of the next state (see the module doc);
     /// the next state has been checked and wrapped.
@@ -214,7 +148,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
                     return out;
                 }
                 let phase = p.phase[i];
-                let mut moment = SMatrix::<f64, D, D>::zeros();
+                let mut moment = FirstMoment::<D>::zeros();
                 let mut grad_sum = SVector::<f64, D>::zeros();
                 grid.for_each_neighbour(pos, i, |j, r, r2| {
                     let fluid = p.kind[j].is_fluid();
@@ -227,14 +161,13 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
                     let ratio = kernel.w(dist) / w_dx;
                     out.grad_c += grad * (1.0 + TENSILE_R * (ratio * ratio) * (ratio * ratio));
                     grad_sum += grad;
-                    moment -= grad * r.transpose();
+                    moment.add(&grad, &r);
                     if fluid {
                         out.grad_rho += grad * (rho[j] - rho[i]);
                         out.grad_v += (vel[j] - vel[i]) * grad.transpose();
                     }
                 });
-                // Symmetric by construction up to rounding; symmetrised.
-                let moment = (moment + moment.transpose()) * 0.5;
+                let moment = moment.matrix();
                 out.lambda = smallest_eigenvalue(&moment);
                 out.normal = -solve(&moment, &grad_sum).unwrap_or(grad_sum);
                 out
@@ -321,26 +254,5 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
                 *v += d.dv;
                 *rho += d.drho;
             });
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::{smallest_eigenvalue, solve};
-    use nalgebra::{Matrix2, Matrix3, Vector3};
-
-    #[test]
-    fn smallest_eigenvalues_of_symmetric_matrices() {
-        let m2 = Matrix2::new(2.0, 1.0, 1.0, 2.0);
-        assert!((smallest_eigenvalue(&m2) - 1.0).abs() < 1e-14);
-        let m3 = Matrix3::new(2.0, -1.0, 0.0, -1.0, 2.0, -1.0, 0.0, -1.0, 2.0);
-        let exact = 2.0 - 2f64.sqrt();
-        assert!((smallest_eigenvalue(&m3) - exact).abs() < 1e-12);
-        assert_eq!(smallest_eigenvalue(&Matrix3::<f64>::identity()), 1.0);
-        let d = Matrix3::new(0.5, 0.0, 0.0, 0.0, 0.9, 0.0, 0.0, 0.0, 1.0);
-        assert!((smallest_eigenvalue(&d) - 0.5).abs() < 1e-12);
-        let x = solve(&m3, &Vector3::new(1.0, 0.0, 1.0)).unwrap();
-        assert!((m3 * x - Vector3::new(1.0, 0.0, 1.0)).norm() < 1e-12);
-        assert!(solve(&Matrix3::<f64>::zeros(), &Vector3::x()).is_none());
     }
 }

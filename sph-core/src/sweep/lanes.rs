@@ -204,6 +204,25 @@ pub(crate) struct PairArrays<'a, T, const D: usize> {
     pub alpha_c: &'a [T],
     /// Phase index, or the wall tag.
     pub tag: &'a [T],
+    // ---- Kernel-gradient correction (issue 39, item 3) ----
+    /// Component `(d, e)` of each particle's correction matrix `L`
+    /// (the same array for `(e, d)`); empty slices while it is off.
+    pub corr: [[&'a [T]; D]; D],
+}
+
+/// The correction arrays `c` (`D(D+1)/2` of them, or none) as the full
+/// `D × D` of [`PairArrays::corr`], each over its first `e` entries.
+#[inline(always)]
+pub(crate) fn correction_slices<T, const D: usize>(c: &[Vec<T>], e: usize) -> [[&[T]; D]; D] {
+    std::array::from_fn(|d| {
+        std::array::from_fn(|f| {
+            if c.is_empty() {
+                &[][..]
+            } else {
+                &c[crate::gradient_correction::sym::<D>(d, f)][..e]
+            }
+        })
+    })
 }
 
 /// Where a band's pair loop takes its [`PairArrays`] from. The band
@@ -234,6 +253,7 @@ impl<const D: usize> PairSource<f64, D> for Packed<D> {
             viscosity: pk.viscosity,
             alpha_c: pk.alpha_c,
             tag: pk.tag,
+            corr: correction_slices(&self.correction, n + forces::LANES - 1),
             fluid: pk,
         }
     }

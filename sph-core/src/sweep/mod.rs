@@ -164,6 +164,7 @@ fn sweep_colours<L: PairLanes, K: Kernel<D>, const D: usize>(
         inp.prm.xsph > 0.0,
         inp.prm.riemann_eta > 0.0,
     );
+    let kgc = inp.prm.gradient_correction;
     for colour in 0..timing.colours {
         let view = out.view();
         // One specialised loop per combination of the optional terms: no
@@ -171,14 +172,22 @@ fn sweep_colours<L: PairLanes, K: Kernel<D>, const D: usize>(
         // take no register.
         macro_rules! run {
             ($($v:literal $d:literal $x:literal $r:literal),*) => {
-                match (visc, delta, xsph, riemann) {
-                    $(($v, $d, $x, $r) => sweep_bands(
+                match (visc, delta, xsph, riemann, kgc) {
+                    $(($v, $d, $x, $r, false) => sweep_bands(
                         inp.grid,
                         &inp.pk.fluid_before,
                         &bands[colour],
                         view,
                         &timing,
-                        |band, v| pair::sweep_band::<L, K, D, $v, $d, $x, $r>(inp, src, band, v),
+                        |band, v| pair::sweep_band::<L, K, D, $v, $d, $x, $r, false>(inp, src, band, v),
+                    ),
+                    ($v, $d, $x, $r, true) => sweep_bands(
+                        inp.grid,
+                        &inp.pk.fluid_before,
+                        &bands[colour],
+                        view,
+                        &timing,
+                        |band, v| pair::sweep_band::<L, K, D, $v, $d, $x, $r, true>(inp, src, band, v),
                     ),)*
                 }
             };

@@ -23,6 +23,7 @@ pub(super) fn sweep_band<
     const DELTA: bool,
     const XSPH: bool,
     const RIEMANN: bool,
+    const KGC: bool,
 >(
     inp: &SweepInput<'_, K, D>,
     src: &impl PairSource<L::Scalar, D>,
@@ -57,11 +58,11 @@ pub(super) fn sweep_band<
             // Fluid particles get every term; a wall only the terms of
             // its fluid neighbours and its own density rate.
             if p.tag[ka] >= L::Scalar::ZERO {
-                pair_sums::<L, K, D, true, VISC, DELTA, XSPH, RIEMANN>(
+                pair_sums::<L, K, D, true, VISC, DELTA, XSPH, RIEMANN, KGC>(
                     inp, p, &mut o, base, ka, &own, &rows,
                 );
             } else {
-                pair_sums::<L, K, D, false, VISC, false, false, RIEMANN>(
+                pair_sums::<L, K, D, false, VISC, false, false, RIEMANN, KGC>(
                     inp, p, &mut o, base, ka, &own, &rows,
                 );
             }
@@ -72,7 +73,9 @@ pub(super) fn sweep_band<
 /// Both contributions of every forward pair of particle `ka`: `FA` whether
 /// `ka` is fluid, `VISC`, `DELTA` and `XSPH` whether the viscous, δ-SPH and
 /// XSPH terms are on, `RIEMANN` whether the pressure term is the Riemann
-/// one ([`PressureTerm::Riemann`](crate::PressureTerm::Riemann)).
+/// one ([`PressureTerm::Riemann`](crate::PressureTerm::Riemann)), `KGC`
+/// whether the pressure term reads the corrected kernel gradient
+/// ([`GradientCorrection`](crate::GradientCorrection)).
 #[inline(always)]
 fn pair_sums<
     L: PairLanes,
@@ -83,6 +86,7 @@ fn pair_sums<
     const DELTA: bool,
     const XSPH: bool,
     const RIEMANN: bool,
+    const KGC: bool,
 >(
     inp: &SweepInput<'_, K, D>,
     p: &PairArrays<'_, L::Scalar, D>,
@@ -132,6 +136,14 @@ fn pair_sums<
     let pos_a = SVector::<f64, D>::from_fn(|d, _| p.pos[d][ka]);
     let va: [L; D] = std::array::from_fn(|d| s(p.vel[d][ka]));
     let vva: [L; D] = std::array::from_fn(|d| s(p.visc_vel[d][ka]));
+    // ---- Kernel-gradient correction (issue 39, item 3) ----
+    // L_a of a fluid particle (unused when off or from a wall).
+    let la: [[L; D]; D] = if KGC && FA {
+        std::array::from_fn(|d| std::array::from_fn(|e| s(p.corr[d][e][ka])))
+    } else {
+        [[zero; D]; D]
+    };
+    let half = c(0.5);
     let mut nb_a = 0u32;
     let mut acc_a = [zero; D];
     let mut drho_a = zero;
@@ -198,16 +210,49 @@ fn pair_sums<
                 // Pressure and Π: with V = m/ρ, the ∇_a W coefficients are
                 // m_b g for a and −m_a g for b (∇_b W = −∇_a W), where
                 // g = (Π-part − (P_a + P_b)/(ρ_a ρ_b)) F.
-                let g = (cv - (pra + L::load(p.pressure, k)) * inv_rhob * inv_rhoa) * f;
-                let ca = massb * g;
-                let cb = neg_massa * g;
                 let mut acc_b = [zero; D];
-                for d in 0..D {
-                    // A wall's own acceleration is not used.
-                    if FA {
-                        acc_a[d] += r[d] * ca;
+                if KGC {
+                    // Bonet & Lok (1999): the pressure part on
+                    // ½ (L_a + L_b) ∇_a W (antisymmetric in the pair), on
+                    // L_a ∇_a W against a wall and L_b ∇_a W from one; Π
+                    // on ∇_a W.
+                    let mut lm = [[zero; D]; D];
+                    for d in 0..D {
+                        for e in d..D {
+                            let lb = L::load(p.corr[d][e], k);
+                            let l = if FA {
+                                fb.select((la[d][e] + lb) * half, la[d][e])
+                            } else {
+                                lb
+                            };
+                            lm[d][e] = l;
+                            lm[e][d] = l;
+                        }
                     }
-                    acc_b[d] = r[d] * cb;
+                    let gv = cv * f;
+                    let gp = (pra + L::load(p.pressure, k)) * inv_rhob * inv_rhoa * f;
+                    for d in 0..D {
+                        let mut lr = lm[d][0] * r[0];
+                        for e in 1..D {
+                            lr += lm[d][e] * r[e];
+                        }
+                        let t = r[d] * gv - lr * gp;
+                        if FA {
+                            acc_a[d] += t * massb;
+                        }
+                        acc_b[d] = t * neg_massa;
+                    }
+                } else {
+                    let g = (cv - (pra + L::load(p.pressure, k)) * inv_rhob * inv_rhoa) * f;
+                    let ca = massb * g;
+                    let cb = neg_massa * g;
+                    for d in 0..D {
+                        // A wall's own acceleration is not used.
+                        if FA {
+                            acc_a[d] += r[d] * ca;
+                        }
+                        acc_b[d] = r[d] * cb;
+                    }
                 }
                 if any_visc {
                     let mub = L::load(p.viscosity, k);

@@ -69,6 +69,9 @@ pub(crate) struct Packed32<const D: usize> {
     viscosity: Vec<f32>,
     alpha_c: Vec<f32>,
     tag: Vec<f32>,
+    // ---- Kernel-gradient correction (issue 39, item 3) ----
+    /// The correction components (empty while it is off).
+    correction: Vec<Vec<f32>>,
 }
 
 /// The sweep's per-particle sums in `f32`, as [`Sums`].
@@ -117,6 +120,7 @@ impl<const D: usize> SinglePrecision<D> {
                 viscosity: v(),
                 alpha_c: v(),
                 tag: v(),
+                correction: Vec::new(),
             },
             sums: Sums32 {
                 acc: std::array::from_fn(|_| v()),
@@ -161,6 +165,9 @@ impl<const D: usize> SinglePrecision<D> {
         ] {
             refit(v, n, LANES);
         }
+        for v in &mut p.correction {
+            refit(v, n, LANES);
+        }
     }
 }
 
@@ -192,6 +199,7 @@ fn round_packed<const D: usize>(
         viscosity,
         alpha_c,
         tag,
+        correction,
     } = out;
     let mut pairs: Vec<(&mut [f32], &[f64])> = Vec::with_capacity(2 * D + 8);
     for (o, src) in vel.iter_mut().zip(&pk.vel) {
@@ -210,6 +218,14 @@ fn round_packed<const D: usize>(
     pairs.push((&mut mass[..n], &pk.mass[..n]));
     pairs.push((&mut alpha_c[..n], &pk.alpha_c[..n]));
     pairs.push((&mut tag[..n], &pk.tag[..n]));
+    // The correction matrices, allocated on their first rounding.
+    correction.resize_with(pk.correction.len(), Vec::new);
+    for (o, src) in correction.iter_mut().zip(&pk.correction) {
+        if o.len() != n + LANES {
+            o.resize(n + LANES, 0.0);
+        }
+        pairs.push((&mut o[..n], &src[..n]));
+    }
     // One pass with the conversions (no second wake-up of the pool).
     let len = part_len(n);
     let mut parts: Vec<RoundPart<'_>> = excess[..n]
@@ -351,6 +367,7 @@ impl<const D: usize> PairSource<f32, D> for Rounded<'_, D> {
             viscosity: &p.viscosity[..e],
             alpha_c: &p.alpha_c[..e],
             tag: &p.tag[..e],
+            corr: super::lanes::correction_slices(&p.correction, e),
         }
     }
 }

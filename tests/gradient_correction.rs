@@ -167,7 +167,11 @@ fn the_correction_brings_a_tank_at_rest_closer_to_its_weight() {
         let off = tank_error(None, boundary);
         let on = tank_error(Some(GradientCorrection::DEFAULT), boundary);
         eprintln!("{boundary:?}: bottom row {off:+e} uncorrected, {on:+e} corrected");
-        assert!(on.abs() < off.abs(), "{boundary:?}: {on} against {off}");
+        // Measured: DBC +0.62 % → +0.29 %, mDBC +0.65 % → +0.14 %.
+        assert!(
+            on.abs() < 0.6 * off.abs(),
+            "{boundary:?}: {on} against {off}"
+        );
     }
 }
 

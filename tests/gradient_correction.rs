@@ -100,7 +100,10 @@ fn the_corrected_gradient_of_a_linear_pressure_is_exact_on_a_lattice() {
     let corrected = linear_field(on, Precision::F64, 1);
     let (lo, hi, ax) = worst(&corrected);
     eprintln!("corrected: a_y error in [{lo:e}, {hi:e}], |a_x| {ax:e}");
-    assert!(lo.abs() < 1e-10 && hi.abs() < 1e-10, "corrected: {lo} .. {hi}");
+    assert!(
+        lo.abs() < 1e-10 && hi.abs() < 1e-10,
+        "corrected: {lo} .. {hi}"
+    );
     assert!(ax < 1e-10, "corrected a_x {ax}");
     // The same bits on three threads (per-particle gathers).
     let three = linear_field(on, Precision::F64, 3);
@@ -109,7 +112,10 @@ fn the_corrected_gradient_of_a_linear_pressure_is_exact_on_a_lattice() {
     // 0.26 %.
     let (lo, hi, _) = worst(&linear_field(on, Precision::F32, 1));
     eprintln!("corrected f32: a_y error in [{lo:e}, {hi:e}]");
-    assert!(lo.abs() < 1e-4 && hi.abs() < 1e-4, "corrected f32: {lo} .. {hi}");
+    assert!(
+        lo.abs() < 1e-4 && hi.abs() < 1e-4,
+        "corrected f32: {lo} .. {hi}"
+    );
     let (lo, _, _) = worst(&linear_field(None, Precision::F32, 1));
     assert!(lo < -2.0e-3, "uncorrected f32: {lo}");
 }
@@ -163,7 +169,10 @@ fn tank_error(correction: Option<GradientCorrection>, boundary: BoundaryModel) -
 
 #[test]
 fn the_correction_brings_a_tank_at_rest_closer_to_its_weight() {
-    for boundary in [BoundaryModel::Dbc, BoundaryModel::Mdbc { slip: Slip::NoSlip }] {
+    for boundary in [
+        BoundaryModel::Dbc,
+        BoundaryModel::Mdbc { slip: Slip::NoSlip },
+    ] {
         let off = tank_error(None, boundary);
         let on = tank_error(Some(GradientCorrection::DEFAULT), boundary);
         eprintln!("{boundary:?}: bottom row {off:+e} uncorrected, {on:+e} corrected");
@@ -190,7 +199,8 @@ fn an_isolated_patch_keeps_its_momentum() {
             Newtonian::new(1e-3).unwrap(),
         ))
         .unwrap();
-    b.fill_box("patch", water, [0.0, 0.0], [0.16, 0.16]).unwrap();
+    b.fill_box("patch", water, [0.0, 0.0], [0.16, 0.16])
+        .unwrap();
     let mut scene = b.build().unwrap();
     let p = &mut scene.particles;
     for i in 0..p.len() {
@@ -216,7 +226,10 @@ fn an_isolated_patch_keeps_its_momentum() {
     }
     eprintln!("momentum {momentum:?} of Σ m|v| = {scale:e}");
     assert!(scale > 1e-6, "the patch moved: {scale}");
-    assert!(momentum.norm() < 1e-12 * scale, "{momentum:?} against {scale}");
+    assert!(
+        momentum.norm() < 1e-12 * scale,
+        "{momentum:?} against {scale}"
+    );
 }
 
 #[test]
@@ -224,10 +237,20 @@ fn bad_thresholds_are_refused_by_name_and_value() {
     for (lo, hi, name, value) in [
         (-0.1, 0.85, "gradient_correction.lambda_identity", -0.1),
         (1.0, 1.0, "gradient_correction.lambda_identity", 1.0),
-        (f64::NAN, 0.85, "gradient_correction.lambda_identity", f64::NAN),
+        (
+            f64::NAN,
+            0.85,
+            "gradient_correction.lambda_identity",
+            f64::NAN,
+        ),
         (0.55, 0.5, "gradient_correction.lambda_full", 0.5),
         (0.55, 1.2, "gradient_correction.lambda_full", 1.2),
-        (0.55, f64::INFINITY, "gradient_correction.lambda_full", f64::INFINITY),
+        (
+            0.55,
+            f64::INFINITY,
+            "gradient_correction.lambda_full",
+            f64::INFINITY,
+        ),
     ] {
         let c = SolverConfig {
             gradient_correction: Some(GradientCorrection {
@@ -237,9 +260,14 @@ fn bad_thresholds_are_refused_by_name_and_value() {
             ..SolverConfig::default()
         };
         match c.validate() {
-            Err(SolverError::InvalidConfig { name: n, value: v, .. }) => {
+            Err(SolverError::InvalidConfig {
+                name: n, value: v, ..
+            }) => {
                 assert_eq!(n, name);
-                assert!(v == value || (v.is_nan() && value.is_nan()), "{v} for {value}");
+                assert!(
+                    v == value || (v.is_nan() && value.is_nan()),
+                    "{v} for {value}"
+                );
             }
             other => panic!("({lo}, {hi}) accepted: {other:?}"),
         }

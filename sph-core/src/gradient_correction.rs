@@ -169,7 +169,10 @@ mod tests {
         assert!((l[(1, 1)] - (1.0 + 0.5 * (1.0 / 0.7 - 1.0))).abs() < 1e-14);
         assert!((l[(0, 0)] - 1.0).abs() < 1e-15);
         // Singular or not finite: the identity.
-        assert_eq!(correction_matrix(&Matrix2::zeros(), &gc), Matrix2::identity());
+        assert_eq!(
+            correction_matrix(&Matrix2::zeros(), &gc),
+            Matrix2::identity()
+        );
         let nan = Matrix2::new(f64::NAN, 0.0, 0.0, 1.0);
         assert_eq!(correction_matrix(&nan, &gc), Matrix2::identity());
     }

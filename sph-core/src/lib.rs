@@ -60,8 +60,8 @@ mod strain_rate;
 mod sweep;
 mod wall_geometry;
 
-pub use config::Shifting;
 pub use config::GradientCorrection;
+pub use config::Shifting;
 pub use config::{
     BoundaryModel, CellOrder, Integrator, LeavePolicy, Precision, PressureTerm, Slip, SolverConfig,
     ViscousForm, ViscousStep, FEW_LAYERS, MAX_THREADS,

@@ -37,9 +37,8 @@ mod groups;
 pub use groups::{BedArgs, ColumnArgs, ColumnRun, ProbeArgs};
 
 use crate::core::{
-    BoundaryModel, DensityFilter, Integrator, LeavePolicy, MemoryLimit, Mls, Precision,
-    PressureTerm, Shepard, Shifting, SolverConfig,
-    GradientCorrection,
+    BoundaryModel, DensityFilter, GradientCorrection, Integrator, LeavePolicy, MemoryLimit, Mls,
+    Precision, PressureTerm, Shepard, Shifting, SolverConfig,
 };
 use crate::runner::{GifOptions, Runner};
 use crate::threads::{init_global_pool, ThreadSetupError};

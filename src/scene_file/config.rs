@@ -9,8 +9,7 @@ use super::expr::Num;
 use super::SceneFileError;
 use crate::core::{
     BoundaryModel, GradientCorrection, Integrator, LeavePolicy, Mls, Precision, PressureTerm,
-    Shepard, Shifting,
-    Solver, SolverConfig, ViscousForm, ViscousStep,
+    Shepard, Shifting, Solver, SolverConfig, ViscousForm, ViscousStep,
 };
 use crate::eos::Tait;
 use crate::scenes::SceneRheology;

@@ -44,7 +44,11 @@ pub(super) fn shift_bytes<const D: usize>(config: &SolverConfig) -> usize {
 /// and their `f32` copies in single precision; 0 while it is off).
 pub(super) fn correction_bytes<const D: usize>(config: &SolverConfig) -> usize {
     if config.gradient_correction.is_some() {
-        let single = if config.precision == Precision::F32 { 4 } else { 0 };
+        let single = if config.precision == Precision::F32 {
+            4
+        } else {
+            0
+        };
         crate::gradient_correction::components::<D>() * (8 + single)
     } else {
         0

@@ -440,6 +440,7 @@ proptest! {
         by_id in any::<bool>(),
         bands in proptest::option::of(0usize..4),
         riemann in optional(mostly(0.0..10.0)),
+        kgc in prop::option::of((mostly(0.0..1.0), mostly(0.0..1.2))),
     ) {
         let dx = 0.01;
         let config = SolverConfig {
@@ -470,6 +471,9 @@ proptest! {
             },
             shifting: None,
             pressure_term: riemann.map_or(PressureTerm::Standard, |eta| PressureTerm::Riemann { eta }),
+            gradient_correction: kgc.map(|(lambda_identity, lambda_full)| {
+                sph::core::GradientCorrection { lambda_identity, lambda_full }
+            }),
         };
         let h = h_over_dx * dx;
         let scene = small_scene(dx);

@@ -78,8 +78,8 @@ pub(crate) fn correction_matrix<const D: usize>(
     let id = SMatrix::<f64, D, D>::identity();
     let lambda = smallest_eigenvalue(m);
     let t = ((lambda - gc.lambda_identity) / (gc.lambda_full - gc.lambda_identity)).clamp(0.0, 1.0);
-    // NaN (a non-finite moment) fails both tests and keeps I.
-    if !(t > 0.0) {
+    // A non-finite moment (NaN) keeps I.
+    if t.is_nan() || t <= 0.0 {
         return id;
     }
     let Some(inv) = inverse(m) else {

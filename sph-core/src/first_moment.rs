@@ -1,8 +1,10 @@
 //! The first-moment matrix of the kernel gradient over a particle's
-//! neighbours, shared by particle shifting's free-surface test
-//! (`solver/shifting_pass.rs`) and the kernel-gradient correction of the
-//! pressure term (`gradient_correction.rs`), with the small dense algebra
-//! both need.
+//! neighbours and the small dense algebra on it, shared by particle
+//! shifting's free-surface test (`solver/shifting_pass.rs`, which sums it
+//! per particle with [`FirstMoment`]) and the kernel-gradient correction
+//! of the pressure term (`gradient_correction.rs`, which sums the same
+//! matrix pair by pair on the sweep's bands and takes its smallest
+//! eigenvalue and inverse here).
 //!
 //! With `r_ab = x_a − x_b` (m), `V_b = m_b/ρ_b` (m^D) and
 //! `∇_a W_ab = F(r) r_ab` (`F = (1/r) dW/dr`, 1/m^(D+2)),

@@ -43,18 +43,28 @@
 //!
 //! # Determinism and cost
 //!
-//! Each particle sums its own neighbours in the grid's fixed order
-//! (`forces::for_each_neighbour`) and writes only its own entries: the same
-//! bits on 1 and N threads. One scalar neighbour pass per force evaluation;
-//! `D(D+1)/2` arrays of `f64` per particle while on.
+//! The sums `Σ_b V_b F r ⊗ r` are taken pair by pair on the bands of the
+//! pair sweep (as the strain-rate pass, `strain_rate.rs`): one kernel
+//! evaluation serves both particles (`V_b` to `a`, `V_a` to `b`), and the
+//! bands fix the order of every sum, so the results are the same on any
+//! number of threads. Then each particle turns its own sums into `L` in
+//! place. A per-particle gather that visited each pair from both sides
+//! (the shifting pass's loop, `FirstMoment`) cost as much as the rest of a
+//! step (`sph compare`, 2-D dam break with mDBC: 1.96× the wall time).
+//! Only the eigenvalue, the solve and the inverse are shared with the
+//! shifting pass (`first_moment.rs`). `D(D+1)/2` arrays of `f64` per
+//! particle while on, no other storage.
 
 use crate::config::GradientCorrection;
-use crate::first_moment::{inverse, smallest_eigenvalue, FirstMoment};
-use crate::forces::{for_each_neighbour, Packed};
-use crate::grid::NeighbourGrid;
+use crate::first_moment::{inverse, smallest_eigenvalue};
+use crate::forces::{hsum, load, separation, Packed, PackedRun, LANES};
+use crate::grid::{NeighbourGrid, Runs};
 use crate::parts::{part_len, run_parts};
+use crate::strain_rate::View;
+use crate::sweep::{add_lanes, plan_bands, sweep_bands, Band, BandLoad, MAX_COLOURS};
 use nalgebra::{SMatrix, SVector};
-use sph_kernels::Kernel;
+use sph_kernels::{F64Lanes, Kernel};
+use std::sync::atomic::AtomicU64;
 
 /// Index of component `(d, e)`, `d ≤ e`, of a symmetric `D × D` matrix in
 /// its upper triangle taken row by row (2-D: xx, xy, yy; 3-D: xx, xy, xz,
@@ -92,17 +102,44 @@ pub(crate) fn correction_matrix<const D: usize>(
     id + (inv - id) * s
 }
 
-/// Fills `pk.correction` (cell order) for the first `n` particles.
+/// The bands of the moment pass and their timing (the order of its sums;
+/// empty while the correction is off).
+#[derive(Debug, Default)]
+pub(crate) struct CorrectionBands {
+    bands: [Vec<Band>; MAX_COLOURS],
+    band_ns: Vec<AtomicU64>,
+}
+
+/// Fills `pk.correction` (cell order) for the first `n` particles: the
+/// moment sums pair by pair on the sweep's bands, then `L` from each
+/// particle's own sums in place.
 pub(crate) fn correction_pass<K: Kernel<D>, const D: usize>(
     kernel: &K,
     grid: &NeighbourGrid<D>,
     pk: &mut Packed<D>,
     gc: &GradientCorrection,
-) {
+    bands: &mut CorrectionBands,
+) -> BandLoad {
     let n = grid.sorted().len();
     let mut out = std::mem::take(&mut pk.correction);
-    {
+    let load = {
         let lanes = pk.lanes(n);
+        let CorrectionBands { bands, band_ns } = bands;
+        let timing = plan_bands(grid, bands, band_ns);
+        for colour in 0..timing.colours {
+            let view = View {
+                base: 0,
+                g: out.iter_mut().map(|v| &mut v[..]).collect(),
+            };
+            sweep_bands(
+                grid,
+                &pk.fluid_before,
+                &bands[colour],
+                view,
+                &timing,
+                |band, v| moment_band(kernel, grid, &lanes, band, v),
+            );
+        }
         let len = part_len(n);
         let mut chunks: Vec<_> = out.iter_mut().map(|v| v[..n].chunks_mut(len)).collect();
         let parts = (0..n.div_ceil(len)).map(|c| {
@@ -114,15 +151,10 @@ pub(crate) fn correction_pass<K: Kernel<D>, const D: usize>(
         });
         run_parts(parts, |(k0, mut slices)| {
             for j in 0..slices[0].len() {
-                let k = k0 + j;
-                let l = if lanes.tag[k] >= 0.0 {
-                    let mut m = FirstMoment::<D>::zeros();
-                    for_each_neighbour(grid, &lanes, k, false, |kb, r, r2| {
-                        let r = SVector::<f64, D>::from(r);
-                        let grad = r * (kernel.f(r2.sqrt()) * lanes.volume[kb]);
-                        m.add(&grad, &r);
-                    });
-                    correction_matrix(&m.matrix(), gc)
+                let l = if lanes.tag[k0 + j] >= 0.0 {
+                    // M = −Σ V_b F r ⊗ r from the sums Σ V_b F r ⊗ r.
+                    let m = SMatrix::<f64, D, D>::from_fn(|d, e| -slices[sym::<D>(d, e)][j]);
+                    correction_matrix(&m, gc)
                 } else {
                     SMatrix::identity()
                 };
@@ -133,8 +165,92 @@ pub(crate) fn correction_pass<K: Kernel<D>, const D: usize>(
                 }
             }
         });
-    }
+        timing.load()
+    };
     pk.correction = out;
+    load
+}
+
+/// The particles of one band and their forward pairs: `Σ_b V_b F r_i r_j`
+/// into each fluid particle's sums, both sides of a pair from one kernel
+/// evaluation (a wall's sums are not kept: it pairs with fluid only).
+fn moment_band<K: Kernel<D>, const D: usize>(
+    kernel: &K,
+    grid: &NeighbourGrid<D>,
+    p: &PackedRun<'_, D>,
+    (k0, z0, z1, zero_end): Band,
+    mut view: View<'_>,
+) {
+    let base = view.base;
+    if zero_end > k0 {
+        for s in view.g.iter_mut() {
+            s[k0 - base..zero_end - base].fill(0.0);
+        }
+    }
+    // One common length: one bounds check per chunk for every array.
+    let len = view.g.first().map_or(0, |s| s.len());
+    let g: &mut [&mut [f64]] = &mut view.g;
+    for s in g.iter_mut() {
+        *s = &mut std::mem::take(s)[..len];
+    }
+    let (mut own, mut rows) = (Runs::default(), Runs::default());
+    let kernel = *kernel;
+    let s2 = grid.support_squared();
+    grid.for_each_cell_in_layers(z0, z1, |_, ca, k0, k1| {
+        grid.forward_rows_into(ca, &mut rows);
+        for ka in k0..k1 {
+            grid.own_row_forward_into(ka, ca, &mut own);
+            let fa = p.tag[ka] >= 0.0;
+            let pos_a = SVector::<f64, D>::from_fn(|d, _| p.pos[d][ka]);
+            let vola = F64Lanes::splat(p.volume[ka]);
+            // Room for the 3-D sums, the most there are.
+            const { assert!(components::<D>() <= 6) };
+            let mut ma = [F64Lanes::ZERO; 6];
+            for &(r0, r1, shift) in own.as_slice().iter().chain(rows.as_slice()) {
+                let (r0, r1) = (r0 as usize, r1 as usize);
+                // A wall pairs with fluid only.
+                if !fa && p.dry(r0, r1) {
+                    continue;
+                }
+                let origin = shift.origin(&pos_a);
+                let mut k = r0;
+                while k < r1 {
+                    let rem = r1 - k;
+                    let (r, r2, mut active) = separation(p, &origin, k, rem, shift.x(), s2);
+                    let fb = load(p.tag, k).simd_ge(F64Lanes::ZERO);
+                    if !fa {
+                        active &= fb;
+                    }
+                    if active.any() {
+                        let f = active.select(kernel.f_lanes(r2.sqrt()), F64Lanes::ZERO);
+                        let volb = load(p.volume, k);
+                        // b's side only where b is fluid.
+                        let vol_to_b = fb.select(vola, F64Lanes::ZERO);
+                        let i_b = k - base;
+                        let full = rem >= LANES || i_b + LANES <= g[0].len();
+                        for d in 0..D {
+                            let fr = r[d] * f;
+                            for e in d..D {
+                                let c = sym::<D>(d, e);
+                                let t = fr * r[e];
+                                if fa {
+                                    ma[c] += t * volb;
+                                }
+                                add_lanes(g[c], i_b, rem, full, t * vol_to_b);
+                            }
+                        }
+                    }
+                    k += LANES;
+                }
+            }
+            if fa {
+                let ia = ka - base;
+                for (c, s) in g.iter_mut().enumerate() {
+                    s[ia] += hsum(ma[c]);
+                }
+            }
+        }
+    });
 }
 
 #[cfg(test)]

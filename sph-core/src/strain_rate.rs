@@ -68,10 +68,13 @@ impl<const D: usize> GradientSums<D> {
     }
 }
 
-/// The sums of a range of sorted indices from `base`.
-struct View<'a> {
-    base: usize,
-    g: Vec<&'a mut [f64]>,
+/// The sums of a range of sorted indices from `base` (also the view of the
+/// gradient correction's moment pass, `gradient_correction.rs`).
+pub(crate) struct View<'a> {
+    /// First sorted index of the view.
+    pub(crate) base: usize,
+    /// One slice per summed array, from `base`.
+    pub(crate) g: Vec<&'a mut [f64]>,
 }
 
 impl BandView for View<'_> {

@@ -239,6 +239,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             } else {
                 SinglePrecision::default()
             },
+            correction_bands: Default::default(),
             gradients: if R::NEEDS_STRAIN_RATE {
                 GradientSums::new(n)
             } else {

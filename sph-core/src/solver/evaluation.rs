@@ -16,6 +16,7 @@ use crate::error::SolverError;
 use crate::forces::{
     for_each_neighbour, gather, tag_of, viscous_velocity_pass, FluidParams, Packed,
 };
+use crate::gradient_correction::CorrectionBands;
 use crate::grid::NeighbourGrid;
 use crate::material::Material;
 use crate::mdbc::{mdbc_pass, FluidArrays, MdbcStats};
@@ -92,6 +93,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             sums,
             single,
             gradients,
+            correction_bands,
             rates,
             rates_half,
             profile,
@@ -147,7 +149,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             viscosity,
             visc_scratch,
             packed,
-            (sums, single, gradients),
+            (sums, single, gradients, correction_bands),
             out,
             profile,
             (
@@ -231,7 +233,12 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
     viscosity: &mut [f64],
     visc_scratch: &mut [Vec<f64>; D],
     pk: &mut Packed<D>,
-    (sums, single, gradients): (&mut Sums<D>, &mut SinglePrecision<D>, &mut GradientSums<D>),
+    (sums, single, gradients, kgc_bands): (
+        &mut Sums<D>,
+        &mut SinglePrecision<D>,
+        &mut GradientSums<D>,
+        &mut CorrectionBands,
+    ),
     rates: &mut [Rates<D>],
     prof: &mut StepProfile,
     (mdbc_cell, mdbc_fluid, mdbc_stats, mdbc_counts_valid): (
@@ -502,7 +509,9 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
     // L_a of every particle from the volumes just packed (the mDBC walls'
     // included); timed with the sweep.
     if let Some(gc) = &ctx.config.gradient_correction {
-        crate::gradient_correction::correction_pass(kernel, grid, pk, gc);
+        let load = crate::gradient_correction::correction_pass(kernel, grid, pk, gc, kgc_bands);
+        prof.band_busy += load.busy;
+        prof.band_capacity += load.capacity;
     }
     let h = kernel.smoothing_length();
     let prm = FluidParams {

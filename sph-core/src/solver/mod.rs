@@ -178,6 +178,9 @@ pub struct Solver<K, E, R, const D: usize> {
     single: SinglePrecision<D>,
     /// Velocity-gradient sums (empty unless the rheology needs strain rates).
     gradients: GradientSums<D>,
+    // ---- Kernel-gradient correction (issue 39, item 3) ----
+    /// The bands of the correction's moment pass (empty while it is off).
+    correction_bands: crate::gradient_correction::CorrectionBands,
     rates: Vec<Rates<D>>,
     rates_half: Vec<Rates<D>>,
     half: StateBuf<D>,

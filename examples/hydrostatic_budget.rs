@@ -2,12 +2,15 @@
 //! pressure against ρ0 g (H − Δx/2) over time, with each suspect switched
 //! off or measured in turn.
 //!
-//! `cargo run --release --example hydrostatic_budget -- --n 40 --t-end 2 [--mdbc] [--delta 0] [--av 0.02] [--local-delta]`
+//! `cargo run --release --example hydrostatic_budget -- --n 40 --t-end 2 [--mdbc] [--delta 0] [--av 0.02] [--linear-delta] [--kgc [--kgc-lo 0.55 --kgc-hi 0.85]]`
+//!
+//! `--kgc`: the kernel-gradient-corrected pressure term
+//! (`GradientCorrection`, thresholds `--kgc-lo`, `--kgc-hi`).
 
 use nalgebra::Vector2;
 use sph::core::{
-    BoundaryModel, DiffusionHydrostatic, Material, ParticleMass, SceneBuilder, Slip, Solver,
-    SolverConfig,
+    BoundaryModel, DiffusionHydrostatic, GradientCorrection, Material, ParticleMass, SceneBuilder,
+    Slip, Solver, SolverConfig,
 };
 use sph::eos::Tait;
 use sph::kernels::{Kernel, WendlandC2};
@@ -44,12 +47,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         artificial_viscosity: av,
         density_diffusion: (delta > 0.0).then_some(delta),
         boundary,
-        diffusion_hydrostatic: if flag("--local-delta") {
-            DiffusionHydrostatic::Local
-        } else {
+        diffusion_hydrostatic: if flag("--linear-delta") {
             DiffusionHydrostatic::Linear
+        } else {
+            DiffusionHydrostatic::Local
         },
         threads: Some(arg("--threads", 1.0) as usize),
+        gradient_correction: flag("--kgc").then(|| GradientCorrection {
+            lambda_identity: arg("--kgc-lo", GradientCorrection::DEFAULT.lambda_identity),
+            lambda_full: arg("--kgc-hi", GradientCorrection::DEFAULT.lambda_full),
+        }),
         ..SolverConfig::default()
     };
     // Suspects: sound speed factor (Mach), h/Δx, particle mass from the

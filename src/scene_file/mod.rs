@@ -340,6 +340,14 @@ pub struct SolverSpec {
     /// `linear` (default) or `local`: the hydrostatic gradient δ-SPH
     /// removes (`DiffusionHydrostatic`).
     pub diffusion_hydrostatic: Option<String>,
+    // ---- Kernel-gradient correction (issue 39, item 3) ----
+    /// `none` (default) or `bonet_lok`: the kernel-gradient-corrected
+    /// pressure term.
+    pub gradient_correction: Option<String>,
+    /// λ at and below which the correction is the identity (0.55).
+    pub gradient_correction_lambda_identity: Option<Num>,
+    /// λ from which the whole correction applies (0.85).
+    pub gradient_correction_lambda_full: Option<Num>,
 }
 
 /// `[run]`.
@@ -545,6 +553,9 @@ const KEYS: &[&str] = &[
     "pressure_term",
     "riemann_eta",
     "diffusion_hydrostatic",
+    "gradient_correction",
+    "gradient_correction_lambda_identity",
+    "gradient_correction_lambda_full",
     "t_end",
     "threads",
     "folder",

@@ -11,7 +11,7 @@
 //! falling as Δx), which is reported beside it.
 
 use super::{config, mdbc, row, BoxErr, Case};
-use crate::core::{BoundaryModel, Shifting, SolverConfig};
+use crate::core::{BoundaryModel, GradientCorrection, Shifting, SolverConfig};
 use crate::kernels::WendlandC2;
 use crate::rheology::Newtonian;
 use crate::scenes::{HydrostaticTank, G};
@@ -40,7 +40,16 @@ pub(super) fn hydrostatic(quick: bool, notes: &mut String) -> Result<Case, BoxEr
             Some(Shifting::DEFAULT),
             "wendland, δ-SPH, symplectic, mDBC, shifting",
         ),
+        // The kernel-gradient-corrected pressure term (docs/accuracy.md).
+        (
+            mdbc(),
+            None,
+            "wendland, δ-SPH, symplectic, mDBC, gradient correction",
+        ),
     ] {
+        let gradient_correction = variant
+            .ends_with("gradient correction")
+            .then_some(GradientCorrection::DEFAULT);
         for n in if quick {
             vec![10, 20]
         } else {
@@ -58,6 +67,7 @@ pub(super) fn hydrostatic(quick: bool, notes: &mut String) -> Result<Case, BoxEr
                 SolverConfig {
                     boundary,
                     shifting,
+                    gradient_correction,
                     ..config()
                 },
             )?;

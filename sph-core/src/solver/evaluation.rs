@@ -18,6 +18,7 @@ use crate::error::SolverError;
 use crate::forces::{
     for_each_neighbour, gather, tag_of, viscous_velocity_pass, FluidParams, Packed,
 };
+use crate::gradient_correction::CorrectionBands;
 use crate::grid::NeighbourGrid;
 use crate::material::Material;
 use crate::mdbc::{mdbc_pass, FluidArrays, MdbcStats};
@@ -94,6 +95,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             sums,
             single,
             gradients,
+            correction_bands,
             rates,
             rates_half,
             profile,
@@ -149,7 +151,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             viscosity,
             visc_scratch,
             packed,
-            (sums, single, gradients),
+            (sums, single, gradients, correction_bands),
             out,
             profile,
             (
@@ -233,7 +235,12 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
     viscosity: &mut [f64],
     visc_scratch: &mut [Vec<f64>; D],
     pk: &mut Packed<D>,
-    (sums, single, gradients): (&mut Sums<D>, &mut SinglePrecision<D>, &mut GradientSums<D>),
+    (sums, single, gradients, kgc_bands): (
+        &mut Sums<D>,
+        &mut SinglePrecision<D>,
+        &mut GradientSums<D>,
+        &mut CorrectionBands,
+    ),
     rates: &mut [Rates<D>],
     prof: &mut StepProfile,
     (mdbc_cell, mdbc_fluid, mdbc_stats, mdbc_counts_valid): (
@@ -538,6 +545,14 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
         gather(&mut pk.viscosity, n, |k| viscosity[at(k)]);
     }
     lap(&mut prof.viscosity);
+    // ---- Kernel-gradient correction (issue 39, item 3) ----
+    // L_a of every particle from the volumes just packed (the mDBC walls'
+    // included); timed with the sweep.
+    if let Some(gc) = &ctx.config.gradient_correction {
+        let load = crate::gradient_correction::correction_pass(kernel, grid, pk, gc, kgc_bands);
+        prof.band_busy += load.busy;
+        prof.band_capacity += load.capacity;
+    }
     let h = kernel.smoothing_length();
     let prm = FluidParams {
         h,
@@ -558,6 +573,7 @@ fn evaluate<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
             .iter()
             .copied()
             .fold(f64::INFINITY, f64::min),
+        gradient_correction: ctx.config.gradient_correction.is_some(),
     };
     let pk = &*pk;
     let input = SweepInput {

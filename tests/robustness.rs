@@ -441,6 +441,7 @@ proptest! {
         bands in proptest::option::of(0usize..4),
         riemann in optional(mostly(0.0..10.0)),
         kgc in prop::option::of((mostly(0.0..1.0), mostly(0.0..1.2))),
+        local_hydro in any::<bool>(),
     ) {
         let dx = 0.01;
         let config = SolverConfig {
@@ -474,6 +475,11 @@ proptest! {
             gradient_correction: kgc.map(|(lambda_identity, lambda_full)| {
                 sph::core::GradientCorrection { lambda_identity, lambda_full }
             }),
+            diffusion_hydrostatic: if local_hydro {
+                sph::core::DiffusionHydrostatic::Local
+            } else {
+                sph::core::DiffusionHydrostatic::Linear
+            },
         };
         let h = h_over_dx * dx;
         let scene = small_scene(dx);

@@ -71,3 +71,50 @@ fn the_dam_break_runs_to_two_seconds() {
     assert!(report.summary.contains("removed "), "{}", report.summary);
     let _ = std::fs::remove_dir_all(&out);
 }
+
+/// DualSPHysics' 2-D dam break (`dualsphysics_val2d.toml`: Verlet with an
+/// Euler step every 40, δ = 0.1, α = 0.02, DBC, rest masses, the peer's one
+/// wall layer) at Δx = 0.04 m runs the peer's whole 2.0 s with every
+/// particle's density inside the peer's window of 700–1300 kg/m³
+/// (`density_limits = [0.7, 1.3]`: a density outside it stops the run).
+/// With two or three wall layers the run-up jet at the far wall broke up at
+/// 1.51 s (670 kg/m³, then 478 kg/m³ at 1.70 s), and with the 1 %
+/// removed-mass limit the run stopped on the water spilled over the far
+/// wall (1.7 % removed here); docs/long_runs.md, "Verlet".
+#[test]
+fn the_dualsphysics_2d_preset_runs_two_seconds() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/dualsphysics_val2d.toml");
+    let sets = [
+        "parameters.dx=0.04",
+        "run.t_end=2.0",
+        "run.threads=1",
+        "output.frames=0",
+        "output.snapshots=[]",
+        "solver.density_limits=[0.7, 1.3]",
+    ]
+    .map(String::from);
+    let file = SceneFile::load(&path, &sets).unwrap();
+    let out = scratch("val2d");
+    let report = run(
+        &file,
+        &path,
+        &RunOptions {
+            out: Some(out.clone()),
+            ..RunOptions::default()
+        },
+    )
+    .unwrap_or_else(|e| panic!("the run stopped: {e}"));
+    assert!(
+        report.summary.contains("simulated 2.0000 s"),
+        "{}",
+        report.summary
+    );
+    let (max, share) = removed_in_gauges(&out.join("gauges.csv"));
+    // The water over the far wall and above the raised top leaves (the
+    // peer removes such particles too); most of it stays.
+    assert!(
+        max > 0.0 && share > 0.01 && share <= 0.03,
+        "removed {max} kg/m, {share} of the water"
+    );
+    let _ = std::fs::remove_dir_all(&out);
+}

@@ -4,7 +4,7 @@
 //! parsers and choices of the parent module; touches no solver.
 
 use super::{finite, non_negative, point, positive, CommonArgs, DensityChoice, IntegratorChoice};
-use crate::core::SolverConfig;
+use crate::core::{LeavePolicy, SolverConfig};
 use crate::runner::Runner;
 
 /// Level and pressure probes.
@@ -174,6 +174,15 @@ impl ColumnArgs {
                 cfl: 0.2,
                 artificial_viscosity: self.alpha,
                 density_diffusion: self.density.diffusion(),
+                // The preset removes leaving particles without a limit, as
+                // DualSPHysics' PartsOutMax = 1 (docs/long_runs.md, "Verlet").
+                leave_domain: if dsph {
+                    LeavePolicy::Remove {
+                        max_removed_fraction: 1.0,
+                    }
+                } else {
+                    LeavePolicy::default()
+                },
                 ..SolverConfig::default()
             }),
         }

@@ -9,7 +9,7 @@
 
 use clap::Parser;
 use sph::cli::{ColumnArgs, ColumnRun, CommonArgs, ProbeArgs};
-use sph::core::{BoundaryModel, Material, ParticleMass, SceneBuilder, Solver};
+use sph::core::{Material, ParticleMass, SceneBuilder, Solver};
 use sph::eos::Tait;
 use sph::output::ColourBy;
 use sph::reference::{martin_moyce_front, martin_moyce_summary};
@@ -47,16 +47,8 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         config,
     } = args.column.resolve(&args.common);
 
-    // The column against the left wall of an open tank: 3 wall layers; the
-    // preset under DBC has the peer's one (mDBC needs the kernel's support
-    // covered: through one layer it loses half the water), docs/long_runs.md
-    // "Verlet".
+    // The column against the left wall of an open tank (3 wall layers).
     let m = 4.0 * dx;
-    let layers = if dsph && config.boundary == BoundaryModel::Dbc {
-        1
-    } else {
-        3
-    };
     let mut scene =
         SceneBuilder::<2, Tait, Newtonian>::new(dx, [-m, -m], [tank + m, tank_height + m])?;
     let water = scene.add_material(Material::new(
@@ -65,7 +57,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         Newtonian::new(viscosity)?,
     ))?;
     scene.fill_box("water column", water, [0.0, 0.0], [a, height])?;
-    scene.add_tank("tank", water, [0.0, 0.0], [tank, tank_height], layers)?;
+    scene.add_tank("tank", water, [0.0, 0.0], [tank, tank_height], 3)?;
     if dsph {
         scene.particle_mass_rule(ParticleMass::Rest); // as DualSPHysics sets masses
     }

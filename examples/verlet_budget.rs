@@ -10,7 +10,7 @@
 //! `cargo run --release --example verlet_budget -- --dx 0.02 --t-end 2 [--mdbc] [--layers 1]
 //!  [--bed [--bed-depth 0.015] [--bed-layers 5]]
 //!  [--euler 40] [--delta 0.1] [--alpha 0.02] [--cfl 0.2] [--f32] [--symplectic] [--limit 1]
-//!  [--lo 0.5] [--hi 2.0] [--threads 1] [--shifting]`
+//!  [--lo 0.5] [--hi 2.0] [--threads 1] [--shifting] [--speed-factor 10]`
 
 use sph::core::{
     BoundaryModel, Integrator, LeavePolicy, Material, ParticleMass, Precision, SceneBuilder,
@@ -66,6 +66,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         },
         shifting: flag("--shifting").then_some(Shifting::DEFAULT),
         threads: Some(arg("--threads", 1.0) as usize),
+        time_step_speed_factor: (arg("--speed-factor", 0.0) > 0.0)
+            .then(|| arg("--speed-factor", 0.0)),
         ..SolverConfig::default()
     };
     let bed = flag("--bed");

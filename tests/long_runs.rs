@@ -73,14 +73,15 @@ fn the_dam_break_runs_to_two_seconds() {
 }
 
 /// DualSPHysics' 2-D dam break (`dualsphysics_val2d.toml`: Verlet with an
-/// Euler step every 40, δ = 0.1, α = 0.02, DBC, rest masses, the peer's one
-/// wall layer) at Δx = 0.04 m runs the peer's whole 2.0 s with every
-/// particle's density inside the peer's window of 700–1300 kg/m³
-/// (`density_limits = [0.7, 1.3]`: a density outside it stops the run).
-/// With two or three wall layers the run-up jet at the far wall broke up at
-/// 1.51 s (670 kg/m³, then 478 kg/m³ at 1.70 s), and with the 1 %
-/// removed-mass limit the run stopped on the water spilled over the far
-/// wall (1.7 % removed here); docs/long_runs.md, "Verlet".
+/// Euler step every 40, δ = 0.1, α = 0.02, DBC, rest masses, the peer's
+/// time step with its signal speed at least 10 |v|max) at Δx = 0.04 m runs
+/// the peer's whole 2.0 s with every particle's density inside the peer's
+/// window of 700–1300 kg/m³ (`density_limits = [0.7, 1.3]`: a density
+/// outside it stops the run). With the signal speed c0 alone the run-up jet
+/// at the far wall broke up at 1.51 s (670 kg/m³, then 478 kg/m³ at
+/// 1.70 s), and with the 1 % removed-mass limit the run stopped on the water
+/// spilled over the far wall (1.1 % removed here); docs/long_runs.md,
+/// "Verlet".
 #[test]
 fn the_dualsphysics_2d_preset_runs_two_seconds() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/dualsphysics_val2d.toml");

@@ -103,9 +103,12 @@ fn the_dam_break_files_give_the_examples_bits() {
         ))
         .unwrap();
     b.fill_box("water column", w, [0.0, 0.0], [a, h]).unwrap();
-    b.add_tank("tank", w, [0.0, 0.0], [tank, top], 1).unwrap();
+    b.add_tank("tank", w, [0.0, 0.0], [tank, top], 3).unwrap();
     b.particle_mass_rule(sph::core::ParticleMass::Rest);
-    let config = dam_break_config(Integrator::Verlet { euler_interval: 40 }, 0.02);
+    let config = SolverConfig {
+        time_step_speed_factor: Some(10.0),
+        ..dam_break_config(Integrator::Verlet { euler_interval: 40 }, 0.02)
+    };
     let kernel = WendlandC2::<2>::new(2f64.sqrt() * dx).unwrap();
     let solver = Solver::new(b.build().unwrap(), kernel, config).unwrap();
     assert_eq!(

@@ -444,6 +444,12 @@ pub struct SolverConfig {
     /// ([`PressureTerm::Standard`] by default; the Riemann term costs
     /// nothing when off: the pair loop is specialised once per sweep).
     pub pressure_term: PressureTerm,
+    // --- The time step's flow-speed floor (issue 39, Verlet) ---
+    /// With `Some(k)`, the acoustic limit of the time step uses
+    /// max(c0, k |v|max) over the fluid instead of c0, as DualSPHysics'
+    /// `DtVariable` does with k = 10: Δt = CFL h/(max(c0, k |v|max) + μ_max)
+    /// (docs/long_runs.md, "Verlet"). `None` (the default) skips it.
+    pub time_step_speed_factor: Option<f64>,
 }
 
 impl Default for SolverConfig {
@@ -471,6 +477,7 @@ impl Default for SolverConfig {
             leave_domain: LeavePolicy::default(),
             shifting: None,
             pressure_term: PressureTerm::Standard,
+            time_step_speed_factor: None,
         }
     }
 }
@@ -606,6 +613,11 @@ impl SolverConfig {
         }
         if let Some(sh) = &self.shifting {
             sh.validate()?;
+        }
+        if let Some(k) = self.time_step_speed_factor {
+            if !(k.is_finite() && k > 0.0) {
+                return Err(bad("time_step_speed_factor", "finite and > 0", k));
+            }
         }
         if let PressureTerm::Riemann { eta } = self.pressure_term {
             if !(eta.is_finite() && eta > 0.0) {

@@ -175,7 +175,9 @@ impl ColumnArgs {
                 artificial_viscosity: self.alpha,
                 density_diffusion: self.density.diffusion(),
                 // The preset removes leaving particles without a limit, as
-                // DualSPHysics' PartsOutMax = 1 (docs/long_runs.md, "Verlet").
+                // DualSPHysics' PartsOutMax = 1, and takes the peer's time
+                // step, signal speed at least 10 |v|max (docs/long_runs.md,
+                // "Verlet").
                 leave_domain: if dsph {
                     LeavePolicy::Remove {
                         max_removed_fraction: 1.0,
@@ -183,6 +185,7 @@ impl ColumnArgs {
                 } else {
                     LeavePolicy::default()
                 },
+                time_step_speed_factor: dsph.then_some(10.0),
                 ..SolverConfig::default()
             }),
         }

@@ -96,6 +96,10 @@ impl Case<'_> {
             leave_domain: self.leave_domain()?,
             shifting: self.shifting()?,
             pressure_term,
+            time_step_speed_factor: optional(
+                "solver.time_step_speed_factor",
+                &s.time_step_speed_factor,
+            )?,
             ..d
         };
         config

@@ -334,6 +334,9 @@ pub struct SolverSpec {
     /// The Riemann term's limiter coefficient η (3; `pressure_term =
     /// "riemann"` only).
     pub riemann_eta: Option<Num>,
+    // --- The time step's flow-speed floor (issue 39, Verlet) ---
+    /// k: the acoustic limit uses max(c0, k |v|max) (DualSPHysics: 10).
+    pub time_step_speed_factor: Option<Num>,
 }
 
 /// `[run]`.
@@ -537,6 +540,7 @@ const KEYS: &[&str] = &[
     "shifting_surface_threshold",
     "pressure_term",
     "riemann_eta",
+    "time_step_speed_factor",
     "t_end",
     "threads",
     "folder",

@@ -212,6 +212,16 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         Ok(dt)
     }
 
+    /// The largest fluid speed |v| (m/s) of the current state.
+    fn max_fluid_speed(&self) -> f64 {
+        let p = &self.particles;
+        (0..p.len())
+            .filter(|&i| p.kind[i].is_fluid())
+            .map(|i| p.velocity[i].norm_squared())
+            .fold(0.0, f64::max)
+            .sqrt()
+    }
+
     fn time_step(&mut self) -> Result<f64, SolverError> {
         let st = self.stats;
         let (amax, ia, mu_max, nu_max) = (
@@ -229,7 +239,12 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         } else {
             f64::INFINITY
         };
-        let acoustic = cfl * h / (c_max + mu_max);
+        // DualSPHysics' floor on the signal speed: k |v|max over the fluid.
+        let c_signal = match self.config.time_step_speed_factor {
+            Some(k) => c_max.max(k * self.max_fluid_speed()),
+            None => c_max,
+        };
+        let acoustic = cfl * h / (c_signal + mu_max);
         let implicit = matches!(self.config.viscous_step, ViscousStep::Implicit { .. });
         let viscous = if nu_max > 0.0 && !implicit {
             0.125 * h * h / nu_max

@@ -470,6 +470,7 @@ proptest! {
             },
             shifting: None,
             pressure_term: riemann.map_or(PressureTerm::Standard, |eta| PressureTerm::Riemann { eta }),
+            time_step_speed_factor: None,
         };
         let h = h_over_dx * dx;
         let scene = small_scene(dx);

@@ -38,7 +38,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let layers = arg("--layers", 3.0) as usize;
     let euler = arg("--euler", 40.0) as usize;
     let delta = arg("--delta", 0.1);
-    let c0 = 20.0 * (g * height as f64).sqrt();
+    let c0 = 20.0 * (g * height).sqrt();
     let config = SolverConfig {
         integrator: if flag("--symplectic") {
             Integrator::Symplectic

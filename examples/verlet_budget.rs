@@ -32,7 +32,7 @@ fn arg(name: &str, default: f64) -> f64 {
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let flag = |f: &str| std::env::args().any(|a| a == f);
-    let (a, height, tank, tank_height, g) = (1.0, 2.0, 4.0, 3.0, 9.81);
+    let (a, height, tank, tank_height, g): (f64, f64, f64, f64, f64) = (1.0, 2.0, 4.0, 3.0, 9.81);
     let dx = arg("--dx", 0.02);
     let t_end = arg("--t-end", 2.0);
     let layers = arg("--layers", 3.0) as usize;

@@ -480,6 +480,7 @@ proptest! {
             } else {
                 sph::core::DiffusionHydrostatic::Linear
             },
+            time_step_speed_factor: None,
         };
         let h = h_over_dx * dx;
         let scene = small_scene(dx);

@@ -4,7 +4,7 @@
 //! parsers and choices of the parent module; touches no solver.
 
 use super::{finite, non_negative, point, positive, CommonArgs, DensityChoice, IntegratorChoice};
-use crate::core::{DiffusionHydrostatic, SolverConfig};
+use crate::core::{DiffusionHydrostatic, LeavePolicy, SolverConfig};
 use crate::runner::Runner;
 
 /// Level and pressure probes.
@@ -180,6 +180,18 @@ impl ColumnArgs {
                 } else {
                     DiffusionHydrostatic::Local
                 },
+                // The preset removes leaving particles without a limit, as
+                // DualSPHysics' PartsOutMax = 1, and takes the peer's time
+                // step, signal speed at least 10 |v|max (docs/long_runs.md,
+                // "Verlet").
+                leave_domain: if dsph {
+                    LeavePolicy::Remove {
+                        max_removed_fraction: 1.0,
+                    }
+                } else {
+                    LeavePolicy::default()
+                },
+                time_step_speed_factor: dsph.then_some(10.0),
                 ..SolverConfig::default()
             }),
         }

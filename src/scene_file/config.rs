@@ -105,6 +105,10 @@ impl Case<'_> {
                 "\"linear\" or \"local\"",
             )?,
             gradient_correction: self.gradient_correction()?,
+            time_step_speed_factor: optional(
+                "solver.time_step_speed_factor",
+                &s.time_step_speed_factor,
+            )?,
             ..d
         };
         config

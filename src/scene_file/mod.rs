@@ -348,6 +348,9 @@ pub struct SolverSpec {
     pub gradient_correction_lambda_identity: Option<Num>,
     /// λ from which the whole correction applies (0.85).
     pub gradient_correction_lambda_full: Option<Num>,
+    // --- The time step's flow-speed floor (issue 39, Verlet) ---
+    /// k: the acoustic limit uses max(c0, k |v|max) (DualSPHysics: 10).
+    pub time_step_speed_factor: Option<Num>,
 }
 
 /// `[run]`.
@@ -556,6 +559,7 @@ const KEYS: &[&str] = &[
     "gradient_correction",
     "gradient_correction_lambda_identity",
     "gradient_correction_lambda_full",
+    "time_step_speed_factor",
     "t_end",
     "threads",
     "folder",

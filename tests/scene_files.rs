@@ -107,6 +107,7 @@ fn the_dam_break_files_give_the_examples_bits() {
     b.particle_mass_rule(sph::core::ParticleMass::Rest);
     let config = SolverConfig {
         time_step_speed_factor: Some(10.0),
+        diffusion_hydrostatic: sph::core::DiffusionHydrostatic::Linear,
         ..dam_break_config(Integrator::Verlet { euler_interval: 40 }, 0.02)
     };
     let kernel = WendlandC2::<2>::new(2f64.sqrt() * dx).unwrap();

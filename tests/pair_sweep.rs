@@ -327,6 +327,10 @@ fn solver_with(
     let config = SolverConfig {
         artificial_viscosity: 0.02,
         density_diffusion: Some(0.1),
+        // The brute force below takes δ-SPH's hydrostatic term linearised
+        // at rest; the local form is second order in ρ_b − ρ_a about the
+        // pair's first particle, which it does not reproduce.
+        diffusion_hydrostatic: sph::core::DiffusionHydrostatic::Linear,
         xsph,
         threads: Some(2),
         ..SolverConfig::default()
@@ -360,6 +364,10 @@ fn pair_once_strain_rates_match_brute_force_on_the_sediment_bed() {
         let config = SolverConfig {
             artificial_viscosity: 0.02,
             density_diffusion: Some(0.1),
+            // The brute force below takes δ-SPH's hydrostatic term linearised
+            // at rest; the local form is second order in ρ_b − ρ_a about the
+            // pair's first particle, which it does not reproduce.
+            diffusion_hydrostatic: sph::core::DiffusionHydrostatic::Linear,
             boundary,
             threads: Some(2),
             ..SolverConfig::default()
@@ -441,6 +449,10 @@ fn strain_rate_scenes_give_the_same_bits_on_one_and_two_threads() {
         let config = SolverConfig {
             artificial_viscosity: 0.02,
             density_diffusion: Some(0.1),
+            // The brute force below takes δ-SPH's hydrostatic term linearised
+            // at rest; the local form is second order in ρ_b − ρ_a about the
+            // pair's first particle, which it does not reproduce.
+            diffusion_hydrostatic: sph::core::DiffusionHydrostatic::Linear,
             threads: Some(threads),
             ..SolverConfig::default()
         };

@@ -4,7 +4,9 @@
 //! ([`CostCase::measure`]).
 
 use super::{SceneRheology, G};
-use crate::core::{Integrator, Material, Mls, SceneBuilder, Solver, SolverConfig};
+use crate::core::{
+    DiffusionHydrostatic, Integrator, Material, Mls, SceneBuilder, Solver, SolverConfig,
+};
 use crate::eos::Tait;
 use crate::kernels::WendlandC2;
 use crate::rheology::{Bingham, Newtonian};
@@ -95,6 +97,9 @@ impl CostCase {
             integrator: Integrator::Verlet { euler_interval: 40 },
             artificial_viscosity: 0.02,
             density_diffusion: Some(0.1),
+            // The DualSPHysics preset's δ-SPH, linearised at rest (and the
+            // form the pair-sweep tests' brute force reproduces).
+            diffusion_hydrostatic: DiffusionHydrostatic::Linear,
             ..SolverConfig::default()
         };
         let mut s = Solver::new(b.build()?, WendlandC2::new(2f64.sqrt() * dx)?, config)?;

@@ -6,8 +6,8 @@ use crate::record::{self, Set};
 use crate::slabs::Slabs;
 use nalgebra::SVector;
 use sph_core::{
-    BoundaryModel, CellOrder, DensityFilter, Integrator, LeavePolicy, Particles, PhaseGauges,
-    Scene, Solver, SolverConfig, ViscousStep,
+    BoundaryModel, CellOrder, DensityFilter, FirstRemoval, Integrator, LeavePolicy, Particles,
+    PhaseGauges, RemovedParticles, Scene, Solver, SolverConfig, SolverError, ViscousStep,
 };
 use sph_eos::Eos;
 use sph_io::vtk::{write_pvtu, write_vtu, PointData, PvdSeries};
@@ -93,7 +93,12 @@ pub struct Distributed<K, E, R, C, const D: usize> {
     halo: Set<D>,
     slabs: Slabs,
     halo_width: f64,
+    /// Particles at the start (ids `0..total`).
     total: usize,
+    /// What the run has removed, over every rank (the same on each).
+    removed: RemovedParticles,
+    /// The ids removed so far, ascending.
+    removed_ids: Vec<u32>,
     domain: (SVector<f64, D>, SVector<f64, D>),
     spacing: f64,
     options: DistributedOptions,
@@ -135,13 +140,6 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, C: Comm, const D: usize> Distributed<K, 
                 name: "viscous_step",
                 requirement: "Explicit (the implicit step solves one system over the domain)",
                 value: format!("{:?}", config.viscous_step),
-            });
-        }
-        if !matches!(config.leave_domain, LeavePolicy::Stop) {
-            return Err(DistributedError::Unsupported {
-                name: "leave_domain",
-                requirement: "Stop (removing particles is not distributed: a removal would have to agree across ranks)",
-                value: format!("{:?}", config.leave_domain),
             });
         }
         if !(options.imbalance.is_finite() && options.imbalance >= 0.0) {
@@ -199,6 +197,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, C: Comm, const D: usize> Distributed<K, 
         let mut local = own;
         local.append(&halo);
         let total = p.len();
+        let removed = RemovedParticles::none_of(p, scene.materials.len());
         let domain = (scene.domain_min, scene.domain_max);
         let spacing = scene.particle_spacing;
         let part = Scene {
@@ -228,6 +227,8 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, C: Comm, const D: usize> Distributed<K, 
             slabs,
             halo_width: width,
             total,
+            removed,
+            removed_ids: Vec::new(),
             domain,
             spacing,
             options,
@@ -268,10 +269,37 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, C: Comm, const D: usize> Distributed<K, 
             return Err(self.fail(step, time, begun.err().map(|e| e.to_string())));
         }
         let dt = codes.into_iter().fold(cap, f64::min);
-        let finished = self.solver.finish_step(dt);
-        let failed = self.timed(|c| c.gather_u64(finished.is_err() as u64));
-        if failed.iter().any(|&f| f != 0) {
-            return Err(self.fail(step, time, finished.err().map(|e| e.to_string())));
+        let advanced = self.solver.advance_step(dt);
+        // One all-gather: whether the step failed, and the own particles it
+        // would remove (id, phase, mass, position at the step's end).
+        let mut bytes = vec![advanced.is_err() as u8];
+        if advanced.is_ok() {
+            let (p, halo) = (self.solver.particles(), self.solver.halo());
+            for &i in self.solver.leaving() {
+                let i = i as usize;
+                if halo.is_empty() || !halo[i] {
+                    bytes.extend_from_slice(&p.id[i].to_le_bytes());
+                    bytes.extend_from_slice(&(p.phase[i] as u32).to_le_bytes());
+                    bytes.extend_from_slice(&p.mass[i].to_le_bytes());
+                    let x = self.solver.advanced_position(i).unwrap_or(p.position[i]);
+                    for d in 0..D {
+                        bytes.extend_from_slice(&x[d].to_le_bytes());
+                    }
+                }
+            }
+        }
+        let all = self.timed(|c| c.all_gather(&bytes));
+        if all.iter().any(|b| b.first() != Some(&0)) {
+            return Err(self.fail(step, time, advanced.err().map(|e| e.to_string())));
+        }
+        if let Err(message) = self.count_removals(&all, step, time, dt) {
+            return Err(self.fail(step, time, message));
+        }
+        if let Err(e) = self.solver.commit_step() {
+            return Err(DistributedError::Solver {
+                rank: self.comm.rank(),
+                source: e,
+            });
         }
         self.extract_own();
         let interval = self.options.rebalance_interval as u64;
@@ -283,6 +311,83 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, C: Comm, const D: usize> Distributed<K, 
             self.check_ownership()?;
         }
         Ok(dt)
+    }
+
+    /// Adds the removals every rank gathered (`all`: per rank, a flag
+    /// byte, then records of id, phase and mass) to the run's counters, in
+    /// id order as one domain adds them. `Err` with the limit's message on
+    /// the rank holding the lowest id (none on the others) if they pass
+    /// the policy's limit; the counters are then unchanged.
+    fn count_removals(
+        &mut self,
+        all: &[Vec<u8>],
+        step: u64,
+        time: f64,
+        dt: f64,
+    ) -> Result<(), Option<String>> {
+        let size = 16 + 8 * D;
+        let mut leavers: Vec<(u32, usize, f64, usize, Vec<f64>)> = Vec::new();
+        for (rank, b) in all.iter().enumerate() {
+            for r in b[1..].chunks_exact(size) {
+                let f = |k: usize| f64::from_le_bytes(r[k..k + 8].try_into().expect("8 bytes"));
+                let id = u32::from_le_bytes(r[0..4].try_into().expect("4 bytes"));
+                let phase = u32::from_le_bytes(r[4..8].try_into().expect("4 bytes")) as usize;
+                let x = (0..D).map(|d| f(16 + 8 * d)).collect();
+                leavers.push((id, phase, f(8), rank, x));
+            }
+        }
+        if leavers.is_empty() {
+            return Ok(());
+        }
+        leavers.sort_unstable_by_key(|l| l.0);
+        let mut next = self.removed.clone();
+        for &(_, phase, mass, _, _) in &leavers {
+            next.count[phase] += 1;
+            next.mass[phase] += mass;
+        }
+        if let LeavePolicy::Remove {
+            max_removed_fraction: f,
+        } = self.solver.config().leave_domain
+        {
+            if let Some(k) = next.over_limit(f) {
+                let m0 = next.initial_mass[k];
+                let e = SolverError::RemovedMassLimit {
+                    step,
+                    time,
+                    phase: k,
+                    count: next.count[k],
+                    removed: next.mass[k],
+                    share_percent: if m0 > 0.0 {
+                        100.0 * next.mass[k] / m0
+                    } else {
+                        0.0
+                    },
+                    limit_percent: 100.0 * f,
+                };
+                let first_rank = leavers[0].3;
+                return Err((first_rank == self.comm.rank()).then(|| e.to_string()));
+            }
+        }
+        if next.first.is_none() {
+            let (id, phase, _, _, position) = leavers[0].clone();
+            next.first = Some(FirstRemoval {
+                id,
+                phase,
+                step: step + 1,
+                time: time + dt,
+                position,
+            });
+        }
+        self.removed = next;
+        self.removed_ids.extend(leavers.iter().map(|l| l.0));
+        self.removed_ids.sort_unstable();
+        Ok(())
+    }
+
+    /// What the run has removed so far, over every rank (see
+    /// [`LeavePolicy::Remove`]).
+    pub fn removed(&self) -> &RemovedParticles {
+        &self.removed
     }
 
     /// One step, shortened if needed so as not to pass the time `t` (s),
@@ -414,7 +519,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, C: Comm, const D: usize> Distributed<K, 
         let counts = self.timed(|c| c.gather_u64(n));
         let size = counts.len();
         let max = counts.iter().copied().max().unwrap_or(0) as f64;
-        let mean = self.total as f64 / size as f64;
+        let mean = (self.total - self.removed_ids.len()) as f64 / size as f64;
         if size < 2 || max <= (1.0 + self.options.imbalance) * mean {
             return;
         }
@@ -438,7 +543,8 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, C: Comm, const D: usize> Distributed<K, 
         self.stats.rebalances += 1;
     }
 
-    /// Checks that every particle id `0..total` has exactly one owner.
+    /// Checks that every particle id `0..total` has exactly one owner, and
+    /// a removed one none.
     pub fn check_ownership(&mut self) -> Result<(), DistributedError> {
         let bytes: Vec<u8> = self
             .own
@@ -459,16 +565,20 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, C: Comm, const D: usize> Distributed<K, 
                             step: self.solver.steps(),
                             id: id as u32,
                             holders: 1,
+                            expected: 0,
                         })
                     }
                 }
             }
         }
-        match holders.iter().position(|&h| h != 1) {
+        let expected =
+            |id: usize| usize::from(self.removed_ids.binary_search(&(id as u32)).is_err());
+        match (0..holders.len()).find(|&id| holders[id] != expected(id)) {
             Some(id) => Err(DistributedError::Ownership {
                 step: self.solver.steps(),
                 id: id as u32,
                 holders: holders[id],
+                expected: expected(id),
             }),
             None => Ok(()),
         }
@@ -724,9 +834,10 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, C: Comm, const D: usize> Distributed<K, 
         self.halo.len()
     }
 
-    /// Number of particles over all ranks.
+    /// Number of particles over all ranks now (those at the start less
+    /// those removed).
     pub fn total(&self) -> usize {
-        self.total
+        self.total - self.removed_ids.len()
     }
 
     /// Simulated time (s), the same on every rank.

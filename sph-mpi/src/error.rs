@@ -35,8 +35,11 @@ pub enum DistributedError {
         /// That rank's error.
         message: String,
     },
-    /// A particle was lost or held twice across the ranks.
-    #[error("step {step}: particle id {id} is held by {holders} ranks as its own (expected 1)")]
+    /// A particle was lost or held twice across the ranks (or a removed
+    /// one is still held).
+    #[error(
+        "step {step}: particle id {id} is held by {holders} ranks as its own (expected {expected})"
+    )]
     Ownership {
         /// The step after which the check ran.
         step: u64,
@@ -44,6 +47,8 @@ pub enum DistributedError {
         id: u32,
         /// How many ranks hold it.
         holders: usize,
+        /// How many should: 1, or 0 once it is removed.
+        expected: usize,
     },
     /// A file could not be written.
     #[error("rank {rank}: {source}")]

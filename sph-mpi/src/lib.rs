@@ -37,6 +37,13 @@
 //!   that owned a particle decides where it goes: to its new owner as own,
 //!   to every other rank within `W` as halo (itself included), so no rank
 //!   waits for a second round.
+//! * **Removals agreed by every rank.** Under
+//!   [`LeavePolicy::Remove`](sph_core::LeavePolicy) a step is integrated
+//!   ([`Solver::advance_step`](sph_core::Solver::advance_step)), every
+//!   rank's own particles leaving it are gathered with the step's outcome
+//!   and added to the run's counters in id order (as one domain adds
+//!   them), the limit is checked alike on every rank, and only then does
+//!   every rank commit.
 //! * **Errors stop every rank.** The time step and the step's outcome are
 //!   gathered every step; a failure on one rank stops all with the rank,
 //!   step, time and the solver's message, and each rank's last good state

@@ -1,6 +1,8 @@
 //! A distributed run on 1, 2 and 3 ranks (threads) gives the same bits as
 //! the plain solver with the same cell order, loses and duplicates no
-//! particle, and stops every rank when one fails.
+//! particle, removes and counts the particles that leave as one domain
+//! does, and stops every rank when one fails or the removed-mass limit is
+//! passed.
 
 use nalgebra::{SVector, Vector2};
 use sph_core::{
@@ -80,7 +82,8 @@ fn config(integrator: Integrator, boundary: BoundaryModel) -> SolverConfig {
         boundary,
         density_diffusion: Some(0.1),
         threads: Some(1),
-        // Removal is not distributed (the driver refuses it).
+        // Nothing leaves these tanks: a particle that did would be an
+        // error (removal has its own tests, below).
         leave_domain: sph_core::LeavePolicy::Stop,
         ..SolverConfig::default()
     }
@@ -453,5 +456,195 @@ fn a_moving_wall_that_crosses_a_cut_changes_rank_and_keeps_the_bits() {
     assert!(crossed > 0, "a moving-wall particle changed rank");
     for (_, _, p) in &out {
         assert_same_bits(p, &want, "2 ranks, a moving wall across the cut");
+    }
+}
+
+/// A water layer 0.1 m deep at rest in an open 0.4 × 0.3 m tank (the
+/// builder's room above raises the domain's top to 0.45 m + 4 dx), with the
+/// top particles nearest x = 0.05, 0.2 and 0.35 m lifted to 0.2 m and shot
+/// upward at 3.0, 3.5 and 3.0 m/s: the two at 3.0 m/s leave the top in the
+/// same step from the two ends of the tank (different ranks), the middle
+/// one earlier; their masses are 1.01, 1.05 and 1.04 times the others'.
+/// Returns the scene and the shot ids.
+fn shot_tank(dx: f64) -> (Scene<2, Tait, Newtonian>, Vec<u32>) {
+    let m = 4.0 * dx;
+    let mut b = SceneBuilder::<2, Tait, Newtonian>::new(dx, [-m, -m], [0.4 + m, 0.3 + m]).unwrap();
+    let water = b
+        .add_material(Material::new(
+            "water",
+            Tait::new(1000.0, 20.0).unwrap(),
+            Newtonian::new(1e-3).unwrap(),
+        ))
+        .unwrap();
+    b.fill_box("layer", water, [0.0, 0.0], [0.4, 0.1]).unwrap();
+    b.add_tank("tank", water, [0.0, 0.0], [0.4, 0.3], 3)
+        .unwrap();
+    let mut scene = b.build().unwrap();
+    let p = &mut scene.particles;
+    let mut ids = Vec::new();
+    for (x, v, f) in [(0.05, 3.0, 1.01), (0.2, 3.5, 1.05), (0.35, 3.0, 1.04)] {
+        let i = (0..p.len())
+            .filter(|&i| p.kind[i].is_fluid() && p.position[i][1] < 0.15)
+            .min_by(|&a, &b| {
+                let d = |i: usize| (p.position[i][0] - x).abs() - p.position[i][1];
+                d(a).total_cmp(&d(b))
+            })
+            .unwrap();
+        p.position[i][1] = 0.2;
+        p.velocity[i][1] = v;
+        // Masses of their own, so that the order of the removed-mass sum
+        // shows in its bits (it does for these: the ballistic shots do not
+        // feel their mass).
+        p.mass[i] *= f;
+        ids.push(p.id[i]);
+    }
+    (scene, ids)
+}
+
+fn removal(limit: f64) -> SolverConfig {
+    SolverConfig {
+        leave_domain: sph_core::LeavePolicy::Remove {
+            max_removed_fraction: limit,
+        },
+        ..config(Integrator::Symplectic, BoundaryModel::Dbc)
+    }
+}
+
+#[test]
+fn particles_that_leave_are_removed_and_counted_as_on_one_domain() {
+    let dx = 0.01;
+    let h = 1.5 * dx;
+    let steps = 900;
+    for integrator in [
+        Integrator::Symplectic,
+        Integrator::Verlet { euler_interval: 40 },
+    ] {
+        let cfg = SolverConfig {
+            integrator,
+            ..removal(0.01)
+        };
+        let (scene, shot) = shot_tank(dx);
+        let mut plain = cfg.clone();
+        plain.cell_order = CellOrder::Id;
+        plain.reorder_interval = 1;
+        let kernel = WendlandC2::<2>::new(h).unwrap();
+        let mut s = Solver::new(scene, kernel, plain).unwrap();
+        let mut counts = Vec::new();
+        for _ in 0..steps {
+            s.step().unwrap();
+            let c = s.removed().total_count();
+            if counts.last().map_or(c > 0, |&l| c != l) {
+                counts.push(c);
+            }
+        }
+        assert_eq!(counts, [1, 3], "{integrator:?}: one shot, then two at once");
+        let want_removed = s.removed().clone();
+        assert_eq!(
+            want_removed.total_count(),
+            3,
+            "{integrator:?}: the three shots left"
+        );
+        let mut want = s.particles().clone();
+        let mut order: Vec<u32> = (0..want.len() as u32).collect();
+        order.sort_unstable_by_key(|&i| want.id[i as usize]);
+        want.permute(&order);
+        for id in &shot {
+            assert!(!want.id.contains(id), "{integrator:?}: shot {id} removed");
+        }
+        let options = DistributedOptions {
+            check_ownership: true,
+            ..DistributedOptions::default()
+        };
+        for ranks in 1..=3 {
+            let what = format!("{integrator:?}, {ranks} ranks");
+            let out = run_ranks(ranks, |comm| {
+                let kernel = WendlandC2::<2>::new(h).unwrap();
+                let mut run = Distributed::new(
+                    shot_tank(dx).0,
+                    kernel,
+                    cfg.clone(),
+                    None,
+                    comm,
+                    options.clone(),
+                )
+                .unwrap();
+                for _ in 0..steps {
+                    run.step().unwrap();
+                }
+                let total = run.total();
+                (run.global_state().particles, run.removed().clone(), total)
+            });
+            for (p, removed, total) in &out {
+                assert_eq!(*total, want.len(), "{what}: count");
+                assert_eq!(removed.count, want_removed.count, "{what}: removed count");
+                assert_eq!(
+                    removed.mass[0].to_bits(),
+                    want_removed.mass[0].to_bits(),
+                    "{what}: removed mass"
+                );
+                let (a, b) = (
+                    removed.first.as_ref().unwrap(),
+                    want_removed.first.as_ref().unwrap(),
+                );
+                assert_eq!((a.id, a.step), (b.id, b.step), "{what}: first removal");
+                assert_eq!(
+                    a.time.to_bits(),
+                    b.time.to_bits(),
+                    "{what}: first removal time"
+                );
+                assert_eq!(a.position, b.position, "{what}: first removal position");
+                assert_same_bits(p, &want, &what);
+            }
+        }
+    }
+}
+
+#[test]
+fn the_removed_mass_limit_stops_every_rank_at_one_domains_step() {
+    let dx = 0.01;
+    let h = 1.5 * dx;
+    // One particle is a quarter of a percent of the layer's 400: the first
+    // shot passes, the pair that leaves together passes 0.5 %.
+    let cfg = removal(0.004);
+    let mut plain = cfg.clone();
+    plain.cell_order = CellOrder::Id;
+    plain.reorder_interval = 1;
+    let kernel = WendlandC2::<2>::new(h).unwrap();
+    let mut s = Solver::new(shot_tank(dx).0, kernel, plain).unwrap();
+    let stop = loop {
+        if let Err(e) = s.step() {
+            break (s.steps(), e.to_string());
+        }
+        assert!(s.steps() < 2000, "the limit stops the run");
+    };
+    assert_eq!(s.removed().total_count(), 1, "the first shot was removed");
+    assert!(stop.1.contains("removed_mass_limit"), "{}", stop.1);
+    let out = run_ranks(2, |comm| {
+        let kernel = WendlandC2::<2>::new(h).unwrap();
+        let mut run = Distributed::new(
+            shot_tank(dx).0,
+            kernel,
+            cfg.clone(),
+            None,
+            comm,
+            DistributedOptions::default(),
+        )
+        .unwrap();
+        loop {
+            if let Err(e) = run.step() {
+                break (run.steps(), e, run.removed().total_count());
+            }
+        }
+    });
+    for (steps, e, removed) in &out {
+        assert_eq!(*steps, stop.0, "stopped before the same step");
+        assert_eq!(*removed, 1);
+        match e {
+            DistributedError::Stopped { step, message, .. } => {
+                assert_eq!(*step, stop.0);
+                assert_eq!(*message, stop.1, "one domain's message");
+            }
+            other => panic!("expected a stop, got {other:?}"),
+        }
     }
 }

@@ -69,9 +69,6 @@ impl MpiRun {
         t_end: f64,
     ) -> Result<(), BoxErr> {
         config.threads = Some(self.threads);
-        // Removing particles that leave is not distributed (the driver
-        // refuses it): the distributed run and its plain comparison stop.
-        config.leave_domain = crate::core::LeavePolicy::Stop;
         let (rank, size) = (comm.rank(), comm.size());
         let kernel = WendlandC2::<D>::new(h)?;
         if self.plain {
@@ -105,6 +102,7 @@ impl MpiRun {
         if self.check && rank == 0 {
             check(
                 &state.particles,
+                run.removed(),
                 run.steps(),
                 size,
                 scene()?,
@@ -203,13 +201,16 @@ impl MpiRun {
         if run.comm().rank() == 0 {
             let mean_bytes = bytes.iter().sum::<u64>() as f64 / size as f64 / steps.max(1) as f64;
             let wait = waits.iter().sum::<f64>() / size as f64;
+            let removed = run.removed();
             println!(
-                "{total} particles, {steps} steps, t = {:.4} s, wall {wall:.2} s, {:.0} ns/particle/step, {size} ranks x {} threads, {mean_bytes:.0} B sent per rank per step, {:.1} % of the wall waiting in collectives, {} re-cuts",
+                "{total} particles, {steps} steps, t = {:.4} s, wall {wall:.2} s, {:.0} ns/particle/step, {size} ranks x {} threads, {mean_bytes:.0} B sent per rank per step, {:.1} % of the wall waiting in collectives, {} re-cuts, {} removed ({:.3} % of the fluid mass)",
                 run.time(),
                 wall * 1e9 / (total as f64 * steps.max(1) as f64),
                 self.threads,
                 100.0 * wait / wall,
-                stats.rebalances
+                stats.rebalances,
+                removed.total_count(),
+                100.0 * removed.largest_share()
             );
             println!("outputs in {}", self.out.display());
         }
@@ -248,7 +249,7 @@ impl<const D: usize> Gauges<D> {
             let mut f = std::fs::File::create(out.join("gauges.csv"))?;
             writeln!(
                 f,
-                "time_s,front_m,level_m,pressure_pa,mass,kinetic_energy_j,own_min,own_max"
+                "time_s,front_m,level_m,pressure_pa,mass,kinetic_energy_j,own_min,own_max,removed_mass_kg"
             )?;
             Some(f)
         } else {
@@ -285,11 +286,12 @@ impl<const D: usize> Gauges<D> {
             );
             writeln!(
                 f,
-                "{:.6e},{:.6e},{level:.6e},{pressure:.6e},{:.9e},{:.6e},{lo},{hi}",
+                "{:.6e},{:.6e},{level:.6e},{pressure:.6e},{:.9e},{:.6e},{lo},{hi},{:.6e}",
                 run.time(),
                 g.front_x,
                 g.mass,
-                g.kinetic_energy
+                g.kinetic_energy,
+                run.removed().total_mass()
             )?;
         }
         Ok(())
@@ -301,6 +303,7 @@ impl<const D: usize> Gauges<D> {
 /// run's `steps` steps on `size` ranks, by id) bit for bit.
 fn check<const D: usize>(
     got: &Particles<D>,
+    removed: &crate::core::RemovedParticles,
     steps: u64,
     size: usize,
     scene: Scene<D, Tait, Newtonian>,
@@ -319,9 +322,23 @@ fn check<const D: usize>(
     order.sort_unstable_by_key(|&i| want.id[i as usize]);
     want.permute(&order);
     let total = got.len();
+    let (a, b) = (removed, s.removed());
+    if a.count != b.count
+        || a.mass
+            .iter()
+            .zip(&b.mass)
+            .any(|(x, y)| x.to_bits() != y.to_bits())
+    {
+        return Err(format!(
+            "check: removed {:?} particles ({:?} kg) against one process's {:?} ({:?} kg)",
+            a.count, a.mass, b.count, b.mass
+        )
+        .into());
+    }
     match first_difference(got, &want) {
         None if s.steps() == steps => println!(
-            "check: {size} ranks = one process, bit for bit ({total} particles, {steps} steps)"
+            "check: {size} ranks = one process, bit for bit ({total} particles, {} removed, {steps} steps)",
+            b.total_count()
         ),
         None => return Err(format!("check: {steps} steps against {}", s.steps()).into()),
         Some(id) => return Err(format!("check: particle id {id} differs").into()),

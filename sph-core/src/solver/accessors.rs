@@ -21,6 +21,14 @@ use sph_kernels::Kernel;
 use sph_rheology::Rheology;
 
 impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
+    /// The position (m) particle `i` (storage index) gets at the end of
+    /// the step [`advance_step`](Self::advance_step) computed, before it
+    /// is committed; `None` when no step is advanced.
+    pub fn advanced_position(&self, i: usize) -> Option<SVector<f64, D>> {
+        self.advanced?;
+        self.next.position.get(i).copied()
+    }
+
     /// Halo flags in storage order (empty: no halo).
     pub fn halo(&self) -> &[bool] {
         &self.halo

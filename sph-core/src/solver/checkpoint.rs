@@ -395,6 +395,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         p.density_prev = density_prev;
         self.halo.clear();
         self.pending = None;
+        self.advanced = None;
         self.fit_arrays(n);
         self.removal.removed = removed;
         self.step = step;

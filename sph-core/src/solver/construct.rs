@@ -263,6 +263,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             implicit: ImplicitViscosity::default(),
             halo: Vec::new(),
             pending: None,
+            advanced: None,
             removal: super::removal::Removal::new(&scene_fluid_mass),
             shifting: Default::default(),
         };
@@ -421,6 +422,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         self.particles = particles;
         self.halo = halo;
         self.pending = None;
+        self.advanced = None;
         self.fit_arrays(n);
         self.rates.clear();
         self.rates.extend(neighbours.iter().map(|&nb| Rates {

@@ -208,6 +208,8 @@ pub struct Solver<K, E, R, const D: usize> {
     /// time and the band counters before it, until its
     /// [`finish_step`](Self::finish_step).
     pending: Option<Pending>,
+    /// The step [`Solver::advance_step`] computed, until it is committed.
+    advanced: Option<Advanced>,
     /// Fluid particles taken out of the domain, and the scratch of the
     /// step that takes them out (`removal.rs`).
     removal: removal::Removal,
@@ -225,6 +227,15 @@ struct Pending {
     wall: f64,
     busy: f64,
     capacity: f64,
+}
+
+/// A step integrated and checked, not yet committed: its time step (s), the
+/// wall time (s) of its integration, and its beginning.
+#[derive(Debug, Clone, Copy)]
+struct Advanced {
+    begun: Pending,
+    dt: f64,
+    wall: f64,
 }
 
 /// What the time step and the finiteness check need from an evaluation,

@@ -13,9 +13,10 @@
 //! is removed at the end of that step wherever it got to.
 //!
 //! Bookkeeping, per phase `k`: `M_k(0) = M_k(t) + R_k(t)` with `M_k` the
-//! fluid mass left and `R_k` the mass removed, summed in storage order one
-//! particle at a time (the same bits on any number of threads, and after a
-//! checkpoint, which holds `R_k` and the count). The run stops with
+//! fluid mass left and `R_k` the mass removed, summed one particle at a
+//! time, a step's particles in id order (the same bits on any number of
+//! threads or ranks and in any storage order, and after a checkpoint,
+//! which holds `R_k` and the count). The run stops with
 //! [`SolverError::RemovedMassLimit`] before a step whose removals would make
 //! `R_k > f M_k(0)` (`f` the policy's `max_removed_fraction`).
 //!
@@ -42,12 +43,25 @@ pub struct RemovedParticles {
     pub mass: Vec<f64>,
     /// The phase's fluid mass at the start (kg; kg/m in 2-D).
     pub initial_mass: Vec<f64>,
-    /// The first particle removed (the lowest storage index of the first
-    /// step that removed any).
+    /// The first particle removed (the lowest id of the first step that
+    /// removed any).
     pub first: Option<FirstRemoval>,
 }
 
 impl RemovedParticles {
+    /// Nothing removed yet from the fluid of `p` (`phases` phases), its
+    /// initial mass per phase summed in storage order (as the solver sums
+    /// its scene's).
+    pub fn none_of<const D: usize>(p: &Particles<D>, phases: usize) -> Self {
+        Removal::new(&fluid_mass_by_phase(p, phases)).removed
+    }
+
+    /// The first phase whose removed mass is above `fraction` of its
+    /// initial fluid mass (the test of the removed-mass limit).
+    pub fn over_limit(&self, fraction: f64) -> Option<usize> {
+        (0..self.mass.len()).find(|&k| self.mass[k] > fraction * self.initial_mass[k])
+    }
+
     /// Particles removed, every phase.
     pub fn total_count(&self) -> u64 {
         self.count.iter().sum()
@@ -185,16 +199,15 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
 
     /// Under removal, the particles the step about to be committed removes
     /// (out of the domain at its end, or flagged at its half step) and the
-    /// counters with them; the limit's error if they pass it (nothing is
-    /// committed then).
-    pub(super) fn find_leaving(&mut self) -> Result<(), SolverError> {
-        let LeavePolicy::Remove {
-            max_removed_fraction,
-        } = self.config.leave_domain
-        else {
+    /// counters with them: each phase's count and mass with this step's
+    /// particles added one at a time in id order (so that the sums do not
+    /// depend on the storage order, and a distributed run that gathers
+    /// them gets the same bits).
+    pub(super) fn find_leaving(&mut self) {
+        if !self.removes_leaving() {
             self.removal.leaving.clear();
-            return Ok(());
-        };
+            return;
+        }
         let (lo, hi) = (self.domain_min, self.domain_max);
         let mut leaving = std::mem::take(&mut self.removal.leaving);
         fluid_outside(
@@ -211,18 +224,37 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         let r = &mut self.removal;
         r.leaving = leaving;
         if r.leaving.is_empty() {
-            return Ok(());
+            return;
         }
+        let p = &self.particles;
+        let mut by_id = r.leaving.clone();
+        by_id.sort_unstable_by_key(|&i| p.id[i as usize]);
         r.pending_count.clone_from(&r.removed.count);
         r.pending_mass.clone_from(&r.removed.mass);
-        let p = &self.particles;
-        for &i in &r.leaving {
+        for &i in &by_id {
             let ph = p.phase[i as usize] as usize;
             r.pending_count[ph] += 1;
             r.pending_mass[ph] += p.mass[i as usize];
         }
-        let over = (0..r.pending_mass.len())
-            .find(|&k| r.pending_mass[k] > max_removed_fraction * r.removed.initial_mass[k]);
+    }
+
+    /// Under removal with a limit, the limit's error if the particles
+    /// [`find_leaving`](Self::find_leaving) found pass it (and then none is
+    /// taken out).
+    pub(super) fn check_removed_limit(&mut self) -> Result<(), SolverError> {
+        let LeavePolicy::Remove {
+            max_removed_fraction,
+        } = self.config.leave_domain
+        else {
+            return Ok(());
+        };
+        let r = &mut self.removal;
+        if r.leaving.is_empty() {
+            return Ok(());
+        }
+        let m0 = &r.removed.initial_mass;
+        let over =
+            (0..r.pending_mass.len()).find(|&k| r.pending_mass[k] > max_removed_fraction * m0[k]);
         if let Some(k) = over {
             let m0 = r.removed.initial_mass[k];
             let (count, removed) = (r.pending_count[k], r.pending_mass[k]);
@@ -240,6 +272,15 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         Ok(())
     }
 
+    /// The storage indices (ascending) of the particles the step
+    /// [`advance_step`](Self::advance_step) computed would take out (none
+    /// unless fluid particles leave under
+    /// [`LeavePolicy::Remove`](crate::LeavePolicy::Remove)); empty once it
+    /// is committed.
+    pub fn leaving(&self) -> &[u32] {
+        &self.removal.leaving
+    }
+
     /// Takes the particles [`find_leaving`](Self::find_leaving) found out of
     /// the committed state, and counts them.
     pub(super) fn take_out_leaving(&mut self) {
@@ -251,8 +292,12 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         std::mem::swap(&mut r.removed.count, &mut r.pending_count);
         std::mem::swap(&mut r.removed.mass, &mut r.pending_mass);
         if r.removed.first.is_none() {
-            let i = leaving[0] as usize;
             let p = &self.particles;
+            let i = leaving
+                .iter()
+                .map(|&i| i as usize)
+                .min_by_key(|&i| p.id[i])
+                .unwrap_or(0);
             r.removed.first = Some(FirstRemoval {
                 id: p.id[i],
                 phase: p.phase[i] as usize,

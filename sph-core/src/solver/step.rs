@@ -11,7 +11,7 @@
 //! comes after the integrator (and its implicit viscous step) and the check
 //! of the next state, is checked in turn, and is committed with it.
 
-use super::{Pending, Solver, TimeStepLimits};
+use super::{Advanced, Pending, Solver, TimeStepLimits};
 use crate::config::{Integrator, ViscousStep};
 use crate::error::SolverError;
 use sph_eos::Eos;
@@ -111,6 +111,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
     pub fn begin_step(&mut self) -> Result<f64, SolverError> {
         let start = Instant::now();
         let (busy, capacity) = (self.profile.band_busy, self.profile.band_capacity);
+        self.advanced = None;
         let r = self.in_pool(Self::begin_inner);
         let wall = start.elapsed().as_secs_f64();
         self.wall_time += wall;
@@ -125,8 +126,28 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
 
     /// The rest of the step that [`begin_step`](Self::begin_step) began,
     /// with the time step `dt` (s): at most the one it returned, and above
-    /// zero.
+    /// zero. The same as [`advance_step`](Self::advance_step), the check of
+    /// the removed-mass limit, then [`commit_step`](Self::commit_step).
     pub fn finish_step(&mut self, dt: f64) -> Result<f64, SolverError> {
+        self.advance_step(dt)?;
+        if let Err(e) = self.check_removed_limit() {
+            self.advanced = None;
+            return Err(e);
+        }
+        self.commit_step()
+    }
+
+    /// The integration of the step that [`begin_step`](Self::begin_step)
+    /// began, with the time step `dt` (s), up to the state it would commit:
+    /// the next state is computed and checked, and (under
+    /// [`LeavePolicy::Remove`](crate::LeavePolicy::Remove)) the particles
+    /// it would remove are found ([`leaving`](Self::leaving)); nothing is
+    /// committed. [`commit_step`](Self::commit_step) then commits it. A
+    /// distributed run decides between the two (the removed-mass limit over
+    /// its subdomains); the limit of this solver's own policy is not
+    /// checked here. On an error the state is the one before the step.
+    pub fn advance_step(&mut self, dt: f64) -> Result<(), SolverError> {
+        self.advanced = None;
         let Some(begun) = self.pending.take() else {
             return Err(SolverError::InvalidConfig {
                 name: "finish_step",
@@ -143,18 +164,38 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         }
         self.limits.dt = dt;
         let start = Instant::now();
-        let result = self.in_pool(|s| s.finish_inner(dt));
+        let result = self.in_pool(|s| s.advance_inner(dt));
         let wall = start.elapsed().as_secs_f64();
         self.wall_time += wall;
-        if result.is_ok() {
-            self.cost.record(
-                self.time,
-                begun.wall + wall,
-                self.profile.band_busy - begun.busy,
-                self.profile.band_capacity - begun.capacity,
-            );
-        }
-        result
+        result?;
+        self.advanced = Some(Advanced { begun, dt, wall });
+        Ok(())
+    }
+
+    /// Commits the step [`advance_step`](Self::advance_step) computed: the
+    /// next state becomes current, the time and step count move on, and the
+    /// particles it found leaving are taken out and counted. Returns the
+    /// time step (s).
+    pub fn commit_step(&mut self) -> Result<f64, SolverError> {
+        let Some(adv) = self.advanced.take() else {
+            return Err(SolverError::InvalidConfig {
+                name: "commit_step",
+                requirement: "called once after a successful advance_step",
+                value: f64::NAN,
+            });
+        };
+        let start = Instant::now();
+        self.in_pool(|s| s.commit_inner(adv.dt));
+        let wall = start.elapsed().as_secs_f64();
+        self.wall_time += wall;
+        let begun = adv.begun;
+        self.cost.record(
+            self.time,
+            begun.wall + adv.wall + wall,
+            self.profile.band_busy - begun.busy,
+            self.profile.band_capacity - begun.capacity,
+        );
+        Ok(adv.dt)
     }
 
     fn begin_inner(&mut self) -> Result<f64, SolverError> {
@@ -172,6 +213,15 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
     }
 
     fn finish_inner(&mut self, dt: f64) -> Result<f64, SolverError> {
+        self.advance_inner(dt)?;
+        // Checked before anything is committed.
+        self.check_removed_limit()?;
+        self.commit_inner(dt);
+        Ok(dt)
+    }
+
+    /// The next state, checked, and the particles it would remove.
+    fn advance_inner(&mut self, dt: f64) -> Result<(), SolverError> {
         let n = self.particles.len();
         self.half.resize(n);
         self.next.resize(n);
@@ -186,15 +236,18 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             }
         }
         // Particle shifting: on the checked next state, checked again.
-        let shifting = self.config.shifting;
-        if let Some(sh) = shifting {
+        if let Some(sh) = self.config.shifting {
             self.shift_next(sh, dt)?;
             self.validate_next()?;
         }
-        // Fluid particles out of the domain (under removal), checked
-        // against the limit before anything is committed.
-        self.find_leaving()?;
-        // Commit: the next state becomes current.
+        // Fluid particles out of the domain (under removal).
+        self.find_leaving();
+        Ok(())
+    }
+
+    /// The next state becomes current; the leaving particles are taken out.
+    fn commit_inner(&mut self, dt: f64) {
+        let shifting = self.config.shifting;
         let p = &mut self.particles;
         if matches!(self.config.integrator, Integrator::Verlet { .. }) {
             std::mem::swap(&mut p.velocity_prev, &mut p.velocity);
@@ -209,7 +262,6 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         self.time += dt;
         self.step += 1;
         self.take_out_leaving();
-        Ok(dt)
     }
 
     /// The largest fluid speed |v| (m/s) of the current state.

@@ -100,8 +100,10 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     );
     if layer.cohesion > 0.0 {
         let plug = InclinedLayer::mean_velocity(&s, d - 0.5 * layer.critical_depth());
+        let steady = layer.regularised_plug_speed()?;
         println!(
-            "plug speed {plug:.4} m/s, steady analytic {:.4} m/s ({:+.1} %)",
+            "plug speed {plug:.4} m/s; steady under the law as set (cap and regularisation) {steady:.4} m/s ({:+.1} %); rigid-plug analysis {:.4} m/s ({:+.1} %)",
+            100.0 * (plug / steady - 1.0),
             layer.plug_speed(),
             100.0 * (plug / layer.plug_speed() - 1.0)
         );

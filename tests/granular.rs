@@ -73,12 +73,16 @@ fn a_cohesive_layer_yields_below_its_critical_depth_and_carries_a_plug_above_it(
         .map(|i| p.velocity[i][0])
         .collect();
     let plug = top.iter().sum::<f64>() / top.len() as f64;
-    // The plug is rigid: its speed varies by less than 2 %.
+    // The plug is rigid but for its creep under the viscosity cap: its
+    // speed varies by less than 2 %.
     let spread = top.iter().fold(0.0f64, |m, u| m.max((u - plug).abs())) / plug;
+    let steady = layer.regularised_plug_speed().unwrap();
     println!(
         "cohesive layer, z_c = 1 m: yield surface at {z:.4} m ({:+.1} %), plug speed {plug:.4} m/s \
-         against the steady {:.4} m/s ({:+.1} %), spread {:.2} % ({} steps)",
+         against the law's steady {steady:.4} m/s ({:+.1} %) and the rigid plug's {:.4} m/s ({:+.1} %), \
+         spread {:.2} % ({} steps)",
         100.0 * (z - 1.0),
+        100.0 * (plug / steady - 1.0),
         layer.plug_speed(),
         100.0 * (plug / layer.plug_speed() - 1.0),
         100.0 * spread,
@@ -89,9 +93,8 @@ fn a_cohesive_layer_yields_below_its_critical_depth_and_carries_a_plug_above_it(
         "yield surface at {z} m, critical depth 1 m"
     );
     assert!(
-        (plug / layer.plug_speed() - 1.0).abs() < 0.15,
-        "plug speed {plug} m/s, steady analytic {} m/s",
-        layer.plug_speed()
+        (plug / steady - 1.0).abs() < 0.03,
+        "plug speed {plug} m/s, the law's steady {steady} m/s"
     );
     assert!(spread < 0.02, "the plug is sheared: spread {spread}");
 }
@@ -173,7 +176,9 @@ fn a_low_sand_column_collapses_and_comes_to_rest() {
 /// explicit limit that sets their step counts (59 029 steps a second for
 /// the dry layer): the dry layer rests at 25° (max speed below 1 % of
 /// √(g d)) and the cohesive layer's plug base is within 10 % of z_c, in
-/// tens of times fewer steps.
+/// tens of times fewer steps; with the cap ten times higher (which the
+/// explicit step would pay for with ten times the steps) the plug hardly
+/// creeps and rides at the rigid-plug analysis's speed within 3 %.
 #[test]
 fn the_inclined_plane_checks_hold_with_the_implicit_viscous_step() {
     let rest = InclinedLayer {
@@ -191,15 +196,24 @@ fn the_inclined_plane_checks_hold_with_the_implicit_viscous_step() {
     assert!(s.steps() < 2_000, "no viscous limit: {} steps", s.steps());
     let layer = InclinedLayer {
         implicit: true,
+        viscosity_cap: 1e6,
         ..InclinedLayer::cohesive(45.0, 30.0, 1.0)
     };
     let (s, _) = layer.run(2.0, 1).unwrap();
     let (z, zc) = (layer.yield_surface_depth(&s), layer.critical_depth());
+    let plug = InclinedLayer::mean_velocity(&s, layer.depth - 0.5 * zc);
     println!(
-        "implicit, c–φ at 45°: plug base {z:.4} m (z_c {zc:.4} m) in {} steps",
+        "implicit, c–φ at 45°, μ_max 10⁶ Pa·s: plug base {z:.4} m (z_c {zc:.4} m), plug speed \
+         {plug:.4} m/s against the rigid plug's {:.4} m/s, in {} steps",
+        layer.plug_speed(),
         s.steps()
     );
     assert!((z - zc).abs() < 0.1 * zc, "plug base {z} against {zc}");
+    assert!(
+        (plug / layer.plug_speed() - 1.0).abs() < 0.03,
+        "plug speed {plug} m/s against the rigid plug's {} m/s",
+        layer.plug_speed()
+    );
 }
 
 /// The dry layer in the full-stress form of the viscous term, whose pair
@@ -346,5 +360,38 @@ fn the_full_stress_form_carries_the_low_column_to_the_law() {
     assert!(
         full > 1.2 * morris,
         "full stress {full} against Morris {morris}"
+    );
+}
+
+#[test]
+fn the_steady_plug_of_the_regularised_law_tends_to_the_rigid_plug_and_creeps_under_its_cap() {
+    // No simulation: the quadrature of the steady profile of the law as
+    // set. With the cap and the exponent far out of the way it gives the
+    // rigid-plug analysis; with the preset's cap (10⁵ Pa·s) the plug
+    // creeps at τ/μ_max, which adds ρ g sin θ z_c² (1 − 1/12)/(2 μ_max) to
+    // its upper half's mean speed, and the band above the yield surface
+    // where τ/μ_max exceeds (τ − τ_y)/K adds a little more.
+    let ideal = InclinedLayer {
+        viscosity_cap: 1e13,
+        exponent: 1e7,
+        ..InclinedLayer::cohesive(45.0, 30.0, 1.0)
+    };
+    let u = ideal.regularised_plug_speed().unwrap();
+    assert!(
+        (u / ideal.plug_speed() - 1.0).abs() < 1e-4,
+        "{u} against the rigid plug's {}",
+        ideal.plug_speed()
+    );
+    let layer = InclinedLayer::cohesive(45.0, 30.0, 1.0);
+    let (u, rigid) = (layer.regularised_plug_speed().unwrap(), layer.plug_speed());
+    let tau_c = layer.density * InclinedLayer::G * 45f64.to_radians().sin();
+    let creep = tau_c * (1.0 - 1.0 / 12.0) / (2.0 * layer.viscosity_cap);
+    let excess = u - rigid;
+    println!(
+        "steady plug {u:.5} m/s, rigid {rigid:.5} m/s, creep of the plug alone {creep:.5} m/s"
+    );
+    assert!(
+        excess > creep && excess < 1.25 * creep,
+        "excess {excess} m/s against the plug's creep {creep} m/s"
     );
 }

@@ -4,7 +4,7 @@
 use crate::core::{Material, Scene, SceneBuilder, Solver, SolverConfig, ViscousForm, ViscousStep};
 use crate::eos::Tait;
 use crate::kernels::{Kernel, WendlandC2};
-use crate::rheology::{Viscoplastic, YieldCriterion};
+use crate::rheology::{Rheology, RheologyState, Viscoplastic, YieldCriterion};
 
 /// The solver [`InclinedLayer::run`] returns.
 pub type LayerSolver = Solver<WendlandC2<2>, Tait, Viscoplastic, 2>;
@@ -111,6 +111,70 @@ impl InclinedLayer {
     pub fn plug_speed(&self) -> f64 {
         let z = (self.depth - self.critical_depth()).max(0.0);
         self.density * Self::G * self.excess().max(0.0) * z * z / (2.0 * self.consistency)
+    }
+
+    /// Steady speed (m/s) of the plug's upper half (the particles above
+    /// `d − z_c/2`, as [`Self::mean_velocity`] measures it) under the
+    /// material's own law, Papanastasiou's regularisation and the
+    /// viscosity cap included: the reference the discretisation is judged
+    /// against, where [`plug_speed`](Self::plug_speed) is the ideal law's.
+    ///
+    /// At depth `z` the steady infinite slope carries the shear stress
+    /// `τ = ρ g sin θ z` at the effective pressure `p′ = ρ g cos θ z`; the
+    /// shear rate solves `μ(γ̇, p′) γ̇ = τ` (`μ γ̇` grows with `γ̇`, so by
+    /// bisection), and `u(y) = ∫_0^y γ̇ dy′` from the no-slip base. Under
+    /// the cap the "rigid" plug creeps at `γ̇ = τ/μ_max`: its speed then
+    /// exceeds the rigid plug's by about
+    /// `ρ g sin θ z_c² (1 − 1/12)/(2 μ_max)` (m/s).
+    pub fn regularised_plug_speed(&self) -> Result<f64, Box<dyn std::error::Error>> {
+        let law = self.rheology()?;
+        let t = self.slope_deg.to_radians();
+        let (rho_g, d) = (self.density * Self::G, self.depth);
+        let shear_rate = |z: f64| {
+            let (tau, p) = (rho_g * t.sin() * z, rho_g * t.cos() * z);
+            let stress = |g: f64| {
+                let state = RheologyState {
+                    strain_rate: 0.5 * g,
+                    pressure: p,
+                    effective_pressure: p,
+                    volume_fraction: 1.0,
+                };
+                law.viscosity_in(&state) * g
+            };
+            // μ ≥ min(K, μ_max): the root lies below τ over that.
+            let floor = self
+                .consistency
+                .min(self.viscosity_cap)
+                .max(f64::MIN_POSITIVE);
+            let (mut lo, mut hi) = (0.0, tau / floor);
+            for _ in 0..200 {
+                let mid = 0.5 * (lo + hi);
+                if stress(mid) < tau {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            0.5 * (lo + hi)
+        };
+        // u(y) by the trapezoid rule on a fine grid, then its mean over
+        // the plug's upper half.
+        let n = 20_000;
+        let dy = d / n as f64;
+        let y0 = d - 0.5 * self.critical_depth().min(d);
+        let (mut u, mut prev) = (0.0, shear_rate(d));
+        let (mut sum, mut weight) = (0.0, 0.0);
+        for k in 1..=n {
+            let y = k as f64 * dy;
+            let rate = shear_rate(d - y);
+            let u_next = u + 0.5 * (prev + rate) * dy;
+            if y > y0 {
+                sum += 0.5 * (u + u_next) * dy;
+                weight += dy;
+            }
+            (u, prev) = (u_next, rate);
+        }
+        Ok(if weight > 0.0 { sum / weight } else { u })
     }
 
     /// Particle spacing Δx = d/rows (m).

@@ -54,18 +54,35 @@ pub(super) fn granular_slope(quick: bool) -> Result<Case, BoxErr> {
             (z - zc).abs() / zc,
         ));
         let plug = InclinedLayer::mean_velocity(&s, layer.depth - 0.5 * zc);
-        let variant = "c–φ, z_c = 1 m, θ 45°: plug speed |u − u_p|/u_p";
+        let variant = "c–φ, z_c = 1 m, θ 45°: plug speed |u − u_s|/u_s";
         rows.push(row(
             "granular_slope",
             variant,
             res,
             &s,
-            (plug / layer.plug_speed() - 1.0).abs(),
+            (plug / layer.regularised_plug_speed()? - 1.0).abs(),
+        ));
+        // The same layer with the cap ten times higher (its creep ten times
+        // lower), advanced implicitly (the explicit viscous step would be
+        // ten times shorter): against the rigid plug of the ideal law.
+        let stiff = InclinedLayer {
+            viscosity_cap: 1e6,
+            implicit: true,
+            ..layer
+        };
+        let (s, _) = stiff.run(2.0, 1)?;
+        let plug = InclinedLayer::mean_velocity(&s, stiff.depth - 0.5 * zc);
+        rows.push(row(
+            "granular_slope",
+            "c–φ, z_c = 1 m, θ 45°, μ_max = 10⁶ Pa·s, implicit: plug speed |u − u_p|/u_p (rigid plug)",
+            format!("d/{n}"),
+            &s,
+            (plug / stiff.plug_speed() - 1.0).abs(),
         ));
     }
     Ok(Case {
         name: "granular_slope",
-        definition: "a layer on a rough plane inclined at θ, periodic along the slope (`InclinedLayer`, Coulomb yield τ_y = c + p′ tan φ on a Herschel–Bulkley–Papanastasiou law, dry: p′ = p). Dry sand 4 m deep, 1 s: below φ the largest speed over the run / √(g d) (at rest: < 0.01; the viscosity cap sets the creep), above φ the share of the sliding bound a t = g (sin θ − cos θ tan φ) t that the mean velocity does not reach (basal shear). Cohesive layer (c for z_c = 1 m) 2 m deep, 2 s, K = 5000 Pa·s: the plug's base from the vertex of the parabola fitted to the sheared rows, and the plug's speed against the steady ρ g (sin θ − cos θ tan φ)(d − z_c)²/(2K)",
+        definition: "a layer on a rough plane inclined at θ, periodic along the slope (`InclinedLayer`, Coulomb yield τ_y = c + p′ tan φ on a Herschel–Bulkley–Papanastasiou law, dry: p′ = p). Dry sand 4 m deep, 1 s: below φ the largest speed over the run / √(g d) (at rest: < 0.01; the viscosity cap sets the creep), above φ the share of the sliding bound a t = g (sin θ − cos θ tan φ) t that the mean velocity does not reach (basal shear). Cohesive layer (c for z_c = 1 m) 2 m deep, 2 s, K = 5000 Pa·s: the plug's base from the vertex of the parabola fitted to the sheared rows, and the plug's speed u (mean of its upper half) against u_s, the steady profile of the same law (Papanastasiou m = 1000 s, cap μ_max = 10⁵ Pa·s: under the cap the plug creeps, and u_s is 12.4 % above the rigid-plug u_p = ρ g (sin θ − cos θ tan φ)(d − z_c)²/(2K)); with μ_max = 10⁶ Pa·s (implicit viscous step) u_s is 1.1 % above u_p, and the plug is compared with u_p",
         rows,
     })
 }

@@ -7,8 +7,10 @@
 //! relative error `|E/E0 − a|/a` and the decay rate over the first 0.1 s
 //! against `4νk²`.
 //!
-//! Each variant is a name and a [`SolverConfig`] ([`variants`]): without
-//! and with particle shifting (Fickian, `Shifting::DEFAULT`).
+//! Each variant is a name, a [`SolverConfig`] and a sound speed
+//! ([`variants`]): without and with particle shifting (Fickian,
+//! `Shifting::DEFAULT`, and the δ+ coefficient), and the δ+ one at twice
+//! the sound speed.
 
 use super::{row, BoxErr, Case};
 use crate::core::{Shifting, ShiftingSpeed, Solver, SolverConfig};
@@ -37,31 +39,44 @@ pub(super) fn unshifted() -> SolverConfig {
     }
 }
 
-/// The variants of the case, each a name and its solver options.
-fn variants() -> Vec<(&'static str, SolverConfig)> {
-    vec![
-        ("δ-SPH 0.1, α = 0, unshifted", unshifted()),
+/// The δ+-SPH shifting coefficient (Sun et al. 2017): A = 4 with the
+/// largest speed, so the saddle points, at rest, are shifted too.
+fn delta_plus() -> SolverConfig {
+    SolverConfig {
+        shifting: Some(Shifting {
+            coefficient: 4.0,
+            speed: ShiftingSpeed::Largest,
+            ..Shifting::DEFAULT
+        }),
+        ..unshifted()
+    }
+}
+
+/// The variants of the case, each a name, its solver options and its
+/// sound speed over U (the full report adds c0 = 20 U to the δ+ variant:
+/// the weak compressibility's error goes as Ma², and the variant measures
+/// its share of the error floor).
+fn variants(quick: bool) -> Vec<(&'static str, SolverConfig, f64)> {
+    let mut v = vec![
+        ("δ-SPH 0.1, α = 0, unshifted", unshifted(), 10.0),
         (
             "δ-SPH 0.1, α = 0, shifting",
             SolverConfig {
                 shifting: Some(Shifting::DEFAULT),
                 ..unshifted()
             },
+            10.0,
         ),
-        // The δ+-SPH coefficient (Sun et al. 2017): A = 4 with the largest
-        // speed, so the saddle points, at rest, are shifted too.
-        (
-            "δ-SPH 0.1, α = 0, shifting δ+",
-            SolverConfig {
-                shifting: Some(Shifting {
-                    coefficient: 4.0,
-                    speed: ShiftingSpeed::Largest,
-                    ..Shifting::DEFAULT
-                }),
-                ..unshifted()
-            },
-        ),
-    ]
+        ("δ-SPH 0.1, α = 0, shifting δ+", delta_plus(), 10.0),
+    ];
+    if !quick {
+        v.push((
+            "δ-SPH 0.1, α = 0, shifting δ+, c0 = 20 U",
+            delta_plus(),
+            20.0,
+        ));
+    }
+    v
 }
 
 /// What one run measured: `E/E0` at the series' instants it reached, and
@@ -121,9 +136,10 @@ pub(super) fn taylor_green(quick: bool, notes: &mut String) -> Result<Case, BoxE
         (vec![25, 50, 100], 1.0)
     };
     let mut rows = Vec::new();
-    for (variant, config) in variants() {
+    for (variant, config, mach_inverse) in variants(quick) {
         for &n in &sides {
-            let tg = TaylorGreen::re100(n);
+            let mut tg = TaylorGreen::re100(n);
+            tg.sound_speed = mach_inverse * tg.speed;
             let mut s = super::new_solver(
                 tg.build::<Newtonian>()?,
                 WendlandC2::new(1.5 * tg.dx())?,
@@ -149,7 +165,7 @@ pub(super) fn taylor_green(quick: bool, notes: &mut String) -> Result<Case, BoxE
     let definition = if quick {
         "relative L2 of E_k(t)/E_k(0) against the analytic e^{−16π²t/Re} (shared/validation/analytic_taylor_green_decay_Re100.csv) at t = 0.1, 0.2, … 0.5 s; doubly periodic unit square, U = 1 m/s, Re = 100, c0 = 10 U, Wendland h = 1.5 Δx"
     } else {
-        "relative L2 of E_k(t)/E_k(0) against the analytic e^{−16π²t/Re} (shared/validation/analytic_taylor_green_decay_Re100.csv) at t = 0.1, 0.2, … 1 s; doubly periodic unit square, U = 1 m/s, Re = 100, c0 = 10 U, Wendland h = 1.5 Δx"
+        "relative L2 of E_k(t)/E_k(0) against the analytic e^{−16π²t/Re} (shared/validation/analytic_taylor_green_decay_Re100.csv) at t = 0.1, 0.2, … 1 s; doubly periodic unit square, U = 1 m/s, Re = 100, c0 = 10 U (unless the variant says 20 U), Wendland h = 1.5 Δx"
     };
     Ok(Case {
         name: "taylor_green",

@@ -501,6 +501,26 @@ fn shot_tank(dx: f64) -> (Scene<2, Tait, Newtonian>, Vec<u32>) {
     (scene, ids)
 }
 
+/// The shot tank distributed over `comm` (h = 1.5 dx).
+fn shot_run<C: Comm>(
+    comm: C,
+    dx: f64,
+    cfg: &SolverConfig,
+    options: DistributedOptions,
+) -> Distributed<WendlandC2<2>, Tait, Newtonian, C, 2> {
+    let kernel = WendlandC2::<2>::new(1.5 * dx).unwrap();
+    Distributed::new(shot_tank(dx).0, kernel, cfg.clone(), None, comm, options).unwrap()
+}
+
+/// The shot tank on one domain with the driver's order settings.
+fn shot_plain(dx: f64, cfg: &SolverConfig) -> Solver<WendlandC2<2>, Tait, Newtonian, 2> {
+    let mut plain = cfg.clone();
+    plain.cell_order = CellOrder::Id;
+    plain.reorder_interval = 1;
+    let kernel = WendlandC2::<2>::new(1.5 * dx).unwrap();
+    Solver::new(shot_tank(dx).0, kernel, plain).unwrap()
+}
+
 fn removal(limit: f64) -> SolverConfig {
     SolverConfig {
         leave_domain: sph_core::LeavePolicy::Remove {
@@ -513,7 +533,6 @@ fn removal(limit: f64) -> SolverConfig {
 #[test]
 fn particles_that_leave_are_removed_and_counted_as_on_one_domain() {
     let dx = 0.01;
-    let h = 1.5 * dx;
     let steps = 900;
     for integrator in [
         Integrator::Symplectic,
@@ -523,12 +542,8 @@ fn particles_that_leave_are_removed_and_counted_as_on_one_domain() {
             integrator,
             ..removal(0.01)
         };
-        let (scene, shot) = shot_tank(dx);
-        let mut plain = cfg.clone();
-        plain.cell_order = CellOrder::Id;
-        plain.reorder_interval = 1;
-        let kernel = WendlandC2::<2>::new(h).unwrap();
-        let mut s = Solver::new(scene, kernel, plain).unwrap();
+        let shot = shot_tank(dx).1;
+        let mut s = shot_plain(dx, &cfg);
         let mut counts = Vec::new();
         for _ in 0..steps {
             s.step().unwrap();
@@ -558,16 +573,7 @@ fn particles_that_leave_are_removed_and_counted_as_on_one_domain() {
         for ranks in 1..=3 {
             let what = format!("{integrator:?}, {ranks} ranks");
             let out = run_ranks(ranks, |comm| {
-                let kernel = WendlandC2::<2>::new(h).unwrap();
-                let mut run = Distributed::new(
-                    shot_tank(dx).0,
-                    kernel,
-                    cfg.clone(),
-                    None,
-                    comm,
-                    options.clone(),
-                )
-                .unwrap();
+                let mut run = shot_run(comm, dx, &cfg, options.clone());
                 for _ in 0..steps {
                     run.step().unwrap();
                 }
@@ -602,15 +608,10 @@ fn particles_that_leave_are_removed_and_counted_as_on_one_domain() {
 #[test]
 fn the_removed_mass_limit_stops_every_rank_at_one_domains_step() {
     let dx = 0.01;
-    let h = 1.5 * dx;
     // One particle is a quarter of a percent of the layer's 400: the first
     // shot passes, the pair that leaves together passes 0.5 %.
     let cfg = removal(0.004);
-    let mut plain = cfg.clone();
-    plain.cell_order = CellOrder::Id;
-    plain.reorder_interval = 1;
-    let kernel = WendlandC2::<2>::new(h).unwrap();
-    let mut s = Solver::new(shot_tank(dx).0, kernel, plain).unwrap();
+    let mut s = shot_plain(dx, &cfg);
     let stop = loop {
         if let Err(e) = s.step() {
             break (s.steps(), e.to_string());
@@ -620,16 +621,7 @@ fn the_removed_mass_limit_stops_every_rank_at_one_domains_step() {
     assert_eq!(s.removed().total_count(), 1, "the first shot was removed");
     assert!(stop.1.contains("removed_mass_limit"), "{}", stop.1);
     let out = run_ranks(2, |comm| {
-        let kernel = WendlandC2::<2>::new(h).unwrap();
-        let mut run = Distributed::new(
-            shot_tank(dx).0,
-            kernel,
-            cfg.clone(),
-            None,
-            comm,
-            DistributedOptions::default(),
-        )
-        .unwrap();
+        let mut run = shot_run(comm, dx, &cfg, DistributedOptions::default());
         loop {
             if let Err(e) = run.step() {
                 break (run.steps(), e, run.removed().total_count());

@@ -36,19 +36,24 @@ fn removed_in_gauges(path: &Path) -> (f64, f64) {
     (max, last[col] / (last[col] + last[mass]))
 }
 
-#[test]
-fn the_dam_break_runs_to_two_seconds() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/dam_break.toml");
-    let sets = [
-        "parameters.dx=\"a / 8\"",
-        "run.t_end=2.0",
-        "run.threads=1",
-        "output.frames=0",
-        "output.snapshots=[]",
-    ]
-    .map(String::from);
-    let file = SceneFile::load(&path, &sets).unwrap();
-    let out = scratch("dam-break");
+/// Runs the shipped `scene` with `sets` (one thread, no frames or
+/// snapshots) to `t_end` (s), panicking on any stop; returns the largest
+/// removed mass in its gauges and the removed share of the water at the
+/// end.
+fn runs_to_its_end(scene: &str, sets: &[&str], t_end: f64) -> (f64, f64) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("scenes/{scene}.toml"));
+    let mut all: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    all.extend(
+        [
+            format!("run.t_end={t_end}"),
+            "run.threads=1".into(),
+            "output.frames=0".into(),
+            "output.snapshots=[]".into(),
+        ]
+        .into_iter(),
+    );
+    let file = SceneFile::load(&path, &all).unwrap();
+    let out = scratch(scene);
     let report = run(
         &file,
         &path,
@@ -57,19 +62,43 @@ fn the_dam_break_runs_to_two_seconds() {
             ..RunOptions::default()
         },
     )
-    .unwrap_or_else(|e| panic!("the run stopped: {e}"));
+    .unwrap_or_else(|e| panic!("{scene}: the run stopped: {e}"));
     assert!(
-        report.summary.contains("simulated 2.0000 s"),
-        "{}",
+        report.summary.contains(&format!("simulated {t_end:.4} s")),
+        "{scene}: {}",
         report.summary
     );
-    let (max, share) = removed_in_gauges(&out.join("gauges.csv"));
+    assert!(report.summary.contains("removed "), "{}", report.summary);
+    let removed = removed_in_gauges(&out.join("gauges.csv"));
+    let _ = std::fs::remove_dir_all(&out);
+    removed
+}
+
+#[test]
+fn the_dam_break_runs_to_two_seconds() {
+    let (max, share) = runs_to_its_end("dam_break", &["parameters.dx=\"a / 8\""], 2.0);
     assert!(
         max >= 0.0 && share <= 0.01,
         "removed {max} kg/m, {share} of the water"
     );
-    assert!(report.summary.contains("removed "), "{}", report.summary);
-    let _ = std::fs::remove_dir_all(&out);
+}
+
+/// The two cheapest of the other shipped scenes at four times their
+/// `t_end` (the rest are in docs/long_runs.md, at a small and at the
+/// shipped spacing: one to eight minutes each on one core): the Bingham
+/// dam break at H/12 to 4 s, and the inclined plane (shipped) to 4 s.
+#[test]
+fn the_bingham_dam_break_and_the_inclined_plane_run_four_times_their_time() {
+    for (scene, sets) in [
+        ("bingham_dam_break", &["parameters.dx=\"H / 12\""][..]),
+        ("inclined_plane", &[][..]),
+    ] {
+        let (max, share) = runs_to_its_end(scene, sets, 4.0);
+        assert!(
+            max >= 0.0 && share <= 0.01,
+            "{scene}: removed {max} kg/m, {share} of its fluid"
+        );
+    }
 }
 
 /// DualSPHysics' 2-D dam break (`dualsphysics_val2d.toml`: Verlet with an
@@ -84,38 +113,15 @@ fn the_dam_break_runs_to_two_seconds() {
 /// "Verlet".
 #[test]
 fn the_dualsphysics_2d_preset_runs_two_seconds() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/dualsphysics_val2d.toml");
-    let sets = [
-        "parameters.dx=0.04",
-        "run.t_end=2.0",
-        "run.threads=1",
-        "output.frames=0",
-        "output.snapshots=[]",
-        "solver.density_limits=[0.7, 1.3]",
-    ]
-    .map(String::from);
-    let file = SceneFile::load(&path, &sets).unwrap();
-    let out = scratch("val2d");
-    let report = run(
-        &file,
-        &path,
-        &RunOptions {
-            out: Some(out.clone()),
-            ..RunOptions::default()
-        },
-    )
-    .unwrap_or_else(|e| panic!("the run stopped: {e}"));
-    assert!(
-        report.summary.contains("simulated 2.0000 s"),
-        "{}",
-        report.summary
+    let (max, share) = runs_to_its_end(
+        "dualsphysics_val2d",
+        &["parameters.dx=0.04", "solver.density_limits=[0.7, 1.3]"],
+        2.0,
     );
-    let (max, share) = removed_in_gauges(&out.join("gauges.csv"));
     // The water over the far wall and above the raised top leaves (the
     // peer removes such particles too); most of it stays.
     assert!(
         max > 0.0 && share > 0.01 && share <= 0.03,
         "removed {max} kg/m, {share} of the water"
     );
-    let _ = std::fs::remove_dir_all(&out);
 }

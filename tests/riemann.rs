@@ -13,9 +13,7 @@ use sph::core::{
 use sph::eos::Tait;
 use sph::kernels::WendlandC2;
 use sph::rheology::Newtonian;
-use sph::scene_file::{check, SceneFile};
 use sph::scenes::HydrostaticTank;
-use std::path::Path;
 
 fn config(pressure_term: PressureTerm, precision: Precision) -> SolverConfig {
     SolverConfig {
@@ -204,49 +202,11 @@ fn bad_riemann_coefficients_are_refused_by_name_and_value() {
     .is_ok());
 }
 
-/// A small valid file with `solver` as its `[solver]` section.
-fn file(solver: &str) -> String {
-    format!(
-        r#"[scene]
-name = "t"
-dimension = 2
-spacing = 0.01
-domain = {{ min = [-0.05, -0.05], max = [0.45, 0.4] }}
-
-[[material]]
-name = "water"
-rest_density = 1000.0
-sound_speed = 20.0
-rheology = {{ model = "newtonian", viscosity = 1e-3 }}
-
-[[geometry]]
-kind = "fluid_box"
-name = "column"
-material = "water"
-min = [0, 0]
-max = [0.1, 0.2]
-
-[[geometry]]
-kind = "tank"
-name = "tank"
-material = "water"
-min = [0, 0]
-max = [0.4, 0.3]
-layers = 3
-
-[solver]
-{solver}
-
-[run]
-t_end = 0.01
-"#
-    )
-}
+#[path = "support/solver_section.rs"]
+mod solver_section;
 
 fn checked(solver: &str) -> Result<(), String> {
-    let path = Path::new("riemann.toml");
-    let f = SceneFile::parse(&file(solver), path, &[]).map_err(|e| e.to_string())?;
-    check(&f, path).map(|_| ()).map_err(|e| e.to_string())
+    solver_section::checked("riemann.toml", solver)
 }
 
 #[test]

@@ -43,15 +43,12 @@ fn removed_in_gauges(path: &Path) -> (f64, f64) {
 fn runs_to_its_end(scene: &str, sets: &[&str], t_end: f64) -> (f64, f64) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("scenes/{scene}.toml"));
     let mut all: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-    all.extend(
-        [
-            format!("run.t_end={t_end}"),
-            "run.threads=1".into(),
-            "output.frames=0".into(),
-            "output.snapshots=[]".into(),
-        ]
-        .into_iter(),
-    );
+    all.extend([
+        format!("run.t_end={t_end}"),
+        "run.threads=1".into(),
+        "output.frames=0".into(),
+        "output.snapshots=[]".into(),
+    ]);
     let file = SceneFile::load(&path, &all).unwrap();
     let out = scratch(scene);
     let report = run(

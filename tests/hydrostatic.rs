@@ -7,6 +7,19 @@ use sph::kernels::WendlandC2;
 use sph::rheology::Newtonian;
 use sph::scenes::HydrostaticTank;
 
+/// The weight per unit width (Pa) above the bottom row's centre line of a
+/// tank `width` wide at spacing `dx`: the rows above it and half of it,
+/// from the scene's own masses (the compressed column).
+fn weight_above_bottom_row(p: &sph::core::Particles<2>, dx: f64, g: f64, width: f64) -> f64 {
+    let m = |f: &dyn Fn(f64) -> bool| -> f64 {
+        (0..p.len())
+            .filter(|&i| p.kind[i].is_fluid() && f(p.position[i][1]))
+            .map(|i| p.mass[i])
+            .sum()
+    };
+    g * (m(&|y| y > dx) + 0.5 * m(&|y| y < dx)) / width
+}
+
 #[test]
 fn hydrostatic_tank_stays_at_rest_for_two_seconds() {
     // Water 0.4 m deep, 40 particles over the depth, 0.2 m wide.
@@ -23,19 +36,7 @@ fn hydrostatic_tank_stays_at_rest_for_two_seconds() {
     let mut s = Solver::new(scene, WendlandC2::<2>::new(1.5 * dx).unwrap(), config).unwrap();
     let mass0 = s.phase_gauges()[0].mass;
     let probe = Vector2::new(0.5 * width, 0.5 * dx);
-    // The weight per unit width above the bottom row's centre line (the
-    // scene's own masses: the compressed column).
-    let (above, own) = {
-        let p = s.particles();
-        let m = |f: &dyn Fn(f64) -> bool| -> f64 {
-            (0..p.len())
-                .filter(|&i| p.kind[i].is_fluid() && f(p.position[i][1]))
-                .map(|i| p.mass[i])
-                .sum()
-        };
-        (m(&|y| y > dx), m(&|y| y < dx))
-    };
-    let exact = g * (above + 0.5 * own) / width;
+    let exact = weight_above_bottom_row(s.particles(), dx, g, width);
     let (mut row_sum, mut row_n) = (0.0, 0);
     let (mut peak_speed, mut p_sum, mut p_n) = (0.0f64, 0.0, 0);
     let mut crossed = false;
@@ -178,17 +179,7 @@ fn bottom_row_error(hydro: sph::core::DiffusionHydrostatic) -> f64 {
         ..SolverConfig::default()
     };
     let mut s = Solver::new(scene, WendlandC2::<2>::new(1.5 * dx).unwrap(), config).unwrap();
-    let (above, own) = {
-        let p = s.particles();
-        let m = |f: &dyn Fn(f64) -> bool| -> f64 {
-            (0..p.len())
-                .filter(|&i| p.kind[i].is_fluid() && f(p.position[i][1]))
-                .map(|i| p.mass[i])
-                .sum()
-        };
-        (m(&|y| y > dx), m(&|y| y < dx))
-    };
-    let exact = g * (above + 0.5 * own) / width;
+    let exact = weight_above_bottom_row(s.particles(), dx, g, width);
     let (mut sum, mut samples) = (0.0, 0);
     s.run_until(0.5, |s| {
         if s.time() <= 0.4 {

@@ -18,6 +18,11 @@ mod precision;
 mod robustness;
 mod scene_files;
 mod shifting;
+// The scene-file tests take its base file; its `[solver]` helpers serve
+// the `riemann` and `gradient_correction` binaries.
+#[allow(dead_code)]
+#[path = "support/solver_section.rs"]
+mod solver_section;
 mod stability;
 mod three_d;
 mod two_fluids;

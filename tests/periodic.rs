@@ -161,23 +161,9 @@ fn taylor_green_kinetic_energy_decays_at_the_viscous_rate() {
     // twice the viscosity doubles it (+100 %); a square that does not wrap
     // along y would open free surfaces on the top and bottom rows and
     // reshape the flow.
-    let tg = TaylorGreen::re100(25);
-    let config = SolverConfig {
-        artificial_viscosity: 0.0,
-        density_diffusion: Some(0.1),
-        ..SolverConfig::default()
-    };
-    let mut s = Solver::new(
-        tg.build::<Newtonian>().unwrap(),
-        WendlandC2::<2>::new(1.5 * tg.dx()).unwrap(),
-        config,
-    )
-    .unwrap();
-    let e0 = TaylorGreen::kinetic_energy(&s);
     let t = 0.1;
-    s.run_until(t, |_| {}).unwrap();
-    let rate = -(TaylorGreen::kinetic_energy(&s) / e0).ln() / t;
-    let exact = -tg.energy_ratio(t).ln() / t;
+    let (e, a) = taylor_green_energy(None, &[t])[0];
+    let (rate, exact) = (-e.ln() / t, -a.ln() / t);
     let rel = rate / exact - 1.0;
     assert!(
         rel.abs() < 0.04,

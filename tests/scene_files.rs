@@ -492,36 +492,7 @@ fn every_shipped_file_checks() {
 }
 
 /// A small valid file; `edit` replaces one line of it.
-const BASE: &str = r#"[scene]
-name = "t"
-dimension = 2
-spacing = 0.01
-domain = { min = [-0.05, -0.05], max = [0.45, 0.4] }
-
-[[material]]
-name = "water"
-rest_density = 1000.0
-sound_speed = 20.0
-rheology = { model = "newtonian", viscosity = 1e-3 }
-
-[[geometry]]
-kind = "fluid_box"
-name = "column"
-material = "water"
-min = [0, 0]
-max = [0.1, 0.2]
-
-[[geometry]]
-kind = "tank"
-name = "tank"
-material = "water"
-min = [0, 0]
-max = [0.4, 0.3]
-layers = 3
-
-[run]
-t_end = 0.01
-"#;
+use crate::solver_section::BASE;
 
 /// The error of `text` (parsed, then built by `check`).
 fn refusal(text: &str) -> String {

@@ -1,23 +1,22 @@
-//! What the tests of a `[solver]` option in scene files share: a small
-//! valid scene file around a given `[solver]` section, and its check.
+//! What the scene-file tests share: a small valid scene file, the same
+//! with a given `[solver]` section, and its check.
 
 use sph::scene_file::{check, SceneFile};
 use std::path::Path;
 
-/// A small valid file with `solver` as its `[solver]` section.
-pub fn file(solver: &str) -> String {
-    format!(
-        r#"[scene]
+/// A small valid scene file: a water column against the left wall of a
+/// 0.4 × 0.3 m tank, 1 cm spacing, run for 0.01 s.
+pub const BASE: &str = r#"[scene]
 name = "t"
 dimension = 2
 spacing = 0.01
-domain = {{ min = [-0.05, -0.05], max = [0.45, 0.4] }}
+domain = { min = [-0.05, -0.05], max = [0.45, 0.4] }
 
 [[material]]
 name = "water"
 rest_density = 1000.0
 sound_speed = 20.0
-rheology = {{ model = "newtonian", viscosity = 1e-3 }}
+rheology = { model = "newtonian", viscosity = 1e-3 }
 
 [[geometry]]
 kind = "fluid_box"
@@ -34,13 +33,13 @@ min = [0, 0]
 max = [0.4, 0.3]
 layers = 3
 
-[solver]
-{solver}
-
 [run]
 t_end = 0.01
-"#
-    )
+"#;
+
+/// [`BASE`] with `solver` as its `[solver]` section.
+pub fn file(solver: &str) -> String {
+    format!("{BASE}\n[solver]\n{solver}\n")
 }
 
 /// The scene-file check of [`file`]`(solver)` under the name `name`, its

@@ -314,6 +314,65 @@ impl LeavePolicy {
         }
     }
 }
+// ---- Damping zone (issue 35, item 3) ----
+
+/// A damping zone at the end of a flume (`solver/damping.rs`): the fluid's
+/// velocities are relaxed towards zero after each step,
+/// `v ← v exp(−σ(s) Δt)`, with `s` the coordinate along `axis` and
+///
+/// ```text
+/// σ(s) = rate · q²,   q = clamp((s − start)/(end − start), 0, 1)
+/// ```
+///
+/// so the relaxation rises smoothly from nothing at `start` to `rate`
+/// (1/s) at `end` and stays there beyond it; `end < start` damps towards
+/// the lower side. A wave entering the zone loses its energy over the ramp
+/// instead of reflecting from the flume's end wall. The exponential keeps
+/// the relaxation the same whatever the time step, and never reverses a
+/// velocity. Off (`None`) by default.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DampingZone {
+    /// The axis the zone runs along (0 = x, 1 = y, 2 = z).
+    pub axis: usize,
+    /// Where the relaxation begins (m).
+    pub start: f64,
+    /// Where it reaches its full rate (m).
+    pub end: f64,
+    /// The full relaxation rate `σ_max` (1/s).
+    pub rate: f64,
+}
+
+impl DampingZone {
+    /// The relaxation rate σ (1/s) at the coordinate `s` (m).
+    #[inline(always)]
+    pub fn rate_at(&self, s: f64) -> f64 {
+        let q = ((s - self.start) / (self.end - self.start)).clamp(0.0, 1.0);
+        self.rate * q * q
+    }
+
+    fn validate(&self) -> Result<(), SolverError> {
+        for (name, v) in [("damping.start", self.start), ("damping.end", self.end)] {
+            if !v.is_finite() {
+                return Err(bad(name, "finite (m)", v));
+            }
+        }
+        if self.end == self.start {
+            return Err(bad(
+                "damping.end",
+                "different from damping.start (m)",
+                self.end,
+            ));
+        }
+        if !(self.rate.is_finite() && self.rate > 0.0) {
+            return Err(bad("damping.rate", "finite and > 0 (1/s)", self.rate));
+        }
+        if self.axis > 2 {
+            return Err(bad("damping.axis", "0, 1 or 2", self.axis as f64));
+        }
+        Ok(())
+    }
+}
+
 // ---- Particle shifting (issue 39, item 2) ----
 
 /// Fickian particle shifting (`solver/shifting_pass.rs`): after each step
@@ -596,6 +655,11 @@ pub struct SolverConfig {
     /// `DtVariable` does with k = 10: Δt = CFL h/(max(c0, k |v|max) + μ_max)
     /// (docs/long_runs.md, "Verlet"). `None` (the default) skips it.
     pub time_step_speed_factor: Option<f64>,
+    // --- Damping zone (issue 35) ---
+    /// A zone where the fluid's velocities are relaxed towards zero
+    /// ([`DampingZone`]), so that waves leave a flume instead of
+    /// reflecting; `None` (the default) skips its pass.
+    pub damping: Option<DampingZone>,
 }
 
 impl Default for SolverConfig {
@@ -626,6 +690,7 @@ impl Default for SolverConfig {
             diffusion_hydrostatic: DiffusionHydrostatic::Local,
             gradient_correction: None,
             time_step_speed_factor: None,
+            damping: None,
         }
     }
 }
@@ -761,6 +826,9 @@ impl SolverConfig {
         }
         if let Some(sh) = &self.shifting {
             sh.validate()?;
+        }
+        if let Some(z) = &self.damping {
+            z.validate()?;
         }
         if let Some(k) = self.time_step_speed_factor {
             if !(k.is_finite() && k > 0.0) {

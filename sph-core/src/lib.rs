@@ -65,7 +65,7 @@ pub use config::{
     BoundaryModel, CellOrder, DiffusionHydrostatic, Integrator, LeavePolicy, Precision,
     PressureTerm, Slip, SolverConfig, ViscousForm, ViscousStep, FEW_LAYERS, MAX_THREADS,
 };
-pub use config::{Shifting, ShiftingSpeed};
+pub use config::{DampingZone, Shifting, ShiftingSpeed};
 pub use cost_log::{CostWindow, STEPS_PER_CHUNK};
 pub use error::{CheckpointError, SceneError, SolverError};
 pub use filter::{DensityFilter, FilterOutcome, FilterSample, Mls, NoFilter, Shepard};
@@ -75,7 +75,11 @@ pub use implicit_viscosity::ImplicitViscosityStats;
 pub use material::{Material, PhaseId};
 pub use mdbc::MdbcStats;
 pub use memory::{MemoryEstimate, MemoryLimit};
-pub use motion::LinearMotion;
+pub use motion::{
+    AcceleratedMotion, AngleLaw, FlapWaveMaker, LinearMotion, Motion, MotionSequence,
+    PistonWaveMaker, Pose, RotationMotion, SinusoidalMotion, TabulatedMotion, WaveMakerTheory,
+    WaveOrder,
+};
 pub use particles::{ParticleKind, Particles, NO_MOTION};
 pub use scene::{ParticleMass, Scene, SceneBuilder, DEFAULT_ROOM_ABOVE};
 pub use solver::{

@@ -403,8 +403,10 @@ fn a_moving_wall_that_crosses_a_cut_changes_rank_and_keeps_the_bits() {
         let mut s = dam_break_2d(dx);
         let lo = cut - 0.0205;
         let motion = s.motions.len() as u16;
-        s.motions
-            .push(LinearMotion::new(0.0, Vector2::new(8.0, 0.0)));
+        s.motions.push(std::sync::Arc::new(LinearMotion::new(
+            0.0,
+            Vector2::new(8.0, 0.0),
+        )));
         s.motion_names.push("flyer".into());
         let wall = s.particles.kind.iter().position(|k| !k.is_fluid()).unwrap();
         let (rho, mass, phase) = (

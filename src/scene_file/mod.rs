@@ -244,18 +244,78 @@ pub struct GeometrySpec {
     pub motion: Option<MotionSpec>,
 }
 
-/// A linear motion: velocity from `start` to `end` (s).
+/// A prescribed motion (`items/motion.rs`): `kind` is `linear` (the
+/// default), `sinusoidal`, `accelerated`, `rotation`, `table`, `piston`,
+/// `flap` or `sequence`; each kind takes only its own keys. SI units,
+/// angles in radians.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MotionSpec {
-    /// Velocity (m/s).
-    pub velocity: Vec<Num>,
+    /// The kind of motion (`linear` when absent).
+    #[serde(default)]
+    pub kind: Option<String>,
+    /// Velocity (m/s) of a linear motion.
+    #[serde(default)]
+    pub velocity: Option<Vec<Num>>,
     /// Start time (s, 0).
     #[serde(default)]
     pub start: Option<Num>,
     /// End time (s; none: forever).
     #[serde(default)]
     pub end: Option<Num>,
+    /// Amplitude vector (m) of a sinusoidal translation.
+    #[serde(default)]
+    pub amplitude: Option<Vec<Num>>,
+    /// Frequency (Hz) of a sinusoidal translation or rotation.
+    #[serde(default)]
+    pub frequency: Option<Num>,
+    /// Phase (rad) of a sinusoidal translation or rotation (0).
+    #[serde(default)]
+    pub phase: Option<Num>,
+    /// Acceleration (m/s²) of an accelerated motion.
+    #[serde(default)]
+    pub acceleration: Option<Vec<Num>>,
+    /// Ramp time (s) of an accelerated motion (0).
+    #[serde(default)]
+    pub ramp: Option<Num>,
+    /// A point of the axis (m) of a rotation.
+    #[serde(default)]
+    pub centre: Option<Vec<Num>>,
+    /// The axis of a rotation (3 values; `[0, 0, 1]` by default, the only
+    /// sense in 2-D besides `[0, 0, -1]`).
+    #[serde(default)]
+    pub axis: Option<Vec<Num>>,
+    /// Constant rate (rad/s) of a rotation.
+    #[serde(default)]
+    pub rate: Option<Num>,
+    /// Angle amplitude (rad) of a sinusoidal rotation.
+    #[serde(default)]
+    pub angle_amplitude: Option<Num>,
+    /// CSV file of a table (path relative to the scene file): a header
+    /// row, then `t, x, y[, z]` (s, m).
+    #[serde(default)]
+    pub file: Option<String>,
+    /// Wave height (m) of a wave maker.
+    #[serde(default)]
+    pub height: Option<Num>,
+    /// Wave period (s) of a wave maker.
+    #[serde(default)]
+    pub period: Option<Num>,
+    /// Still-water depth (m) at a wave maker.
+    #[serde(default)]
+    pub depth: Option<Num>,
+    /// Order (1 or 2) of a piston's signal (1).
+    #[serde(default)]
+    pub order: Option<usize>,
+    /// Ramp in wave periods of a wave maker (2).
+    #[serde(default)]
+    pub ramp_periods: Option<Num>,
+    /// The hinge (m) of a flap, on the bed.
+    #[serde(default)]
+    pub hinge: Option<Vec<Num>>,
+    /// The motions of a sequence, in turn.
+    #[serde(default)]
+    pub parts: Option<Vec<MotionSpec>>,
 }
 
 /// `[solver]`: the numerics (defaults those of `SolverConfig`).

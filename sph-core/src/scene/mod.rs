@@ -19,7 +19,7 @@ mod tank;
 use crate::error::SceneError;
 use crate::material::{Material, PhaseId};
 use crate::memory::{MemoryEstimate, MemoryLimit};
-use crate::motion::LinearMotion;
+use crate::motion::Motion;
 use crate::overburden::Columns;
 use crate::particles::Particles;
 use crate::polygon::Polygon;
@@ -28,6 +28,7 @@ use nalgebra::SVector;
 use sph_eos::Eos;
 use sph_kernels::{Kernel, WendlandC2};
 use sph_rheology::Rheology;
+use std::sync::Arc;
 
 /// A built scene: particles in their initial state plus everything the
 /// solver needs to know about the set-up.
@@ -38,7 +39,7 @@ pub struct Scene<const D: usize, E, R> {
     /// Material table, indexed by phase.
     pub materials: Vec<Material<E, R>>,
     /// Prescribed motions, indexed by [`Particles::motion`].
-    pub motions: Vec<LinearMotion<D>>,
+    pub motions: Vec<Arc<dyn Motion<D>>>,
     /// Names of the motions (e.g. `"gate"`).
     pub motion_names: Vec<String>,
     /// Domain lower corner (m).
@@ -92,7 +93,7 @@ pub struct SceneBuilder<const D: usize, E, R> {
     periodic: [bool; D],
     gravity: SVector<f64, D>,
     materials: Vec<Material<E, R>>,
-    motions: Vec<LinearMotion<D>>,
+    motions: Vec<Arc<dyn Motion<D>>>,
     motion_names: Vec<String>,
     particles: Particles<D>,
     regions: Vec<Region<D>>,
@@ -270,6 +271,11 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
         Ok(self)
     }
 
+    /// The gravity vector (m/s²) set so far.
+    pub fn gravity_vector(&self) -> SVector<f64, D> {
+        self.gravity
+    }
+
     /// Makes x periodic with period `domain_max.x − domain_min.x` (or not):
     /// the x entry of [`periodic`](Self::periodic).
     pub fn periodic_x(&mut self, periodic: bool) -> &mut Self {
@@ -304,19 +310,25 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
         Ok(self.materials.len() - 1)
     }
 
-    /// Adds a prescribed motion and returns its index.
-    pub fn add_motion(&mut self, name: &str, motion: LinearMotion<D>) -> Result<usize, SceneError> {
-        let bad = [motion.start_time, motion.end_time.unwrap_or(0.0)]
-            .into_iter()
-            .chain(motion.velocity.iter().copied())
-            .find(|v| !v.is_finite());
-        if let Some(v) = bad {
-            return Err(SceneError::InvalidParameter {
-                name: "motion",
-                requirement: "finite start time, end time and velocity",
-                value: v,
-            });
-        }
+    /// Adds a prescribed motion (any [`Motion`]: a [`LinearMotion`](crate::LinearMotion),
+    /// a wave maker, one's own) and returns its index; its parameters are
+    /// checked here ([`Motion::check`]).
+    pub fn add_motion<M: Motion<D> + 'static>(
+        &mut self,
+        name: &str,
+        motion: M,
+    ) -> Result<usize, SceneError> {
+        self.add_shared_motion(name, Arc::new(motion))
+    }
+
+    /// [`add_motion`](Self::add_motion) for a motion already shared (a
+    /// [`MotionSequence`](crate::MotionSequence)'s part, one read from a scene file).
+    pub fn add_shared_motion(
+        &mut self,
+        name: &str,
+        motion: Arc<dyn Motion<D>>,
+    ) -> Result<usize, SceneError> {
+        motion.check()?;
         self.motions.push(motion);
         self.motion_names.push(name.to_string());
         Ok(self.motions.len() - 1)

@@ -12,13 +12,14 @@ use crate::footprint::solver_bytes_per_particle;
 use crate::implicit_viscosity::ImplicitViscosityStats;
 use crate::material::Material;
 use crate::mdbc::MdbcStats;
-use crate::motion::LinearMotion;
+use crate::motion::Motion;
 use crate::particles::Particles;
 use crate::rates::Rates;
 use nalgebra::SVector;
 use sph_eos::Eos;
 use sph_kernels::Kernel;
 use sph_rheology::Rheology;
+use std::sync::Arc;
 
 impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
     /// The position (m) particle `i` (storage index) gets at the end of
@@ -69,7 +70,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         &self.materials
     }
     /// Prescribed motions and their names.
-    pub fn motions(&self) -> (&[LinearMotion<D>], &[String]) {
+    pub fn motions(&self) -> (&[Arc<dyn Motion<D>>], &[String]) {
         (&self.motions, &self.motion_names)
     }
     /// The kernel.

@@ -131,6 +131,8 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         // The time step's speed floor, when off, keeps the text of the
         // releases before it.
         let text = text.replacen(", time_step_speed_factor: None", "", 1);
+        // Likewise the damping zone when off.
+        let text = text.replacen(", damping: None", "", 1);
         fnv1a(text.as_bytes())
     }
 

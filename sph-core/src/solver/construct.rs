@@ -83,6 +83,15 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         (fluid_lo, fluid_hi): (SVector<f64, D>, SVector<f64, D>),
     ) -> Result<Self, SolverError> {
         config.validate()?;
+        if let Some(z) = &config.damping {
+            if z.axis >= D {
+                return Err(SolverError::InvalidConfig {
+                    name: "damping.axis",
+                    requirement: "an axis of the scene (below its dimension)",
+                    value: z.axis as f64,
+                });
+            }
+        }
         let support = kernel.support_radius();
         if support <= scene.particle_spacing {
             return Err(SolverError::InvalidConfig {
@@ -276,7 +285,13 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
                     value: scene.wall_ghost.len() as f64,
                 });
             }
+            let rotates = s.motions.iter().any(|m| m.rotates());
             s.mdbc = MdbcState {
+                ghost_rest: if rotates {
+                    scene.wall_ghost.clone()
+                } else {
+                    Vec::new()
+                },
                 ghost: scene.wall_ghost,
                 cell_density: vec![0.0; n],
                 fluid: FluidArrays::default(),

@@ -52,6 +52,7 @@
 mod accessors;
 mod checkpoint;
 mod construct;
+mod damping;
 mod evaluation;
 mod filter_pass;
 mod implicit_step;
@@ -77,7 +78,7 @@ use crate::grid::NeighbourGrid;
 use crate::implicit_viscosity::ImplicitViscosity;
 use crate::material::Material;
 use crate::mdbc::{FluidArrays, MdbcStats};
-use crate::motion::LinearMotion;
+use crate::motion::Motion;
 use crate::overburden::Columns;
 use crate::particles::Particles;
 pub use crate::rates::Rates;
@@ -85,6 +86,7 @@ use crate::strain_rate::GradientSums;
 use crate::sweep::SinglePrecision;
 use crate::sweep::Sums;
 use nalgebra::SVector;
+use std::sync::Arc;
 
 #[derive(Debug, Clone, Default)]
 struct StateBuf<const D: usize> {
@@ -117,8 +119,12 @@ struct PhaseTable {
 /// under DBC).
 #[derive(Debug, Clone, Default)]
 struct MdbcState<const D: usize> {
-    /// Ghost-node offset `r_g − r_b` by particle id (m).
+    /// Ghost-node offset `r_g − r_b` by particle id (m), at the current
+    /// time (turned with the wall for a rotating motion).
     ghost: Vec<SVector<f64, D>>,
+    /// The ghost offsets at time 0 by particle id, kept only when a motion
+    /// rotates (empty otherwise).
+    ghost_rest: Vec<SVector<f64, D>>,
     /// Boundary densities in cell order (kg/m³).
     cell_density: Vec<f64>,
     /// The fluid particles alone in cell order, for the ghost-node fits.
@@ -151,7 +157,7 @@ struct MdbcState<const D: usize> {
 pub struct Solver<K, E, R, const D: usize> {
     kernel: K,
     materials: Vec<Material<E, R>>,
-    motions: Vec<LinearMotion<D>>,
+    motions: Vec<Arc<dyn Motion<D>>>,
     motion_names: Vec<String>,
     particles: Particles<D>,
     config: SolverConfig,

@@ -240,6 +240,10 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
             self.shift_next(sh, dt)?;
             self.validate_next()?;
         }
+        // The damping zone's relaxation of the new velocities.
+        if let Some(z) = self.config.damping {
+            self.damp_next(&z, dt);
+        }
         // Fluid particles out of the domain (under removal).
         self.find_leaving();
         Ok(())

@@ -19,8 +19,9 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
     pub(super) fn symplectic(&mut self, dt: f64) -> Result<(), SolverError> {
         let t = self.time;
         let hdt = 0.5 * dt;
+        let steps = self.motion_steps(t, t + hdt);
+        let motions = &steps;
         let p = &self.particles;
-        let motions = &self.motions;
         let rates = &self.rates;
         let half = &mut self.half;
         half.position
@@ -36,19 +37,21 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
                         *v = p.velocity[i] + r.acceleration * hdt;
                     }
                     ParticleKind::Wall | ParticleKind::MovingWall => {
-                        (*x, *v) = boundary_state(p, motions, i, t, t + hdt);
+                        (*x, *v) = boundary_state(p, motions, i);
                     }
                 }
                 *rho = p.density[i] + r.density_rate * hdt;
             });
         self.wrap_periodic_half();
         self.flag_half_leaving();
+        self.turn_ghosts(t + hdt);
         self.evaluate_state(true, true)?;
         self.check_rates(true)?;
         let p = &self.particles;
         let rates = &self.rates_half;
         let half = &self.half;
-        let motions = &self.motions;
+        let steps = self.motion_steps(t, t + dt);
+        let motions = &steps;
         let xsph = self.config.xsph.is_some();
         let rho0 = &self.phases.rest_density;
         let next = &mut self.next;
@@ -69,7 +72,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
                         *x = p.position[i] + vel * dt;
                     }
                     ParticleKind::Wall | ParticleKind::MovingWall => {
-                        (*x, *v) = boundary_state(p, motions, i, t, t + dt);
+                        (*x, *v) = boundary_state(p, motions, i);
                     }
                 }
                 let eps = -r.density_rate / half.density[i] * dt;

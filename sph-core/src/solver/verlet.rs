@@ -20,7 +20,8 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
         let euler = self.step % euler_interval as u64 == 0;
         let p = &self.particles;
         let rates = &self.rates;
-        let motions = &self.motions;
+        let steps = self.motion_steps(t, t + dt);
+        let motions = &steps;
         let xsph = self.config.xsph.is_some();
         let rho0 = &self.phases.rest_density;
         let check = StateCheck {
@@ -59,7 +60,7 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
                         *v = v_base + r.acceleration * (f * dt);
                     }
                     ParticleKind::Wall | ParticleKind::MovingWall => {
-                        (*x, *v) = boundary_state(p, motions, i, t, t + dt);
+                        (*x, *v) = boundary_state(p, motions, i);
                     }
                 }
                 *rho = rho_base + r.density_rate * (f * dt);

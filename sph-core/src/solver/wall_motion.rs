@@ -1,10 +1,11 @@
-//! The boundary particles' prescribed motion: the moving walls' velocities at
-//! the current time, and the position and velocity of a boundary particle at
-//! the end of a step (fixed walls stay, moving walls follow their motion).
-//! Writes only the moving walls' velocities.
+//! The boundary particles' prescribed motion: the moving walls' velocities
+//! (and, for rotating walls under mDBC, their ghost offsets) at the current
+//! time, and the position and velocity of a boundary particle at the end of
+//! a step (fixed walls stay, moving walls follow their motion's rigid map,
+//! `motion/mod.rs`). Writes only the moving walls' velocities and ghosts.
 
 use super::Solver;
-use crate::motion::LinearMotion;
+use crate::motion::RigidStep;
 use crate::particles::{ParticleKind, Particles};
 use nalgebra::SVector;
 use sph_eos::Eos;
@@ -13,32 +14,58 @@ use sph_rheology::Rheology;
 
 impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
     pub(super) fn set_wall_velocities_current(&mut self, t: f64) {
+        if self.motions.is_empty() {
+            return;
+        }
+        let poses: Vec<_> = self.motions.iter().map(|m| m.pose(t)).collect();
         let p = &mut self.particles;
         for i in 0..p.len() {
             if p.kind[i] == ParticleKind::MovingWall {
-                p.velocity[i] = self.motions[p.motion[i] as usize].velocity_at(t);
+                p.velocity[i] = poses[p.motion[i] as usize].velocity_at(&p.position[i]);
+            }
+        }
+        self.turn_ghosts(t);
+    }
+
+    /// Under mDBC with a rotating motion, the ghost offsets of its particles
+    /// turned to their pose at `t`: `g(t) = R(t) g(0)`.
+    pub(super) fn turn_ghosts(&mut self, t: f64) {
+        if self.mdbc.ghost_rest.is_empty() {
+            return;
+        }
+        let poses: Vec<_> = self.motions.iter().map(|m| m.pose(t)).collect();
+        let p = &self.particles;
+        for i in 0..p.len() {
+            if p.kind[i] == ParticleKind::MovingWall {
+                let pose = &poses[p.motion[i] as usize];
+                if pose.rotation.is_some() {
+                    let id = p.id[i] as usize;
+                    self.mdbc.ghost[id] = pose.turn(&self.mdbc.ghost_rest[id]);
+                }
             }
         }
     }
+
+    /// The rigid map of every motion from `t0` to `t1`.
+    pub(super) fn motion_steps(&self, t0: f64, t1: f64) -> Vec<RigidStep<D>> {
+        self.motions
+            .iter()
+            .map(|m| RigidStep::of(m.as_ref(), t0, t1))
+            .collect()
+    }
 }
 
-/// Position and velocity at `t1` of boundary particle `i`, whose state is
-/// at `t0`: fixed walls stay, moving walls follow their prescribed motion
-/// exactly (piecewise-linear displacement).
+/// Position and velocity at the step's end of boundary particle `i`: fixed
+/// walls stay, moving walls follow the rigid map of their motion over the
+/// step (`steps`, from [`Solver::motion_steps`]).
 #[inline(always)]
 pub(super) fn boundary_state<const D: usize>(
     p: &Particles<D>,
-    motions: &[LinearMotion<D>],
+    steps: &[RigidStep<D>],
     i: usize,
-    t0: f64,
-    t1: f64,
 ) -> (SVector<f64, D>, SVector<f64, D>) {
     if p.kind[i] == ParticleKind::MovingWall {
-        let m = &motions[p.motion[i] as usize];
-        (
-            p.position[i] + (m.displacement_at(t1) - m.displacement_at(t0)),
-            m.velocity_at(t1),
-        )
+        steps[p.motion[i] as usize].advance(&p.position[i])
     } else {
         (p.position[i], p.velocity[i])
     }

@@ -5,6 +5,7 @@
 //! new file here and an arm of the dispatch. Uses `case`.
 
 mod boxes;
+mod motion;
 mod moving_box;
 mod polygons;
 mod tank;

@@ -1,11 +1,11 @@
 //! `kind = "moving_box"`: a box `[min, max]` of wall particles following
-//! its `motion` (a velocity from `start` to `end`, s), such as a gate.
+//! its `motion` (any kind of `motion.rs`: a gate, a piston, a flap, a
+//! shaken or rotating tank wall).
 
 use super::Item;
 use super::SceneFileError;
-use crate::core::{LinearMotion, SceneBuilder};
+use crate::core::SceneBuilder;
 use crate::eos::Tait;
-use crate::scene_file::MotionSpec;
 use crate::scenes::SceneRheology;
 
 impl Item<'_, '_> {
@@ -22,22 +22,10 @@ impl Item<'_, '_> {
             .motion
             .as_ref()
             .ok_or_else(|| self.err(format!("{key}.motion: missing")))?;
-        let motion = self.motion::<D>(m)?;
+        let motion = self.motion::<D>(m, b.gravity_vector().norm())?;
         let id = b
-            .add_motion(&g.name, motion)
+            .add_shared_motion(&g.name, motion)
             .map_err(|e| self.err(format!("{key}.motion: {e}")))?;
         self.added(b.add_moving_box(&g.name, self.phase, lo, hi, id))
-    }
-
-    /// The linear motion `m` of the item.
-    fn motion<const D: usize>(&self, m: &MotionSpec) -> Result<LinearMotion<D>, SceneFileError> {
-        let (case, key) = (self.case, &self.key);
-        let v = case.vector::<D>(&format!("{key}.motion.velocity"), &m.velocity)?;
-        let start = case.opt(&format!("{key}.motion.start"), &m.start, 0.0)?;
-        let mut motion = LinearMotion::new(start, v.into());
-        if let Some(end) = &m.end {
-            motion = motion.until(case.num(&format!("{key}.motion.end"), end)?);
-        }
-        Ok(motion)
     }
 }

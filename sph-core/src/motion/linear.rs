@@ -1,5 +1,7 @@
-//! Prescribed motion of boundary particles (gates, pistons).
+//! A constant velocity in a time window (a gate lifted, a lid dragged).
 
+use super::{Motion, Pose};
+use crate::error::SceneError;
 use nalgebra::SVector;
 
 /// A piecewise-linear prescribed motion: at rest until `start_time`, then a
@@ -45,5 +47,25 @@ impl<const D: usize> LinearMotion<D> {
         let end = self.end_time.unwrap_or(f64::INFINITY);
         let moved = (t.min(end) - self.start_time).max(0.0);
         self.velocity * moved
+    }
+}
+
+impl<const D: usize> Motion<D> for LinearMotion<D> {
+    fn pose(&self, t: f64) -> Pose<D> {
+        Pose::translation(self.displacement_at(t), self.velocity_at(t))
+    }
+
+    fn window(&self) -> (f64, Option<f64>) {
+        (self.start_time, self.end_time)
+    }
+
+    fn check(&self) -> Result<(), SceneError> {
+        super::check_finite(
+            "motion",
+            "finite start time, end time and velocity",
+            [self.start_time, self.end_time.unwrap_or(0.0)]
+                .into_iter()
+                .chain(self.velocity.iter().copied()),
+        )
     }
 }

@@ -13,6 +13,7 @@ mod lobovsky;
 mod spheric_test2;
 mod taylor_green;
 mod two_fluids;
+mod wave_flume;
 
 pub use benchmarks::{Channel, ChannelDrive, HydrostaticTank, MartinMoyce, TwoLayerTank, G};
 pub use bingham_column::BinghamColumn;
@@ -26,6 +27,7 @@ pub use lobovsky::Lobovsky;
 pub use spheric_test2::SphericTest2;
 pub use taylor_green::TaylorGreen;
 pub use two_fluids::{Contents, Difference, FluidGauges, GaugeTrace, Separation, TwoFluidsWall};
+pub use wave_flume::{wave_record, FlumeRun, FlumeSolver, Paddle, WaveFlume, WaveRecord};
 
 use crate::output::ColourBy;
 use crate::rheology::{Bingham, Newtonian, Rheology, RheologyError, Viscoplastic};

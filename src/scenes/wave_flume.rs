@@ -1,0 +1,320 @@
+//! A 2-D wave flume: a piston or flap paddle at `x = 0` makes regular waves
+//! of height `H` and period `T` in still water of depth `h` (linear
+//! wave-maker theory, `core::WaveMakerTheory`), a damping zone over the far
+//! end takes them out, and level gauges along the flume measure them
+//! against the height asked for.
+
+use crate::core::{
+    BoundaryModel, DampingZone, FlapWaveMaker, Material, PistonWaveMaker, Scene, SceneBuilder,
+    Solver, SolverConfig, WaveMakerTheory, WaveOrder,
+};
+use crate::eos::Tait;
+use crate::kernels::WendlandC2;
+use crate::rheology::Newtonian;
+use nalgebra::Vector2;
+
+/// The solver of a [`WaveFlume`].
+pub type FlumeSolver = Solver<WendlandC2<2>, Tait, Newtonian, 2>;
+
+/// The paddle of a [`WaveFlume`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Paddle {
+    /// A piston, first order (Biesel).
+    Piston,
+    /// A piston with Madsen's second-order correction.
+    PistonSecondOrder,
+    /// A flap hinged at the bed (first order).
+    Flap,
+}
+
+impl Paddle {
+    /// Parses `piston`, `piston2` or `flap`.
+    pub fn parse(s: &str) -> Option<Self> {
+        match s {
+            "piston" => Some(Self::Piston),
+            "piston2" => Some(Self::PistonSecondOrder),
+            "flap" => Some(Self::Flap),
+            _ => None,
+        }
+    }
+}
+
+/// A flume of still-water depth `h`, a paddle at `x = 0` (three wall
+/// layers behind `x = 0`, from the bed to `h + 4H`), the bed and an end wall
+/// at `x = length` (three layers), open above, and a damping zone over the
+/// last `damping_length` before the end wall.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WaveFlume {
+    /// Still-water depth h (m).
+    pub depth: f64,
+    /// Wave height H asked for (m).
+    pub height: f64,
+    /// Wave period T (s).
+    pub period: f64,
+    /// From the paddle to the end wall, in wavelengths.
+    pub length_waves: f64,
+    /// The damping zone's length, in wavelengths (0: none).
+    pub damping_waves: f64,
+    /// The paddle.
+    pub paddle: Paddle,
+    /// Particles over the depth (Δx = h/rows).
+    pub rows: usize,
+    /// Ramp of the paddle, in periods.
+    pub ramp_periods: f64,
+    /// The wall model.
+    pub boundary: BoundaryModel,
+}
+
+/// Gravity (m/s²).
+const G: f64 = 9.81;
+
+impl WaveFlume {
+    /// The default flume: h = 0.3 m, H = 0.05 m, T = 1.2 s (a wavelength of
+    /// 1.63 m, kh = 1.16, H/L = 0.031), 4 wavelengths to the end wall of
+    /// which the last 1.5 damp, 20 particles over the depth.
+    pub fn new(paddle: Paddle) -> Self {
+        Self {
+            depth: 0.3,
+            height: 0.05,
+            period: 1.2,
+            length_waves: 4.0,
+            damping_waves: 1.5,
+            paddle,
+            rows: 20,
+            ramp_periods: 2.0,
+            boundary: BoundaryModel::Dbc,
+        }
+    }
+
+    /// Particle spacing Δx (m).
+    pub fn dx(&self) -> f64 {
+        self.depth / self.rows as f64
+    }
+
+    /// The wave asked for.
+    pub fn theory(&self) -> WaveMakerTheory {
+        WaveMakerTheory::new(self.height, self.period, self.depth, G)
+    }
+
+    /// From the paddle to the end wall (m).
+    pub fn length(&self) -> f64 {
+        self.length_waves * self.theory().wavelength()
+    }
+
+    /// Where the damping zone begins (m).
+    pub fn damping_start(&self) -> f64 {
+        self.length() - self.damping_waves * self.theory().wavelength()
+    }
+
+    /// Speed of sound c0 = 10 √(g h) (m/s).
+    pub fn c0(&self) -> f64 {
+        10.0 * (G * self.depth).sqrt()
+    }
+
+    /// The level gauges (x, m): at 0.5, 1 and 1.5 wavelengths from the
+    /// paddle, before the damping zone.
+    pub fn gauges(&self) -> Vec<f64> {
+        let l = self.theory().wavelength();
+        [0.5, 1.0, 1.5]
+            .into_iter()
+            .map(|k| k * l)
+            .filter(|&x| x < self.damping_start().max(0.0) || self.damping_waves == 0.0)
+            .collect()
+    }
+
+    /// The scene (water, 1000 kg/m³, μ = 10⁻³ Pa·s).
+    pub fn build(&self) -> Result<Scene<2, Tait, Newtonian>, Box<dyn std::error::Error>> {
+        let (dx, h, big_h) = (self.dx(), self.depth, self.height);
+        let theory = self.theory();
+        let stroke = match self.paddle {
+            Paddle::Flap => theory.height / theory.flap_ratio(),
+            _ => theory.height / theory.piston_ratio(),
+        };
+        let l = self.length();
+        let wall = 3.0 * dx;
+        let top = h + 4.0 * big_h;
+        let m = 4.0 * dx;
+        let mut b = SceneBuilder::<2, Tait, Newtonian>::new(
+            dx,
+            [-wall - stroke - m, -wall - m],
+            [l + wall + m, top + 2.0 * big_h],
+        )?;
+        let water = b.add_material(Material::new(
+            "water",
+            Tait::new(1000.0, self.c0())?,
+            Newtonian::new(1e-3)?,
+        ))?;
+        b.fill_box("water", water, [0.0, 0.0], [l, h])?;
+        // The bed from under the paddle's farthest back position to the end
+        // wall, and the end wall.
+        let back = -wall - stroke;
+        let bed_lo = [dx * (back / dx).floor(), -wall];
+        b.add_wall_box("bed", water, bed_lo, [l + wall, 0.0])?;
+        b.add_wall_box("end wall", water, [l, 0.0], [l + wall, top])?;
+        let motion = match self.paddle {
+            Paddle::Piston | Paddle::PistonSecondOrder => {
+                let mut p = PistonWaveMaker::new(theory);
+                p.ramp_periods = self.ramp_periods;
+                if self.paddle == Paddle::PistonSecondOrder {
+                    p.order = WaveOrder::Second;
+                }
+                b.add_motion("paddle", p)?
+            }
+            Paddle::Flap => {
+                let mut f = FlapWaveMaker::new(theory, Vector2::new(0.0, 0.0));
+                f.ramp_periods = self.ramp_periods;
+                b.add_motion("paddle", f)?
+            }
+        };
+        b.add_moving_box("paddle", water, [-wall, 0.0], [0.0, top], motion)?;
+        Ok(b.build()?)
+    }
+
+    /// The numerics: Symplectic, δ-SPH 0.1, α = 0.01, the damping zone at
+    /// the relaxation rate 2ω over the zone's far end.
+    pub fn config(&self) -> SolverConfig {
+        SolverConfig {
+            density_diffusion: Some(0.1),
+            boundary: self.boundary,
+            damping: (self.damping_waves > 0.0).then(|| DampingZone {
+                axis: 0,
+                start: self.damping_start(),
+                end: self.length(),
+                rate: 2.0 * self.theory().angular_frequency(),
+            }),
+            ..SolverConfig::default()
+        }
+    }
+
+    /// The solver, h = 1.5 Δx.
+    pub fn solver(&self, threads: Option<usize>) -> Result<FlumeSolver, Box<dyn std::error::Error>> {
+        let kernel = WendlandC2::new(1.5 * self.dx())?;
+        let config = SolverConfig {
+            threads,
+            ..self.config()
+        };
+        Ok(Solver::new(self.build()?, kernel, config)?)
+    }
+}
+
+/// A finished flume run: the solver and each gauge's level series
+/// `(t, η)` (η the level above the bed, m).
+pub struct FlumeRun {
+    /// The solver at the end.
+    pub solver: FlumeSolver,
+    /// The gauges' positions (m).
+    pub gauges: Vec<f64>,
+    /// The level series of each gauge, sampled every T/40.
+    pub levels: Vec<Vec<(f64, f64)>>,
+}
+
+impl WaveFlume {
+    /// Runs to `t_end` (s), sampling the gauges every T/40.
+    pub fn run(
+        &self,
+        t_end: f64,
+        threads: Option<usize>,
+    ) -> Result<FlumeRun, Box<dyn std::error::Error>> {
+        let mut solver = self.solver(threads)?;
+        let gauges = self.gauges();
+        let mut levels = vec![Vec::new(); gauges.len()];
+        let every = self.period / 40.0;
+        let mut next = 0.0;
+        solver.run_until(t_end, |s| {
+            if s.time() >= next {
+                for (series, &x) in levels.iter_mut().zip(&gauges) {
+                    series.push((s.time(), s.level_at(x)));
+                }
+                next += every;
+            }
+        })?;
+        Ok(FlumeRun {
+            solver,
+            gauges,
+            levels,
+        })
+    }
+
+    /// The window (s) of the waves measured at `x` (m): from the arrival
+    /// of the front of the fully ramped train (the ramp, then travel at the
+    /// group velocity, plus two periods) to `t_end`.
+    pub fn steady_window(&self, x: f64, t_end: f64) -> (f64, f64) {
+        let th = self.theory();
+        let kh = th.wavenumber() * self.depth;
+        let c = th.wavelength() / self.period;
+        let cg = 0.5 * c * (1.0 + 2.0 * kh / (2.0 * kh).sinh());
+        let t0 = (self.ramp_periods + 2.0) * self.period + x / cg;
+        (t0.min(t_end), t_end)
+    }
+}
+
+/// Zero-up-crossing statistics of a level series.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WaveRecord {
+    /// Waves counted.
+    pub waves: usize,
+    /// Mean crest-to-trough height (m).
+    pub height: f64,
+    /// Mean period between up-crossings (s).
+    pub period: f64,
+}
+
+/// The zero-up-crossing waves of the level series `(t, η)` within
+/// `[t0, t1]` (s), about its mean over the window; `None` with fewer than
+/// two up-crossings.
+pub fn wave_record(series: &[(f64, f64)], t0: f64, t1: f64) -> Option<WaveRecord> {
+    let w: Vec<(f64, f64)> = series
+        .iter()
+        .copied()
+        .filter(|&(t, _)| t >= t0 && t <= t1)
+        .collect();
+    if w.len() < 3 {
+        return None;
+    }
+    let mean = w.iter().map(|p| p.1).sum::<f64>() / w.len() as f64;
+    // Up-crossings, by linear interpolation between samples.
+    let mut ups = Vec::new();
+    for (k, p) in w.windows(2).enumerate() {
+        let (a, b) = (p[0].1 - mean, p[1].1 - mean);
+        if a < 0.0 && b >= 0.0 {
+            let f = -a / (b - a);
+            ups.push((k, p[0].0 + f * (p[1].0 - p[0].0)));
+        }
+    }
+    if ups.len() < 2 {
+        return None;
+    }
+    let (mut height, mut period) = (0.0, 0.0);
+    for u in ups.windows(2) {
+        let seg = &w[u[0].0..=u[1].0 + 1];
+        let hi = seg.iter().map(|p| p.1).fold(f64::MIN, f64::max);
+        let lo = seg.iter().map(|p| p.1).fold(f64::MAX, f64::min);
+        height += hi - lo;
+        period += u[1].1 - u[0].1;
+    }
+    let n = ups.len() - 1;
+    Some(WaveRecord {
+        waves: n,
+        height: height / n as f64,
+        period: period / n as f64,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_sampled_sine_gives_its_height_and_period() {
+        let s: Vec<(f64, f64)> = (0..4000)
+            .map(|k| {
+                let t = k as f64 * 0.005;
+                (t, 0.3 + 0.02 * (std::f64::consts::TAU * t / 1.3).sin())
+            })
+            .collect();
+        let r = wave_record(&s, 2.0, 18.0).unwrap();
+        assert!(r.waves >= 11);
+        assert!((r.height - 0.04).abs() < 1e-4, "{r:?}");
+        assert!((r.period - 1.3).abs() < 1e-4, "{r:?}");
+    }
+}

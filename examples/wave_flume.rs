@@ -44,8 +44,12 @@ fn main() {
 
 fn run() -> Result<(), Box<dyn std::error::Error>> {
     let args = Args::parse();
-    let paddle = Paddle::parse(&args.paddle)
-        .ok_or_else(|| format!("--paddle must be piston, piston2 or flap, got {:?}", args.paddle))?;
+    let paddle = Paddle::parse(&args.paddle).ok_or_else(|| {
+        format!(
+            "--paddle must be piston, piston2 or flap, got {:?}",
+            args.paddle
+        )
+    })?;
     let mut flume = WaveFlume::new(paddle);
     flume.rows = args.rows.unwrap_or(flume.rows);
     flume.height = args.height.unwrap_or(flume.height);

@@ -11,6 +11,7 @@ mod failure;
 mod granular;
 mod guards;
 mod hydrostatic;
+mod motions;
 mod periodic;
 mod pictures;
 mod poiseuille;

@@ -481,6 +481,7 @@ proptest! {
                 sph::core::DiffusionHydrostatic::Linear
             },
             time_step_speed_factor: None,
+            damping: None,
         };
         let h = h_over_dx * dx;
         let scene = small_scene(dx);

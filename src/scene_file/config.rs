@@ -109,12 +109,36 @@ impl Case<'_> {
                 "solver.time_step_speed_factor",
                 &s.time_step_speed_factor,
             )?,
+            damping: self.damping()?,
             ..d
         };
         config
             .validate()
             .map_err(|e| self.err(format!("[solver]: {e}")))?;
         Ok(config)
+    }
+
+    /// `solver.damping`, its axis by name.
+    fn damping(&self) -> Result<Option<crate::core::DampingZone>, SceneFileError> {
+        let Some(z) = &self.file.solver.damping else {
+            return Ok(None);
+        };
+        let axis = match z.axis.as_deref().unwrap_or("x") {
+            "x" => 0,
+            "y" => 1,
+            "z" => 2,
+            a => {
+                return Err(self.err(format!(
+                    "solver.damping.axis: \"x\", \"y\" or \"z\", got {a:?}"
+                )))
+            }
+        };
+        Ok(Some(crate::core::DampingZone {
+            axis,
+            start: self.num("solver.damping.start", &z.start)?,
+            end: self.num("solver.damping.end", &z.end)?,
+            rate: self.num("solver.damping.rate", &z.rate)?,
+        }))
     }
 
     /// `solver.leave_domain` with `solver.removed_mass_limit` (refused

@@ -411,6 +411,25 @@ pub struct SolverSpec {
     // --- The time step's flow-speed floor (issue 39, Verlet) ---
     /// k: the acoustic limit uses max(c0, k |v|max) (DualSPHysics: 10).
     pub time_step_speed_factor: Option<Num>,
+    // --- Damping zone (issue 35) ---
+    /// `damping = { axis = "x", start, end, rate }`: velocities relaxed
+    /// towards zero from `start` to `end` (m) at up to `rate` (1/s).
+    pub damping: Option<DampingSpec>,
+}
+
+/// `solver.damping`: a damping zone (`core::DampingZone`).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DampingSpec {
+    /// `x`, `y` or `z` (`x` when absent).
+    #[serde(default)]
+    pub axis: Option<String>,
+    /// Where the relaxation begins (m).
+    pub start: Num,
+    /// Where it is full (m).
+    pub end: Num,
+    /// The full rate σ_max (1/s).
+    pub rate: Num,
 }
 
 /// `[run]`.
@@ -620,6 +639,24 @@ const KEYS: &[&str] = &[
     "gradient_correction_lambda_identity",
     "gradient_correction_lambda_full",
     "time_step_speed_factor",
+    "damping",
+    "amplitude",
+    "frequency",
+    "phase",
+    "acceleration",
+    "ramp",
+    "centre",
+    "axis",
+    "rate",
+    "angle_amplitude",
+    "file",
+    "height",
+    "period",
+    "depth",
+    "order",
+    "ramp_periods",
+    "hinge",
+    "parts",
     "t_end",
     "threads",
     "folder",

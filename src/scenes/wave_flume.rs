@@ -187,7 +187,10 @@ impl WaveFlume {
     }
 
     /// The solver, h = 1.5 Δx.
-    pub fn solver(&self, threads: Option<usize>) -> Result<FlumeSolver, Box<dyn std::error::Error>> {
+    pub fn solver(
+        &self,
+        threads: Option<usize>,
+    ) -> Result<FlumeSolver, Box<dyn std::error::Error>> {
         let kernel = WendlandC2::new(1.5 * self.dx())?;
         let config = SolverConfig {
             threads,

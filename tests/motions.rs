@@ -101,9 +101,11 @@ fn rotation_errors(s: &Solver2) -> (f64, f64, f64) {
 
 #[test]
 fn a_spinning_tank_keeps_its_water_in_solid_body_rotation() {
-    // A quarter turn. The walls drive the water through the pressure and
-    // the viscous terms alike; mDBC's ghost nodes turn with the walls.
-    let t = 0.25 * std::f64::consts::TAU / OMEGA;
+    // Half a turn. The walls drive the water through the pressure and the
+    // viscous terms alike; mDBC's ghost nodes turn with the walls (with
+    // them left unturned, after half a turn every ghost points out of the
+    // water).
+    let t = 0.5 * std::f64::consts::TAU / OMEGA;
     for boundary in [
         BoundaryModel::Dbc,
         BoundaryModel::Mdbc { slip: Slip::NoSlip },
@@ -115,8 +117,10 @@ fn a_spinning_tank_keeps_its_water_in_solid_body_rotation() {
             "{boundary:?}: velocity RMS {:.4} of ω R, angular momentum {:.4} of the rigid one, outermost fluid {out:.5} m outside the walls",
             rms, momentum
         );
-        assert!(rms < 0.05, "{boundary:?}: velocity RMS {rms}");
-        assert!((momentum - 1.0).abs() < 0.03, "{boundary:?}: {momentum}");
+        // Measured: DBC 0.0043 and 0.9971, mDBC 0.0135 and 0.9908; with the
+        // ghosts left unturned mDBC gives 0.0365 and 0.9760 and fails both.
+        assert!(rms < 0.025, "{boundary:?}: velocity RMS {rms}");
+        assert!((momentum - 1.0).abs() < 0.015, "{boundary:?}: {momentum}");
         assert!(
             out < 0.0,
             "{boundary:?}: a fluid particle {out} m past a wall face"
@@ -506,4 +510,92 @@ fn the_shipped_wave_flume_files_build() {
         let f = SceneFile::load(&path, &[]).unwrap();
         check(&f, &path).unwrap_or_else(|e| panic!("{name}: {e}"));
     }
+}
+
+#[test]
+fn a_tank_turning_about_its_vertical_axis_hollows_its_surface_into_the_paraboloid() {
+    // 3-D: a 0.2 m square tank with 0.1 m of water turns about its vertical
+    // axis at ω = 6 rad/s, its water started in the same rotation (the
+    // surface flat). In solid-body rotation the surface is the paraboloid
+    // z = z0 + ω² r²/(2g): at r = 0.07 m it stands 9.0 mm above the
+    // centre. The surface oscillates about it (it starts flat); the mean
+    // over 0.5–1.5 s is compared. mDBC: the ghosts of the walls turn.
+    use nalgebra::Vector3;
+    let (dx, half, depth, omega) = (0.01_f64, 0.1_f64, 0.1_f64, 6.0_f64);
+    let w = half + 3.0 * dx;
+    let top = 0.2;
+    let mut b =
+        SceneBuilder::<3, Tait, Newtonian>::new(dx, [-0.2, -0.2, -0.05], [0.2, 0.2, top + 0.05])
+            .unwrap();
+    let water = b
+        .add_material(Material::new(
+            "water",
+            Tait::new(1000.0, 10.0).unwrap(),
+            Newtonian::new(1e-3).unwrap(),
+        ))
+        .unwrap();
+    b.fill_box("water", water, [-half, -half, 0.0], [half, half, depth])
+        .unwrap();
+    let spin = b
+        .add_motion(
+            "spin",
+            RotationMotion::new(
+                Vector3::zeros(),
+                [0.0, 0.0, 1.0],
+                AngleLaw::Constant { rate: omega },
+            ),
+        )
+        .unwrap();
+    for (name, lo, hi) in [
+        ("floor", [-w, -w, -3.0 * dx], [w, w, 0.0]),
+        ("left", [-w, -w, 0.0], [-half, w, top]),
+        ("right", [half, -w, 0.0], [w, w, top]),
+        ("front", [-half, -w, 0.0], [half, -half, top]),
+        ("back", [-half, half, 0.0], [half, w, top]),
+    ] {
+        b.add_moving_box(name, water, lo, hi, spin).unwrap();
+    }
+    let mut scene = b.build().unwrap();
+    let p = &mut scene.particles;
+    for i in 0..p.len() {
+        if p.kind[i] == ParticleKind::Fluid {
+            let x = p.position[i];
+            p.velocity[i] = Vector3::new(-omega * x.y, omega * x.x, 0.0);
+        }
+    }
+    let config = SolverConfig {
+        boundary: BoundaryModel::Mdbc { slip: Slip::NoSlip },
+        density_diffusion: Some(0.1),
+        threads: Some(2),
+        ..SolverConfig::default()
+    };
+    let mut s = Solver::new(scene, WendlandC2::new(1.5 * dx).unwrap(), config).unwrap();
+    let r = 0.07;
+    let ring = [[r, 0.0], [-r, 0.0], [0.0, r], [0.0, -r]];
+    let mut rises = Vec::new();
+    s.run_until(1.5, |s| {
+        if s.time() >= 0.5 && s.steps() % 10 == 0 {
+            let centre = s.level_at_point(&Vector3::new(0.0, 0.0, 0.0));
+            let rim: f64 = ring
+                .iter()
+                .map(|q| s.level_at_point(&Vector3::new(q[0], q[1], 0.0)))
+                .sum::<f64>()
+                / 4.0;
+            rises.push(rim - centre);
+        }
+    })
+    .unwrap();
+    let rise = rises.iter().sum::<f64>() / rises.len() as f64;
+    let expected = omega * omega * r * r / (2.0 * 9.81);
+    eprintln!(
+        "rise of the surface from the axis to r = {r} m: {:.2} mm against ω²r²/(2g) = {:.2} mm ({:+.1} %), {} samples",
+        1e3 * rise,
+        1e3 * expected,
+        100.0 * (rise / expected - 1.0),
+        rises.len()
+    );
+    assert!(
+        (rise / expected - 1.0).abs() < 0.2,
+        "rise {rise} m, expected {expected} m"
+    );
 }

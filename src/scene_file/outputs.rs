@@ -104,14 +104,21 @@ impl Case<'_> {
     /// instant and colouring.
     fn snapshots(&self, r: &mut Runner, t_end: f64) -> Result<(), SceneFileError> {
         let colours = self.colours()?;
-        if let Some(ts) = &self.file.output.snapshots {
-            for (k, t) in ts.iter().enumerate() {
-                let t = self.num(&format!("output.snapshots[{k}]"), t)?;
-                // Instants past the end are not reached.
-                if t <= t_end {
-                    for &c in &colours {
-                        r.snapshots.push((t, c));
-                    }
+        let instants = match &self.file.output.snapshots {
+            Some(ts) => ts
+                .iter()
+                .enumerate()
+                .map(|(k, t)| self.num(&format!("output.snapshots[{k}]"), t))
+                .collect::<Result<Vec<f64>, _>>()?,
+            // A picture of the flow by default: the start, a quarter, half
+            // and the end (`snapshots = []` for none).
+            None => vec![0.0, 0.25 * t_end, 0.5 * t_end, t_end],
+        };
+        for t in instants {
+            // Instants past the end are not reached.
+            if t <= t_end {
+                for &c in &colours {
+                    r.snapshots.push((t, c));
                 }
             }
         }

@@ -19,7 +19,7 @@
 //! The cases: `hydrostatic`, `poiseuille`, `couette`,
 //! `bingham_poiseuille`, `martin_moyce`, `stoker_wet_bed`,
 //! `lobovsky_sensor1`, `bingham_runout`, `granular_slope`,
-//! `granular_collapse`, `taylor_green` and `stability`. The solvers step
+//! `granular_collapse`, `taylor_green`, `wave_flume` and `stability`. The solvers step
 //! on rayon's global pool; progress goes to stdout.
 //!
 //! The `validate` example writes it:
@@ -39,6 +39,7 @@ mod martin_moyce;
 mod stability;
 mod stoker;
 mod taylor_green;
+mod wave_flume;
 
 use crate::core::{BoundaryModel, Precision, Scene, Slip, Solver, SolverConfig, SolverError};
 use crate::eos::Tait;
@@ -185,7 +186,7 @@ fn order(rows: &[&Row]) -> Option<f64> {
 }
 
 /// The case names, in the report's order (for [`ValidationOptions::only`]).
-pub const CASES: [&str; 12] = [
+pub const CASES: [&str; 13] = [
     "hydrostatic",
     "poiseuille",
     "couette",
@@ -197,6 +198,7 @@ pub const CASES: [&str; 12] = [
     "granular_slope",
     "granular_collapse",
     "taylor_green",
+    "wave_flume",
     "stability",
 ];
 
@@ -274,6 +276,9 @@ fn cases_and_files(
     }
     if want("taylor_green") {
         cases.push(taylor_green::taylor_green(q, &mut notes)?);
+    }
+    if want("wave_flume") {
+        cases.push(wave_flume::wave_flume(q, &mut notes)?);
     }
 
     let mut csv = String::from(

@@ -253,6 +253,66 @@ fn two_d_dam_break_on_1_2_and_3_ranks_gives_the_plain_solvers_bits() {
     }
 }
 
+/// The 2-D dam break with a flap: a wall box hinged at its foot that
+/// swings ±0.3 rad at 2 Hz (its ghost offsets turn with it under mDBC).
+fn flap_tank_2d(dx: f64) -> Scene<2, Tait, Newtonian> {
+    let m = 4.0 * dx;
+    let mut b = SceneBuilder::<2, Tait, Newtonian>::new(dx, [-m, -m], [0.4 + m, 0.3 + m]).unwrap();
+    let c0 = 10.0 * (2.0 * 9.81 * 0.2f64).sqrt();
+    let water = b
+        .add_material(Material::new(
+            "water",
+            Tait::new(1000.0, c0).unwrap(),
+            Newtonian::new(1e-3).unwrap(),
+        ))
+        .unwrap();
+    b.fill_box("column", water, [0.0, 0.0], [0.1, 0.2]).unwrap();
+    b.add_tank("tank", water, [0.0, 0.0], [0.4, 0.3], 3)
+        .unwrap();
+    let flap = b
+        .add_motion(
+            "flap",
+            sph_core::RotationMotion::new(
+                Vector2::new(0.21, 0.0),
+                [0.0, 0.0, 1.0],
+                sph_core::AngleLaw::Sinusoidal {
+                    amplitude: 0.3,
+                    frequency: 2.0,
+                    phase: 0.0,
+                },
+            ),
+        )
+        .unwrap();
+    b.add_moving_box("flap", water, [0.2, 0.0], [0.22, 0.12], flap)
+        .unwrap();
+    b.build().unwrap()
+}
+
+#[test]
+fn a_rotating_flap_under_mdbc_on_1_2_and_3_ranks_gives_the_plain_solvers_bits() {
+    let dx = 0.01;
+    let h = 1.5 * dx;
+    let steps = 120;
+    let cfg = config(
+        Integrator::Symplectic,
+        BoundaryModel::Mdbc { slip: Slip::NoSlip },
+    );
+    let (want, t, want_gauges) = reference(flap_tank_2d(dx), h, cfg.clone(), steps);
+    let options = DistributedOptions {
+        check_ownership: true,
+        ..DistributedOptions::default()
+    };
+    for ranks in 1..=3 {
+        let what = format!("flap, {ranks} ranks");
+        let out = distributed(ranks, || flap_tank_2d(dx), h, &cfg, &options, steps);
+        for (p, time, _, _, _, gauges) in &out {
+            assert_eq!(time.to_bits(), t.to_bits(), "{what}: time");
+            assert_same_bits(p, &want, &what);
+            assert_gauges(gauges, &want_gauges, &what);
+        }
+    }
+}
+
 #[test]
 fn three_d_dam_break_on_2_and_3_ranks_gives_the_plain_solvers_bits() {
     let dx = 0.01;

@@ -28,7 +28,9 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
     }
 
     /// Under mDBC with a rotating motion, the ghost offsets of its particles
-    /// turned to their pose at `t`: `g(t) = R(t) g(0)`.
+    /// turned to their pose at `t`: `g(t) = R(t) g(0)`. Every particle in
+    /// storage is turned, halos included, so that under the distributed
+    /// driver a wall held by another domain turns as in one domain.
     pub(super) fn turn_ghosts(&mut self, t: f64) {
         if self.mdbc.ghost_rest.is_empty() {
             return;

@@ -10,7 +10,7 @@
 //! ```
 
 use clap::Parser;
-use sph::cli::{positive, positive_count};
+use sph::cli::{non_negative, positive, positive_count};
 use sph::core::{BoundaryModel, Slip};
 use sph::scenes::{wave_record, Paddle, WaveFlume};
 
@@ -34,6 +34,12 @@ struct Args {
     /// mDBC walls (no-slip) instead of DBC.
     #[arg(long)]
     mdbc: bool,
+    /// Artificial viscosity α (the flume's 0.01).
+    #[arg(long, value_parser = non_negative)]
+    alpha: Option<f64>,
+    /// δ-SPH coefficient (the flume's 0.1; 0 turns it off).
+    #[arg(long, value_parser = non_negative)]
+    delta: Option<f64>,
     #[arg(long, default_value_t = 2, value_parser = positive_count)]
     threads: usize,
 }
@@ -77,7 +83,14 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         flume.length(),
         flume.damping_start(),
     );
-    let r = flume.run(args.t_end, Some(args.threads))?;
+    let mut config = flume.config();
+    if let Some(a) = args.alpha {
+        config.artificial_viscosity = a;
+    }
+    if let Some(d) = args.delta {
+        config.density_diffusion = (d > 0.0).then_some(d);
+    }
+    let r = flume.run_with(config, args.t_end, Some(args.threads))?;
     let mut worst: f64 = 0.0;
     for (x, series) in r.gauges.iter().zip(&r.levels) {
         let (t0, t1) = flume.steady_window(*x, args.t_end);

@@ -218,7 +218,20 @@ impl WaveFlume {
         t_end: f64,
         threads: Option<usize>,
     ) -> Result<FlumeRun, Box<dyn std::error::Error>> {
-        let mut solver = self.solver(threads)?;
+        self.run_with(self.config(), t_end, threads)
+    }
+
+    /// [`run`](Self::run) with the numerics `config` instead of
+    /// [`config`](Self::config)'s (an error budget switches them one by one).
+    pub fn run_with(
+        &self,
+        config: SolverConfig,
+        t_end: f64,
+        threads: Option<usize>,
+    ) -> Result<FlumeRun, Box<dyn std::error::Error>> {
+        let kernel = WendlandC2::new(1.5 * self.dx())?;
+        let config = SolverConfig { threads, ..config };
+        let mut solver = Solver::new(self.build()?, kernel, config)?;
         let gauges = self.gauges();
         let mut levels = vec![Vec::new(); gauges.len()];
         let every = self.period / 40.0;

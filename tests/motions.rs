@@ -18,6 +18,29 @@ use std::path::Path;
 
 type Solver2 = Solver<WendlandC2<2>, Tait, Newtonian, 2>;
 
+/// Water (1000 kg/m³, μ = 10⁻³ Pa·s) of sound speed `c0` (m/s).
+fn add_water<const D: usize>(b: &mut SceneBuilder<D, Tait, Newtonian>, c0: f64) -> usize {
+    b.add_material(Material::new(
+        "water",
+        Tait::new(1000.0, c0).unwrap(),
+        Newtonian::new(1e-3).unwrap(),
+    ))
+    .unwrap()
+}
+
+/// A turn about the z axis through the origin at `rate` (rad/s).
+fn spin_about_z<const D: usize>(b: &mut SceneBuilder<D, Tait, Newtonian>, rate: f64) -> usize {
+    b.add_motion(
+        "spin",
+        RotationMotion::new(
+            nalgebra::SVector::<f64, D>::zeros(),
+            [0.0, 0.0, 1.0],
+            AngleLaw::Constant { rate },
+        ),
+    )
+    .unwrap()
+}
+
 /// Rate (rad/s) and half-width (m) of the spinning tank.
 const OMEGA: f64 = 2.0;
 const HALF: f64 = 0.1;
@@ -30,25 +53,10 @@ fn spinning_tank(boundary: BoundaryModel, threads: usize) -> Solver2 {
     let w = HALF + 3.0 * dx;
     let mut b = SceneBuilder::<2, Tait, Newtonian>::new(dx, [-0.2, -0.2], [0.2, 0.2]).unwrap();
     b.gravity([0.0, 0.0]).unwrap();
-    let water = b
-        .add_material(Material::new(
-            "water",
-            Tait::new(1000.0, 5.0).unwrap(),
-            Newtonian::new(1e-3).unwrap(),
-        ))
-        .unwrap();
+    let water = add_water(&mut b, 5.0);
     b.fill_box("water", water, [-HALF, -HALF], [HALF, HALF])
         .unwrap();
-    let spin = b
-        .add_motion(
-            "spin",
-            RotationMotion::new(
-                Vector2::zeros(),
-                [0.0, 0.0, 1.0],
-                AngleLaw::Constant { rate: OMEGA },
-            ),
-        )
-        .unwrap();
+    let spin = spin_about_z(&mut b, OMEGA);
     for (name, lo, hi) in [
         ("floor", [-w, -w], [w, -HALF]),
         ("roof", [-w, HALF], [w, w]),
@@ -188,13 +196,7 @@ fn a_tank_under_constant_acceleration_tilts_its_surface_to_a_over_g() {
     // averaged out over one period.
     let (dx, len, depth, a): (f64, f64, f64, f64) = (0.01, 0.5, 0.15, 0.2 * 9.81);
     let mut b = SceneBuilder::<2, Tait, Newtonian>::new(dx, [-0.05, -0.05], [7.0, 0.4]).unwrap();
-    let water = b
-        .add_material(Material::new(
-            "water",
-            Tait::new(1000.0, 10.0 * (9.81 * depth).sqrt()).unwrap(),
-            Newtonian::new(1e-3).unwrap(),
-        ))
-        .unwrap();
+    let water = add_water(&mut b, 10.0 * (9.81 * depth).sqrt());
     b.fill_box("water", water, [0.0, 0.0], [len, depth])
         .unwrap();
     let push = b
@@ -468,13 +470,7 @@ fn a_motion_of_ones_own_plugs_in_as_the_shipped_ones() {
         }
     }
     let mut b = SceneBuilder::<2, Tait, Newtonian>::new(0.01, [0.0, 0.0], [0.2, 0.4]).unwrap();
-    let water = b
-        .add_material(Material::new(
-            "water",
-            Tait::new(1000.0, 10.0).unwrap(),
-            Newtonian::new(1e-3).unwrap(),
-        ))
-        .unwrap();
+    let water = add_water(&mut b, 10.0);
     b.gravity([0.0, 0.0]).unwrap();
     b.fill_box("water", water, [0.15, 0.0], [0.2, 0.05])
         .unwrap();
@@ -527,25 +523,10 @@ fn a_tank_turning_about_its_vertical_axis_hollows_its_surface_into_the_paraboloi
     let mut b =
         SceneBuilder::<3, Tait, Newtonian>::new(dx, [-0.2, -0.2, -0.05], [0.2, 0.2, top + 0.05])
             .unwrap();
-    let water = b
-        .add_material(Material::new(
-            "water",
-            Tait::new(1000.0, 10.0).unwrap(),
-            Newtonian::new(1e-3).unwrap(),
-        ))
-        .unwrap();
+    let water = add_water(&mut b, 10.0);
     b.fill_box("water", water, [-half, -half, 0.0], [half, half, depth])
         .unwrap();
-    let spin = b
-        .add_motion(
-            "spin",
-            RotationMotion::new(
-                Vector3::zeros(),
-                [0.0, 0.0, 1.0],
-                AngleLaw::Constant { rate: omega },
-            ),
-        )
-        .unwrap();
+    let spin = spin_about_z(&mut b, omega);
     for (name, lo, hi) in [
         ("floor", [-w, -w, -3.0 * dx], [w, w, 0.0]),
         ("left", [-w, -w, 0.0], [-half, w, top]),

@@ -14,8 +14,9 @@ use sph_kernels::WendlandC2;
 use sph_mpi::{run_ranks, Comm, Distributed, DistributedError, DistributedOptions};
 use sph_rheology::Newtonian;
 
-/// A water column 0.1 × 0.2 m against the left wall of a 0.4 m tank.
-fn dam_break_2d(dx: f64) -> Scene<2, Tait, Newtonian> {
+/// A water column 0.1 × 0.2 m against the left wall of a 0.4 m tank: the
+/// builder and the water's phase, for a wall to be added.
+fn column_tank_2d(dx: f64) -> (SceneBuilder<2, Tait, Newtonian>, usize) {
     let m = 4.0 * dx;
     let mut b = SceneBuilder::<2, Tait, Newtonian>::new(dx, [-m, -m], [0.4 + m, 0.3 + m]).unwrap();
     let c0 = 10.0 * (2.0 * 9.81 * 0.2f64).sqrt();
@@ -29,6 +30,12 @@ fn dam_break_2d(dx: f64) -> Scene<2, Tait, Newtonian> {
     b.fill_box("column", water, [0.0, 0.0], [0.1, 0.2]).unwrap();
     b.add_tank("tank", water, [0.0, 0.0], [0.4, 0.3], 3)
         .unwrap();
+    (b, water)
+}
+
+/// The column tank with a paddle.
+fn dam_break_2d(dx: f64) -> Scene<2, Tait, Newtonian> {
+    let (mut b, water) = column_tank_2d(dx);
     // A paddle that moves left across the tank (and across slab cuts).
     let paddle = b
         .add_motion("paddle", LinearMotion::new(0.0, Vector2::new(-0.5, 0.0)))
@@ -256,19 +263,7 @@ fn two_d_dam_break_on_1_2_and_3_ranks_gives_the_plain_solvers_bits() {
 /// The 2-D dam break with a flap: a wall box hinged at its foot that
 /// swings ±0.3 rad at 2 Hz (its ghost offsets turn with it under mDBC).
 fn flap_tank_2d(dx: f64) -> Scene<2, Tait, Newtonian> {
-    let m = 4.0 * dx;
-    let mut b = SceneBuilder::<2, Tait, Newtonian>::new(dx, [-m, -m], [0.4 + m, 0.3 + m]).unwrap();
-    let c0 = 10.0 * (2.0 * 9.81 * 0.2f64).sqrt();
-    let water = b
-        .add_material(Material::new(
-            "water",
-            Tait::new(1000.0, c0).unwrap(),
-            Newtonian::new(1e-3).unwrap(),
-        ))
-        .unwrap();
-    b.fill_box("column", water, [0.0, 0.0], [0.1, 0.2]).unwrap();
-    b.add_tank("tank", water, [0.0, 0.0], [0.4, 0.3], 3)
-        .unwrap();
+    let (mut b, water) = column_tank_2d(dx);
     let flap = b
         .add_motion(
             "flap",

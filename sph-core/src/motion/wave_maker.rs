@@ -148,6 +148,35 @@ fn signal(a1: f64, a2: f64, w: f64, ramp: f64, tau: f64) -> (f64, f64) {
     }
 }
 
+/// The paddle signal of a wave maker started at `start` (s) and ramped
+/// over `ramp_periods` periods, at `t` (s): at rest before the start.
+fn paddle_signal(
+    theory: &WaveMakerTheory,
+    start: f64,
+    ramp_periods: f64,
+    (a1, a2): (f64, f64),
+    t: f64,
+) -> (f64, f64) {
+    let tau = t - start;
+    if tau <= 0.0 {
+        return (0.0, 0.0);
+    }
+    let ramp = ramp_periods * theory.period;
+    signal(a1, a2, theory.angular_frequency(), ramp, tau)
+}
+
+/// The checks both paddles share: the wave, the start and the ramp.
+fn check_paddle(theory: &WaveMakerTheory, start: f64, ramp_periods: f64) -> Result<(), SceneError> {
+    theory.check()?;
+    check_finite("wave_maker.start", "finite (s)", [start])?;
+    require(
+        ramp_periods.is_finite() && ramp_periods >= 0.0,
+        "wave_maker.ramp_periods",
+        "finite and not negative",
+        ramp_periods,
+    )
+}
+
 /// A piston wave maker: a wall moving along `x` by `X(t)` (module doc) from
 /// `start_time` on.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -180,21 +209,16 @@ impl PistonWaveMaker {
 
     /// The paddle's displacement (m) and speed (m/s) at `t` (s).
     pub fn displacement(&self, t: f64) -> (f64, f64) {
-        let tau = t - self.start_time;
-        if tau <= 0.0 {
-            return (0.0, 0.0);
-        }
         let a2 = match self.order {
             WaveOrder::First => 0.0,
             WaveOrder::Second => self.theory.madsen_amplitude(),
         };
-        let ramp = self.ramp_periods * self.theory.period;
-        signal(
-            0.5 * self.stroke(),
-            a2,
-            self.theory.angular_frequency(),
-            ramp,
-            tau,
+        paddle_signal(
+            &self.theory,
+            self.start_time,
+            self.ramp_periods,
+            (0.5 * self.stroke(), a2),
+            t,
         )
     }
 }
@@ -214,14 +238,7 @@ impl<const D: usize> Motion<D> for PistonWaveMaker {
     }
 
     fn check(&self) -> Result<(), SceneError> {
-        self.theory.check()?;
-        check_finite("wave_maker.start", "finite (s)", [self.start_time])?;
-        require(
-            self.ramp_periods.is_finite() && self.ramp_periods >= 0.0,
-            "wave_maker.ramp_periods",
-            "finite and not negative",
-            self.ramp_periods,
-        )
+        check_paddle(&self.theory, self.start_time, self.ramp_periods)
     }
 }
 
@@ -259,13 +276,13 @@ impl<const D: usize> FlapWaveMaker<D> {
     /// The flap's angle (rad, positive with its top towards `+x`) and rate
     /// (rad/s) at `t` (s).
     pub fn angle(&self, t: f64) -> (f64, f64) {
-        let tau = t - self.start_time;
-        if tau <= 0.0 {
-            return (0.0, 0.0);
-        }
-        let ramp = self.ramp_periods * self.theory.period;
-        let w = self.theory.angular_frequency();
-        let (x, dx) = signal(0.5 * self.stroke(), 0.0, w, ramp, tau);
+        let (x, dx) = paddle_signal(
+            &self.theory,
+            self.start_time,
+            self.ramp_periods,
+            (0.5 * self.stroke(), 0.0),
+            t,
+        );
         let l = self.theory.depth;
         (x.atan2(l), dx * l / (l * l + x * x))
     }
@@ -299,14 +316,7 @@ impl<const D: usize> Motion<D> for FlapWaveMaker<D> {
     }
 
     fn check(&self) -> Result<(), SceneError> {
-        self.theory.check()?;
-        check_finite("wave_maker.hinge", "finite (m)", self.hinge.iter().copied())?;
-        check_finite("wave_maker.start", "finite (s)", [self.start_time])?;
-        require(
-            self.ramp_periods.is_finite() && self.ramp_periods >= 0.0,
-            "wave_maker.ramp_periods",
-            "finite and not negative",
-            self.ramp_periods,
-        )
+        check_paddle(&self.theory, self.start_time, self.ramp_periods)?;
+        check_finite("wave_maker.hinge", "finite (m)", self.hinge.iter().copied())
     }
 }

@@ -28,6 +28,19 @@ fn add_water<const D: usize>(b: &mut SceneBuilder<D, Tait, Newtonian>, c0: f64) 
     .unwrap()
 }
 
+/// Starts the scene's fluid in solid-body rotation `v = ω ẑ × x` (rad/s).
+fn start_rotating<const D: usize>(scene: &mut sph::core::Scene<D, Tait, Newtonian>, omega: f64) {
+    let p = &mut scene.particles;
+    for i in 0..p.len() {
+        if p.kind[i] == ParticleKind::Fluid {
+            let x = p.position[i];
+            p.velocity[i] = nalgebra::SVector::zeros();
+            p.velocity[i][0] = -omega * x[1];
+            p.velocity[i][1] = omega * x[0];
+        }
+    }
+}
+
 /// A turn about the z axis through the origin at `rate` (rad/s).
 fn spin_about_z<const D: usize>(b: &mut SceneBuilder<D, Tait, Newtonian>, rate: f64) -> usize {
     b.add_motion(
@@ -66,13 +79,7 @@ fn spinning_tank(boundary: BoundaryModel, threads: usize) -> Solver2 {
         b.add_moving_box(name, water, lo, hi, spin).unwrap();
     }
     let mut scene = b.build().unwrap();
-    let p = &mut scene.particles;
-    for i in 0..p.len() {
-        if p.kind[i] == ParticleKind::Fluid {
-            let x = p.position[i];
-            p.velocity[i] = Vector2::new(-OMEGA * x.y, OMEGA * x.x);
-        }
-    }
+    start_rotating(&mut scene, OMEGA);
     let config = SolverConfig {
         boundary,
         density_diffusion: Some(0.1),
@@ -537,13 +544,7 @@ fn a_tank_turning_about_its_vertical_axis_hollows_its_surface_into_the_paraboloi
         b.add_moving_box(name, water, lo, hi, spin).unwrap();
     }
     let mut scene = b.build().unwrap();
-    let p = &mut scene.particles;
-    for i in 0..p.len() {
-        if p.kind[i] == ParticleKind::Fluid {
-            let x = p.position[i];
-            p.velocity[i] = Vector3::new(-omega * x.y, omega * x.x, 0.0);
-        }
-    }
+    start_rotating(&mut scene, omega);
     let config = SolverConfig {
         boundary: BoundaryModel::Mdbc { slip: Slip::NoSlip },
         density_diffusion: Some(0.1),

@@ -5,7 +5,7 @@
 //! `motion/mod.rs`). Writes only the moving walls' velocities and ghosts.
 
 use super::Solver;
-use crate::motion::RigidStep;
+use crate::motion::{Pose, RigidStep};
 use crate::particles::{ParticleKind, Particles};
 use nalgebra::SVector;
 use sph_eos::Eos;
@@ -24,18 +24,25 @@ impl<K: Kernel<D>, E: Eos, R: Rheology, const D: usize> Solver<K, E, R, D> {
                 p.velocity[i] = poses[p.motion[i] as usize].velocity_at(&p.position[i]);
             }
         }
-        self.turn_ghosts(t);
+        self.turn_ghosts_to(&poses);
     }
 
     /// Under mDBC with a rotating motion, the ghost offsets of its particles
-    /// turned to their pose at `t`: `g(t) = R(t) g(0)`. Every particle in
-    /// storage is turned, halos included, so that under the distributed
-    /// driver a wall held by another domain turns as in one domain.
+    /// turned to their pose at `t`: `g(t) = R(t) g(0)`.
     pub(super) fn turn_ghosts(&mut self, t: f64) {
+        if !self.mdbc.ghost_rest.is_empty() {
+            let poses: Vec<_> = self.motions.iter().map(|m| m.pose(t)).collect();
+            self.turn_ghosts_to(&poses);
+        }
+    }
+
+    /// The ghost offsets turned to `poses` (one per motion). Every particle
+    /// in storage is turned, halos included, so that under the distributed
+    /// driver a wall held by another domain turns as in one domain.
+    fn turn_ghosts_to(&mut self, poses: &[Pose<D>]) {
         if self.mdbc.ghost_rest.is_empty() {
             return;
         }
-        let poses: Vec<_> = self.motions.iter().map(|m| m.pose(t)).collect();
         let p = &self.particles;
         for i in 0..p.len() {
             if p.kind[i] == ParticleKind::MovingWall {

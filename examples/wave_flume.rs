@@ -1,12 +1,15 @@
 //! A regular-wave flume: a piston or flap paddle driven by linear
 //! wave-maker theory (Biesel; Madsen's second order for `piston2`), a
 //! damping zone at the far end, level gauges at 0.5, 1 and 1.5 wavelengths.
-//! Reports each gauge's mean wave height and period against those asked for.
+//! Reports each gauge's mean wave height and period against those asked
+//! for, and the reflection coefficient (Goda & Suzuki's two gauges at 1 and
+//! 1.25 L) once the run is long enough for the reflected train to return.
 //!
 //! ```text
 //! cargo run --release --example wave_flume                      # piston, h/20, 12 s
 //! cargo run --release --example wave_flume -- --paddle flap --rows 30
-//! cargo run --release --example wave_flume -- --no-damping      # the end wall reflects
+//! cargo run --release --example wave_flume -- --t-end 20        # with the reflection coefficient
+//! cargo run --release --example wave_flume -- --no-damping --t-end 20   # the end wall reflects
 //! ```
 
 use clap::Parser;
@@ -37,6 +40,18 @@ struct Args {
     /// Artificial viscosity α (the flume's 0.01).
     #[arg(long, value_parser = non_negative)]
     alpha: Option<f64>,
+    /// The water's dynamic viscosity μ (Pa·s; the flume's 10⁻³).
+    #[arg(long, value_parser = positive)]
+    viscosity: Option<f64>,
+    /// Speed of sound over √(g h) (the flume's 10).
+    #[arg(long, value_parser = positive)]
+    sound_factor: Option<f64>,
+    /// Smoothing length over Δx (the flume's 1.5).
+    #[arg(long, value_parser = positive)]
+    smoothing_factor: Option<f64>,
+    /// Courant number (the solver's default).
+    #[arg(long, value_parser = positive)]
+    cfl: Option<f64>,
     /// δ-SPH coefficient (the flume's 0.1; 0 turns it off).
     #[arg(long, value_parser = non_negative)]
     delta: Option<f64>,
@@ -59,6 +74,9 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     let mut flume = WaveFlume::new(paddle);
     flume.rows = args.rows.unwrap_or(flume.rows);
     flume.height = args.height.unwrap_or(flume.height);
+    flume.viscosity = args.viscosity.unwrap_or(flume.viscosity);
+    flume.sound_factor = args.sound_factor.unwrap_or(flume.sound_factor);
+    flume.smoothing_factor = args.smoothing_factor.unwrap_or(flume.smoothing_factor);
     if args.no_damping {
         flume.damping_waves = 0.0;
     }
@@ -87,6 +105,9 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     if let Some(a) = args.alpha {
         config.artificial_viscosity = a;
     }
+    if let Some(c) = args.cfl {
+        config.cfl = c;
+    }
     if let Some(d) = args.delta {
         config.density_diffusion = (d > 0.0).then_some(d);
     }
@@ -110,6 +131,20 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
             }
             None => println!("gauge x = {x:.3} m: fewer than two waves in {t0:.2}–{t1:.2} s"),
         }
+    }
+    let (t0, t1) = flume.reflection_window(args.t_end);
+    match r.reflection(&flume, t0, t1)? {
+        Some(refl) => println!(
+            "reflection at {:.3} and {:.3} m over {t0:.2}–{t1:.2} s (Goda & Suzuki): incident 2a_I = {:.4} m, reflected 2a_R = {:.4} m, K_r = {:.3}",
+            flume.reflection_gauges()[0],
+            flume.reflection_gauges()[1],
+            2.0 * refl.incident,
+            2.0 * refl.reflected,
+            refl.coefficient()
+        ),
+        None => println!(
+            "reflection: the run ends before the train reflected at the end wall is back ({t0:.2} s; try --t-end 20)"
+        ),
     }
     println!(
         "summary: {}, wave-height error (largest gauge) {:.1} %",

@@ -60,11 +60,21 @@ const HALF: f64 = 0.1;
 
 /// A closed square tank of side 2 × 0.1 m, full of water, without gravity,
 /// turning about its centre at 2 rad/s, its water started in the same
-/// solid-body rotation `v = ω × r`; Δx = 1 cm, three wall layers.
+/// solid-body rotation `v = ω × r`; Δx = 1 cm, three wall layers, the
+/// walls moving boxes.
 fn spinning_tank(boundary: BoundaryModel, threads: usize) -> Solver2 {
+    spinning_tank_of(boundary, threads, None)
+}
+
+/// [`spinning_tank`] with its walls moving boxes (`None`) or moving
+/// polygons: rectangles `Some(k)` spacings thick, three layers inside their
+/// edges.
+fn spinning_tank_of(boundary: BoundaryModel, threads: usize, polygons: Option<f64>) -> Solver2 {
     let dx = 0.01;
-    let w = HALF + 3.0 * dx;
-    let mut b = SceneBuilder::<2, Tait, Newtonian>::new(dx, [-0.2, -0.2], [0.2, 0.2]).unwrap();
+    let w = HALF + polygons.unwrap_or(3.0) * dx;
+    // Room for the corners as they turn.
+    let d = (w * 2f64.sqrt() + 2.0 * dx).max(0.2);
+    let mut b = SceneBuilder::<2, Tait, Newtonian>::new(dx, [-d, -d], [d, d]).unwrap();
     b.gravity([0.0, 0.0]).unwrap();
     let water = add_water(&mut b, 5.0);
     b.fill_box("water", water, [-HALF, -HALF], [HALF, HALF])
@@ -76,7 +86,13 @@ fn spinning_tank(boundary: BoundaryModel, threads: usize) -> Solver2 {
         ("left", [-w, -HALF], [-HALF, HALF]),
         ("right", [HALF, -HALF], [w, HALF]),
     ] {
-        b.add_moving_box(name, water, lo, hi, spin).unwrap();
+        if polygons.is_some() {
+            let rectangle = [[lo[0], lo[1]], [hi[0], lo[1]], [hi[0], hi[1]], [lo[0], hi[1]]];
+            b.add_moving_polygon(name, water, &rectangle, 3, spin)
+                .unwrap();
+        } else {
+            b.add_moving_box(name, water, lo, hi, spin).unwrap();
+        }
     }
     let mut scene = b.build().unwrap();
     start_rotating(&mut scene, OMEGA);
@@ -141,6 +157,38 @@ fn a_spinning_tank_keeps_its_water_in_solid_body_rotation() {
             "{boundary:?}: a fluid particle {out} m past a wall face"
         );
     }
+}
+
+#[test]
+fn moving_polygons_turn_a_tank_as_moving_boxes_do() {
+    // The same four rectangles as moving polygons: on the same lattice, so
+    // DBC gives the boxes' bits. Under mDBC a polygon particle's ghost is
+    // its mirror image through the nearest point of the polygon's edge, so
+    // the rectangles are 6 Δx thick with three layers inside each edge:
+    // the layers next to the water then mirror through the face the water
+    // touches (in a rectangle 3 Δx thick the outer layer is nearer the
+    // outer face and mirrors away from the water). The ghosts turn with
+    // the walls and the water stays in solid-body rotation within the
+    // boxes' bounds.
+    let t = 0.5 * std::f64::consts::TAU / OMEGA;
+    let mut boxes = spinning_tank_of(BoundaryModel::Dbc, 2, None);
+    let mut polygons = spinning_tank_of(BoundaryModel::Dbc, 2, Some(3.0));
+    boxes.run_until(t, |_| {}).unwrap();
+    polygons.run_until(t, |_| {}).unwrap();
+    assert_eq!(boxes.particles().position, polygons.particles().position);
+    assert_eq!(boxes.particles().velocity, polygons.particles().velocity);
+    let mut s = spinning_tank_of(BoundaryModel::Mdbc { slip: Slip::NoSlip }, 2, Some(6.0));
+    s.run_until(t, |_| {}).unwrap();
+    let (rms, momentum, out) = rotation_errors(&s);
+    eprintln!(
+        "moving polygons, mDBC: velocity RMS {rms:.4} of ω R, angular momentum {momentum:.4} of the rigid one, outermost fluid {out:.5} m"
+    );
+    // Measured: 0.0151 and 0.9909 (the boxes: 0.0135 and 0.9908); with
+    // rectangles 3 Δx thick, 0.0222 and 0.9842, and a particle 0.3 mm
+    // past a face.
+    assert!(rms < 0.025, "velocity RMS {rms}");
+    assert!((momentum - 1.0).abs() < 0.015, "{momentum}");
+    assert!(out < 0.0, "a fluid particle {out} m past a wall face");
 }
 
 #[test]
@@ -345,6 +393,12 @@ t_end = 0.01
 }
 
 fn checked(motion: &str, solver: &str) -> Result<(), String> {
+    checked_text(&motion_file(motion, solver))
+}
+
+/// [`check`] of the scene file `text`, written beside the tables the
+/// motions read.
+fn checked_text(text: &str) -> Result<(), String> {
     let dir = std::env::temp_dir().join(format!("sph-motions-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     std::fs::write(
@@ -358,8 +412,7 @@ fn checked(motion: &str, solver: &str) -> Result<(), String> {
     )
     .unwrap();
     let path = dir.join("m.toml");
-    let f =
-        SceneFile::parse(&motion_file(motion, solver), &path, &[]).map_err(|e| e.to_string())?;
+    let f = SceneFile::parse(text, &path, &[]).map_err(|e| e.to_string())?;
     check(&f, &path).map(|_| ()).map_err(|e| e.to_string())
 }
 
@@ -383,6 +436,28 @@ fn every_motion_kind_of_the_scene_files_builds() {
         r#"damping = { axis = "x", start = 0.3, end = 0.4, rate = 10 }"#,
     )
     .unwrap();
+}
+
+#[test]
+fn a_moving_polygon_of_a_scene_file_builds_and_a_standing_one_refuses_a_motion() {
+    let text = motion_file(
+        r#"{ kind = "rotation", centre = [0, 0], angle_amplitude = 0.1, frequency = 1.0 }"#,
+        "boundary = \"mdbc\"",
+    );
+    let paddle = "kind = \"moving_box\"\nname = \"paddle\"\nmaterial = \"water\"\nmin = [-0.03, 0]\nmax = [0, 0.2]\n";
+    assert!(text.contains(paddle));
+    // A tapered flap: 6 cm thick at the bed, 2 cm at the top.
+    let wedge = |kind: &str| {
+        text.replace(
+            paddle,
+            &format!("kind = \"{kind}\"\nname = \"paddle\"\nmaterial = \"water\"\nvertices = [[-0.06, 0], [0, 0], [0, 0.2], [-0.02, 0.2]]\nlayers = 3\n"),
+        )
+    };
+    checked_text(&wedge("moving_polygon")).unwrap();
+    let e = checked_text(&wedge("wall_polygon")).unwrap_err();
+    assert!(e.contains("motion: not a key of kind \"wall_polygon\""), "{e}");
+    let e = checked_text(&wedge("moving_polygon").replace("motion = ", "# motion = ")).unwrap_err();
+    assert!(e.contains("motion: missing"), "{e}");
 }
 
 #[test]

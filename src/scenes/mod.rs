@@ -5,6 +5,7 @@ mod benchmarks;
 mod bingham_column;
 mod cost_case;
 mod dam_break_bed;
+mod driven_tanks;
 mod dsph_dambreak_3d;
 mod erosional_dam_break;
 mod granular_column;
@@ -13,12 +14,16 @@ mod lobovsky;
 mod spheric_test2;
 mod taylor_green;
 mod two_fluids;
+mod wave_analysis;
 mod wave_flume;
 
 pub use benchmarks::{Channel, ChannelDrive, HydrostaticTank, MartinMoyce, TwoLayerTank, G};
 pub use bingham_column::BinghamColumn;
 pub use cost_case::{CostCase, CostFeature, CostSample};
 pub use dam_break_bed::{BedKind, DamBreakBed};
+pub use driven_tanks::{
+    AcceleratedTank, ParaboloidRun, TankSolver2, TankSolver3, TiltRun, TurningTank,
+};
 pub use dsph_dambreak_3d::DsphDamBreak3d;
 pub use erosional_dam_break::{ErosionRecord, ErosionalDamBreak, Grains, Profiles};
 pub use granular_column::{ColumnSolver, Deposit, GranularColumn};
@@ -27,7 +32,10 @@ pub use lobovsky::Lobovsky;
 pub use spheric_test2::SphericTest2;
 pub use taylor_green::TaylorGreen;
 pub use two_fluids::{Contents, Difference, FluidGauges, GaugeTrace, Separation, TwoFluidsWall};
-pub use wave_flume::{wave_record, FlumeRun, FlumeSolver, Paddle, WaveFlume, WaveRecord};
+pub use wave_analysis::{
+    first_harmonic, goda_suzuki, wave_record, Reflection, SeparationError, WaveRecord,
+};
+pub use wave_flume::{FlumeRun, FlumeSolver, Paddle, WaveFlume};
 
 use crate::output::ColourBy;
 use crate::rheology::{Bingham, Newtonian, Rheology, RheologyError, Viscoplastic};

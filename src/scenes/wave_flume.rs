@@ -11,6 +11,7 @@ use crate::core::{
 use crate::eos::Tait;
 use crate::kernels::WendlandC2;
 use crate::rheology::Newtonian;
+use super::wave_analysis::{first_harmonic, goda_suzuki, Reflection, SeparationError};
 use nalgebra::Vector2;
 
 /// The solver of a [`WaveFlume`].
@@ -63,6 +64,12 @@ pub struct WaveFlume {
     pub ramp_periods: f64,
     /// The wall model.
     pub boundary: BoundaryModel,
+    /// The water's dynamic viscosity μ (Pa·s).
+    pub viscosity: f64,
+    /// Speed of sound over the shallow-water celerity, c0 / √(g h).
+    pub sound_factor: f64,
+    /// Smoothing length over the spacing, h / Δx.
+    pub smoothing_factor: f64,
 }
 
 /// Gravity (m/s²).
@@ -70,7 +77,7 @@ const G: f64 = 9.81;
 
 impl WaveFlume {
     /// The default flume: h = 0.3 m, H = 0.05 m, T = 1.2 s (a wavelength of
-    /// 1.63 m, kh = 1.16, H/L = 0.031), 4 wavelengths to the end wall of
+    /// 1.770 m, kh = 1.065, H/L = 0.028), 4 wavelengths to the end wall of
     /// which the last 1.5 damp, 20 particles over the depth.
     pub fn new(paddle: Paddle) -> Self {
         Self {
@@ -83,6 +90,9 @@ impl WaveFlume {
             rows: 20,
             ramp_periods: 2.0,
             boundary: BoundaryModel::Dbc,
+            viscosity: 1e-3,
+            sound_factor: 10.0,
+            smoothing_factor: 1.5,
         }
     }
 
@@ -106,9 +116,10 @@ impl WaveFlume {
         self.length() - self.damping_waves * self.theory().wavelength()
     }
 
-    /// Speed of sound c0 = 10 √(g h) (m/s).
+    /// Speed of sound c0 = [`sound_factor`](Self::sound_factor) √(g h)
+    /// (10 √(g h) by default, m/s).
     pub fn c0(&self) -> f64 {
-        10.0 * (G * self.depth).sqrt()
+        self.sound_factor * (G * self.depth).sqrt()
     }
 
     /// The level gauges (x, m): at 0.5, 1 and 1.5 wavelengths from the
@@ -122,7 +133,35 @@ impl WaveFlume {
             .collect()
     }
 
-    /// The scene (water, 1000 kg/m³, μ = 10⁻³ Pa·s).
+    /// The two gauges (x, m) that separate the incident and reflected waves
+    /// ([`goda_suzuki`]): at 1 and 1.25 wavelengths, a quarter wavelength
+    /// apart (the middle of Goda and Suzuki's range).
+    pub fn reflection_gauges(&self) -> [f64; 2] {
+        let l = self.theory().wavelength();
+        [l, 1.25 * l]
+    }
+
+    /// The window (s) over which the reflection is measured: from the time
+    /// the fully ramped train, reflected at the end wall, is back at the
+    /// first reflection gauge (the ramp, two periods, then travel at the
+    /// group velocity to the second gauge, to the end wall and back), to
+    /// `t_end`. Empty (`t0 = t_end`) when the run ends before.
+    pub fn reflection_window(&self, t_end: f64) -> (f64, f64) {
+        let [x1, x2] = self.reflection_gauges();
+        let (t_arrival, _) = self.steady_window(x2, f64::INFINITY);
+        let t0 = t_arrival + 2.0 * (self.length() - x1) / self.group_velocity();
+        (t0.min(t_end), t_end)
+    }
+
+    /// Group velocity c_g = c (1 + 2kh / sinh 2kh) / 2 (m/s).
+    pub fn group_velocity(&self) -> f64 {
+        let th = self.theory();
+        let kh = th.wavenumber() * self.depth;
+        let c = th.wavelength() / self.period;
+        0.5 * c * (1.0 + 2.0 * kh / (2.0 * kh).sinh())
+    }
+
+    /// The scene (water, 1000 kg/m³, of viscosity [`viscosity`](Self::viscosity)).
     pub fn build(&self) -> Result<Scene<2, Tait, Newtonian>, Box<dyn std::error::Error>> {
         let (dx, h, big_h) = (self.dx(), self.depth, self.height);
         let theory = self.theory();
@@ -142,7 +181,7 @@ impl WaveFlume {
         let water = b.add_material(Material::new(
             "water",
             Tait::new(1000.0, self.c0())?,
-            Newtonian::new(1e-3)?,
+            Newtonian::new(self.viscosity)?,
         ))?;
         b.fill_box("water", water, [0.0, 0.0], [l, h])?;
         // The bed from under the paddle's farthest back position to the end
@@ -186,12 +225,12 @@ impl WaveFlume {
         }
     }
 
-    /// The solver, h = 1.5 Δx.
+    /// The solver, h = [`smoothing_factor`](Self::smoothing_factor) Δx (1.5 Δx by default).
     pub fn solver(
         &self,
         threads: Option<usize>,
     ) -> Result<FlumeSolver, Box<dyn std::error::Error>> {
-        let kernel = WendlandC2::new(1.5 * self.dx())?;
+        let kernel = WendlandC2::new(self.smoothing_factor * self.dx())?;
         let config = SolverConfig {
             threads,
             ..self.config()
@@ -209,6 +248,31 @@ pub struct FlumeRun {
     pub gauges: Vec<f64>,
     /// The level series of each gauge, sampled every T/40.
     pub levels: Vec<Vec<(f64, f64)>>,
+    /// The level series of the two reflection gauges
+    /// ([`WaveFlume::reflection_gauges`]), sampled with the others.
+    pub reflection_levels: [Vec<(f64, f64)>; 2],
+}
+
+impl FlumeRun {
+    /// The incident and reflected waves at the reflection gauges over
+    /// `[t0, t1]` (s), by Goda and Suzuki's two-gauge separation of the
+    /// component at the paddle's frequency; `None` when the window holds
+    /// less than half a period.
+    pub fn reflection(
+        &self,
+        flume: &WaveFlume,
+        t0: f64,
+        t1: f64,
+    ) -> Result<Option<Reflection>, SeparationError> {
+        let th = flume.theory();
+        let omega = th.angular_frequency();
+        let [x1, x2] = flume.reflection_gauges();
+        let z = |s: &[(f64, f64)]| first_harmonic(s, omega, t0, t1);
+        match (z(&self.reflection_levels[0]), z(&self.reflection_levels[1])) {
+            (Some(z1), Some(z2)) => goda_suzuki(z1, z2, th.wavenumber(), x2 - x1).map(Some),
+            _ => Ok(None),
+        }
+    }
 }
 
 impl WaveFlume {
@@ -229,16 +293,21 @@ impl WaveFlume {
         t_end: f64,
         threads: Option<usize>,
     ) -> Result<FlumeRun, Box<dyn std::error::Error>> {
-        let kernel = WendlandC2::new(1.5 * self.dx())?;
+        let kernel = WendlandC2::new(self.smoothing_factor * self.dx())?;
         let config = SolverConfig { threads, ..config };
         let mut solver = Solver::new(self.build()?, kernel, config)?;
         let gauges = self.gauges();
         let mut levels = vec![Vec::new(); gauges.len()];
+        let pair = self.reflection_gauges();
+        let mut reflection_levels = [Vec::new(), Vec::new()];
         let every = self.period / 40.0;
         let mut next = 0.0;
         solver.run_until(t_end, |s| {
             if s.time() >= next {
                 for (series, &x) in levels.iter_mut().zip(&gauges) {
+                    series.push((s.time(), s.level_at(x)));
+                }
+                for (series, &x) in reflection_levels.iter_mut().zip(&pair) {
                     series.push((s.time(), s.level_at(x)));
                 }
                 next += every;
@@ -248,6 +317,7 @@ impl WaveFlume {
             solver,
             gauges,
             levels,
+            reflection_levels,
         })
     }
 
@@ -255,82 +325,7 @@ impl WaveFlume {
     /// of the front of the fully ramped train (the ramp, then travel at the
     /// group velocity, plus two periods) to `t_end`.
     pub fn steady_window(&self, x: f64, t_end: f64) -> (f64, f64) {
-        let th = self.theory();
-        let kh = th.wavenumber() * self.depth;
-        let c = th.wavelength() / self.period;
-        let cg = 0.5 * c * (1.0 + 2.0 * kh / (2.0 * kh).sinh());
-        let t0 = (self.ramp_periods + 2.0) * self.period + x / cg;
+        let t0 = (self.ramp_periods + 2.0) * self.period + x / self.group_velocity();
         (t0.min(t_end), t_end)
-    }
-}
-
-/// Zero-up-crossing statistics of a level series.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct WaveRecord {
-    /// Waves counted.
-    pub waves: usize,
-    /// Mean crest-to-trough height (m).
-    pub height: f64,
-    /// Mean period between up-crossings (s).
-    pub period: f64,
-}
-
-/// The zero-up-crossing waves of the level series `(t, η)` within
-/// `[t0, t1]` (s), about its mean over the window; `None` with fewer than
-/// two up-crossings.
-pub fn wave_record(series: &[(f64, f64)], t0: f64, t1: f64) -> Option<WaveRecord> {
-    let w: Vec<(f64, f64)> = series
-        .iter()
-        .copied()
-        .filter(|&(t, _)| t >= t0 && t <= t1)
-        .collect();
-    if w.len() < 3 {
-        return None;
-    }
-    let mean = w.iter().map(|p| p.1).sum::<f64>() / w.len() as f64;
-    // Up-crossings, by linear interpolation between samples.
-    let mut ups = Vec::new();
-    for (k, p) in w.windows(2).enumerate() {
-        let (a, b) = (p[0].1 - mean, p[1].1 - mean);
-        if a < 0.0 && b >= 0.0 {
-            let f = -a / (b - a);
-            ups.push((k, p[0].0 + f * (p[1].0 - p[0].0)));
-        }
-    }
-    if ups.len() < 2 {
-        return None;
-    }
-    let (mut height, mut period) = (0.0, 0.0);
-    for u in ups.windows(2) {
-        let seg = &w[u[0].0..=u[1].0 + 1];
-        let hi = seg.iter().map(|p| p.1).fold(f64::MIN, f64::max);
-        let lo = seg.iter().map(|p| p.1).fold(f64::MAX, f64::min);
-        height += hi - lo;
-        period += u[1].1 - u[0].1;
-    }
-    let n = ups.len() - 1;
-    Some(WaveRecord {
-        waves: n,
-        height: height / n as f64,
-        period: period / n as f64,
-    })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_sampled_sine_gives_its_height_and_period() {
-        let s: Vec<(f64, f64)> = (0..4000)
-            .map(|k| {
-                let t = k as f64 * 0.005;
-                (t, 0.3 + 0.02 * (std::f64::consts::TAU * t / 1.3).sin())
-            })
-            .collect();
-        let r = wave_record(&s, 2.0, 18.0).unwrap();
-        assert!(r.waves >= 11);
-        assert!((r.height - 0.04).abs() < 1e-4, "{r:?}");
-        assert!((r.period - 1.3).abs() < 1e-4, "{r:?}");
     }
 }

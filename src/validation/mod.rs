@@ -129,11 +129,11 @@ struct Case {
     rows: Vec<Row>,
 }
 
-fn row<K: Kernel<2>, R: Rheology>(
+fn row<K: Kernel<D>, R: Rheology, const D: usize>(
     case: &'static str,
     variant: &str,
     resolution: String,
-    s: &Solver<K, Tait, R, 2>,
+    s: &Solver<K, Tait, R, D>,
     error: f64,
 ) -> Row {
     let m = s.summary();
@@ -186,7 +186,7 @@ fn order(rows: &[&Row]) -> Option<f64> {
 }
 
 /// The case names, in the report's order (for [`ValidationOptions::only`]).
-pub const CASES: [&str; 13] = [
+pub const CASES: [&str; 14] = [
     "hydrostatic",
     "poiseuille",
     "couette",
@@ -199,6 +199,7 @@ pub const CASES: [&str; 13] = [
     "granular_collapse",
     "taylor_green",
     "wave_flume",
+    "driven_tanks",
     "stability",
 ];
 
@@ -278,7 +279,10 @@ fn cases_and_files(
         cases.push(taylor_green::taylor_green(q, &mut notes)?);
     }
     if want("wave_flume") {
-        cases.push(wave_flume::wave_flume(q, &mut notes)?);
+        cases.extend(wave_flume::wave_flume(q, &mut notes)?);
+    }
+    if want("driven_tanks") {
+        cases.extend(wave_flume::driven_tanks(q, &mut notes)?);
     }
 
     let mut csv = String::from(

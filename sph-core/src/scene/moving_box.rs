@@ -1,5 +1,6 @@
 //! Moving boxes: boundary particles following a prescribed motion (a
-//! gate), through the shared rules of `placement`.
+//! gate), through the shared rules of `placement`. Moving polygons are in
+//! `polygons`.
 
 use super::SceneBuilder;
 use crate::error::SceneError;
@@ -19,6 +20,13 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
         hi: [f64; D],
         motion: usize,
     ) -> Result<usize, SceneError> {
+        self.check_motion(motion)?;
+        self.add_particles(name, phase, lo, hi, ParticleKind::MovingWall, motion as u16)
+    }
+
+    /// Refuses a motion index that [`add_motion`](Self::add_motion) did not
+    /// return.
+    pub(super) fn check_motion(&self, motion: usize) -> Result<(), SceneError> {
         if motion >= self.motions.len() {
             return Err(SceneError::InvalidParameter {
                 name: "motion index",
@@ -26,6 +34,6 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
                 value: motion as f64,
             });
         }
-        self.add_particles(name, phase, lo, hi, ParticleKind::MovingWall, motion as u16)
+        Ok(())
     }
 }

@@ -91,7 +91,7 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
     ) -> Result<usize, SceneError> {
         let (poly, pts, ph) = self.polygon_points(name, phase, vertices, f64::INFINITY)?;
         let rm = self.particle_mass(phase)?;
-        self.push_polygon(name, poly, &pts, rm, ph, false);
+        self.push_polygon(name, poly, &pts, rm, ph, ParticleKind::Fluid, NO_MOTION);
         Ok(pts.len())
     }
 
@@ -111,10 +111,42 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
         let depth = layers as f64 * self.spacing;
         let (poly, pts, ph) = self.polygon_points(name, phase, vertices, depth)?;
         let rm = self.particle_mass(phase)?;
-        self.push_polygon(name, poly, &pts, rm, ph, true);
+        self.push_polygon(name, poly, &pts, rm, ph, ParticleKind::Wall, NO_MOTION);
         Ok(pts.len())
     }
 
+    /// 2-D: a solid polygon of `layers` wall layers, as
+    /// [`add_wall_polygon`](Self::add_wall_polygon), whose particles follow
+    /// `motion` (an index from [`add_motion`](Self::add_motion)): a gate of
+    /// any shape, a wedge, a paddle with a profile. Its mDBC ghost nodes
+    /// are the mirror images through the polygon's boundary as built, and
+    /// turn with the motion as every moving wall's do.
+    pub fn add_moving_polygon(
+        &mut self,
+        name: &str,
+        phase: PhaseId,
+        vertices: &[[f64; 2]],
+        layers: usize,
+        motion: usize,
+    ) -> Result<usize, SceneError> {
+        self.check_motion(motion)?;
+        Self::check_layers(layers)?;
+        let depth = layers as f64 * self.spacing;
+        let (poly, pts, ph) = self.polygon_points(name, phase, vertices, depth)?;
+        let rm = self.particle_mass(phase)?;
+        self.push_polygon(
+            name,
+            poly,
+            &pts,
+            rm,
+            ph,
+            ParticleKind::MovingWall,
+            motion as u16,
+        );
+        Ok(pts.len())
+    }
+
+    #[allow(clippy::too_many_arguments)]
     fn push_polygon(
         &mut self,
         name: &str,
@@ -122,18 +154,18 @@ impl<const D: usize, E: Eos, R: Rheology> SceneBuilder<D, E, R> {
         pts: &[SVector<f64, D>],
         (rho0, mass): (f64, f64),
         ph: u8,
-        wall: bool,
+        kind: ParticleKind,
+        motion: u16,
     ) {
         let first = self.particles.len();
-        let kind = if wall {
-            ParticleKind::Wall
-        } else {
-            ParticleKind::Fluid
-        };
         for p in pts {
-            self.particles.push(*p, rho0, mass, ph, kind, NO_MOTION);
+            self.particles.push(*p, rho0, mass, ph, kind, motion);
         }
-        self.polygons
-            .push((poly, first..first + pts.len(), wall, name.to_string()));
+        self.polygons.push((
+            poly,
+            first..first + pts.len(),
+            !kind.is_fluid(),
+            name.to_string(),
+        ));
     }
 }

@@ -1,6 +1,7 @@
 //! `[[geometry]]`: each item of the file added to the scene, one file per
 //! kind of item (`boxes`: `fluid_box` and `wall_box`, `tank`,
-//! `moving_box`, `polygons`: `fluid_polygon` and `wall_polygon`), all
+//! `moving_box`, `polygons`: `fluid_polygon`, `wall_polygon` and
+//! `moving_polygon`), all
 //! dispatched from [`add_item`](Case::add_item). A new kind of item is a
 //! new file here and an arm of the dispatch. Uses `case`.
 
@@ -125,7 +126,7 @@ impl<'c, 'a> Item<'c, 'a> {
             "tank" => self.add_tank(b, lo, hi),
             "moving_box" => self.add_moving_box(b, lo, hi),
             o => Err(self.err(format!(
-                "{}.kind must be \"fluid_box\", \"wall_box\", \"tank\", \"moving_box\", \"fluid_polygon\" or \"wall_polygon\", got {o:?}",
+                "{}.kind must be \"fluid_box\", \"wall_box\", \"tank\", \"moving_box\", \"fluid_polygon\", \"wall_polygon\" or \"moving_polygon\", got {o:?}",
                 self.key
             ))),
         }

@@ -1,6 +1,7 @@
-//! `kind = "fluid_polygon"` and `kind = "wall_polygon"` (2-D): a polygon
-//! of `vertices` filled with fluid, or `layers` wall layers inside its
-//! edges.
+//! `kind = "fluid_polygon"`, `kind = "wall_polygon"` and
+//! `kind = "moving_polygon"` (2-D): a polygon of `vertices` filled with
+//! fluid, or `layers` wall layers inside its edges, standing or following
+//! its `motion` (any kind of `motion.rs`).
 
 use super::Item;
 use super::SceneFileError;
@@ -17,8 +18,10 @@ impl Item<'_, '_> {
         let (g, key) = (self.spec, &self.key);
         self.only("min", g.min.is_some())?;
         self.only("max", g.max.is_some())?;
-        self.only("motion", g.motion.is_some())?;
         let vertices = self.vertices()?;
+        if g.kind != "moving_polygon" {
+            self.only("motion", g.motion.is_some())?;
+        }
         let r = match g.kind.as_str() {
             "fluid_polygon" => {
                 self.only("layers", g.layers.is_some())?;
@@ -28,9 +31,21 @@ impl Item<'_, '_> {
                 let layers = self.layers("wall layers inside the edges")?;
                 b.add_wall_polygon(&g.name, self.phase, &vertices, layers)
             }
+            "moving_polygon" => {
+                let layers = self.layers("wall layers inside the edges")?;
+                let m = g
+                    .motion
+                    .as_ref()
+                    .ok_or_else(|| self.err(format!("{key}.motion: missing")))?;
+                let motion = self.motion::<D>(m, b.gravity_vector().norm())?;
+                let id = b
+                    .add_shared_motion(&g.name, motion)
+                    .map_err(|e| self.err(format!("{key}.motion: {e}")))?;
+                b.add_moving_polygon(&g.name, self.phase, &vertices, layers, id)
+            }
             o => {
                 return Err(self.err(format!(
-                    "{key}.kind must be \"fluid_polygon\" or \"wall_polygon\", got {o:?}"
+                    "{key}.kind must be \"fluid_polygon\", \"wall_polygon\" or \"moving_polygon\", got {o:?}"
                 )))
             }
         };

@@ -7,6 +7,7 @@
 //! ```text
 //! cargo run --release --example driven_tanks                          # accelerated, h/15
 //! cargo run --release --example driven_tanks -- --tank turning --rows 15
+//! cargo run --release --example driven_tanks -- --tank turning --flat-start --omega 6 --t-end 2
 //! ```
 
 use clap::Parser;
@@ -25,6 +26,12 @@ struct Args {
     /// The turning rate ω (rad/s) [8].
     #[arg(long, value_parser = positive)]
     omega: Option<f64>,
+    /// The turning tank's water starts flat (not in the paraboloid).
+    #[arg(long)]
+    flat_start: bool,
+    /// End time of the turning tank (s) [1].
+    #[arg(long, value_parser = positive)]
+    t_end: Option<f64>,
     /// Swap the wall model: mDBC for the accelerated tank, DBC for the
     /// turning one.
     #[arg(long)]
@@ -65,6 +72,8 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
             let mut tank = TurningTank::new();
             tank.rows = args.rows.unwrap_or(tank.rows);
             tank.omega = args.omega.unwrap_or(tank.omega);
+            tank.t_end = args.t_end.unwrap_or(tank.t_end);
+            tank.paraboloid_start = !args.flat_start;
             if args.other_walls {
                 tank.boundary = BoundaryModel::Dbc;
             }
@@ -78,10 +87,11 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
                 );
             }
             println!(
-                "turning tank, Δx = {:.4} m, ω = {} rad/s, {:?}: fitted c = {c:.4} 1/m against ω²/(2g) = {want:.4} 1/m",
+                "turning tank, Δx = {:.4} m, ω = {} rad/s, {:?}, started {}: fitted c = {c:.4} 1/m against ω²/(2g) = {want:.4} 1/m",
                 tank.dx(),
                 tank.omega,
-                tank.boundary
+                tank.boundary,
+                if tank.paraboloid_start { "in the paraboloid" } else { "flat" }
             );
             println!(
                 "summary: {}, paraboloid error {:+.2} %",

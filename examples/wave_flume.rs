@@ -14,7 +14,7 @@
 
 use clap::Parser;
 use sph::cli::{non_negative, positive, positive_count};
-use sph::core::{BoundaryModel, Slip};
+use sph::core::{BoundaryModel, GradientCorrection, Shifting, Slip};
 use sph::scenes::{wave_record, Paddle, WaveFlume};
 
 #[derive(Parser)]
@@ -52,6 +52,12 @@ struct Args {
     /// Courant number (the solver's default).
     #[arg(long, value_parser = positive)]
     cfl: Option<f64>,
+    /// Kernel-gradient correction of the pressure term (its defaults).
+    #[arg(long)]
+    kgc: bool,
+    /// Fickian particle shifting (its defaults).
+    #[arg(long)]
+    shifting: bool,
     /// δ-SPH coefficient (the flume's 0.1; 0 turns it off).
     #[arg(long, value_parser = non_negative)]
     delta: Option<f64>,
@@ -107,6 +113,12 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     }
     if let Some(c) = args.cfl {
         config.cfl = c;
+    }
+    if args.kgc {
+        config.gradient_correction = Some(GradientCorrection::default());
+    }
+    if args.shifting {
+        config.shifting = Some(Shifting::default());
     }
     if let Some(d) = args.delta {
         config.density_diffusion = (d > 0.0).then_some(d);

@@ -6,14 +6,14 @@
 
 use nalgebra::Vector2;
 use sph::core::{
-    AcceleratedMotion, AngleLaw, BoundaryModel, Material, Motion, ParticleKind, RotationMotion,
-    SceneBuilder, Slip, Solver, SolverConfig,
+    AngleLaw, BoundaryModel, Material, Motion, ParticleKind, RotationMotion, SceneBuilder, Slip,
+    Solver, SolverConfig,
 };
 use sph::eos::Tait;
 use sph::kernels::WendlandC2;
 use sph::rheology::Newtonian;
 use sph::scene_file::{check, SceneFile};
-use sph::scenes::{wave_record, Paddle, WaveFlume};
+use sph::scenes::{wave_record, AcceleratedTank, Paddle, WaveFlume};
 use std::path::Path;
 
 type Solver2 = Solver<WendlandC2<2>, Tait, Newtonian, 2>;
@@ -87,7 +87,12 @@ fn spinning_tank_of(boundary: BoundaryModel, threads: usize, polygons: Option<f6
         ("right", [HALF, -HALF], [w, HALF]),
     ] {
         if polygons.is_some() {
-            let rectangle = [[lo[0], lo[1]], [hi[0], lo[1]], [hi[0], hi[1]], [lo[0], hi[1]]];
+            let rectangle = [
+                [lo[0], lo[1]],
+                [hi[0], lo[1]],
+                [hi[0], hi[1]],
+                [lo[0], hi[1]],
+            ];
             b.add_moving_polygon(name, water, &rectangle, 3, spin)
                 .unwrap();
         } else {
@@ -244,57 +249,25 @@ fn a_rotating_wall_gives_the_same_bits_on_any_thread_count_and_across_a_checkpoi
 
 #[test]
 fn a_tank_under_constant_acceleration_tilts_its_surface_to_a_over_g() {
-    // A 0.5 m tank with 0.15 m of water pushed along +x; the acceleration
-    // 0.2 g is reached over 1 s (about one sloshing period, 0.94 s), then
+    // `AcceleratedTank`: 0.5 m of water 0.15 m deep pushed along +x at
+    // 0.2 g, reached over 1 s (about one sloshing period, 0.93 s), then
     // held. In the tank's frame the surface is a plane of slope −a/g
     // (water piles up at the back); the sloshing the ramp leaves is
-    // averaged out over one period.
-    let (dx, len, depth, a): (f64, f64, f64, f64) = (0.01, 0.5, 0.15, 0.2 * 9.81);
-    let mut b = SceneBuilder::<2, Tait, Newtonian>::new(dx, [-0.05, -0.05], [7.0, 0.4]).unwrap();
-    let water = add_water(&mut b, 10.0 * (9.81 * depth).sqrt());
-    b.fill_box("water", water, [0.0, 0.0], [len, depth])
-        .unwrap();
-    let push = b
-        .add_motion("push", AcceleratedMotion::new(Vector2::new(a, 0.0), 1.0))
-        .unwrap();
-    let w = 3.0 * dx;
-    for (name, lo, hi) in [
-        ("floor", [-w, -w], [len + w, 0.0]),
-        ("back", [-w, 0.0], [0.0, 0.35]),
-        ("front", [len, 0.0], [len + w, 0.35]),
-    ] {
-        b.add_moving_box(name, water, lo, hi, push).unwrap();
-    }
-    let config = SolverConfig {
-        density_diffusion: Some(0.1),
-        threads: Some(2),
-        ..SolverConfig::default()
-    };
-    let mut s = Solver::new(
-        b.build().unwrap(),
-        WendlandC2::new(1.5 * dx).unwrap(),
-        config,
-    )
-    .unwrap();
-    let motion = s.motions().0[0].clone();
-    let (probe_back, probe_front) = (0.1 * len, 0.9 * len);
-    let mut slopes = Vec::new();
-    s.run_until(2.94, |s| {
-        if s.time() >= 2.0 && s.steps() % 20 == 0 {
-            let shift = motion.pose(s.time()).offset.x;
-            let back = s.level_at(shift + probe_back);
-            let front = s.level_at(shift + probe_front);
-            slopes.push((back - front) / (probe_front - probe_back));
-        }
-    })
-    .unwrap();
-    let slope = slopes.iter().sum::<f64>() / slopes.len() as f64;
+    // averaged out over one period from 2 s.
+    let tank = AcceleratedTank::new();
+    let r = tank.run(Some(2)).unwrap();
+    let slope = r.mean_slope();
     eprintln!(
-        "mean surface slope {slope:.4} against a/g = 0.2 ({:+.1} %), over {} samples",
-        100.0 * (slope / 0.2 - 1.0),
-        slopes.len()
+        "mean surface slope {slope:.4} against a/g = {:.4} ({:+.1} %), over {} samples",
+        tank.expected_slope(),
+        100.0 * (slope / tank.expected_slope() - 1.0),
+        r.slopes.len()
     );
-    assert!((slope / 0.2 - 1.0).abs() < 0.1, "slope {slope}");
+    // Measured: 0.2014 (+0.7 %) at h/15.
+    assert!(
+        (slope / tank.expected_slope() - 1.0).abs() < 0.02,
+        "slope {slope}"
+    );
 }
 
 /// A short piston flume at 10 particles over the depth: 3 wavelengths, the
@@ -455,7 +428,10 @@ fn a_moving_polygon_of_a_scene_file_builds_and_a_standing_one_refuses_a_motion()
     };
     checked_text(&wedge("moving_polygon")).unwrap();
     let e = checked_text(&wedge("wall_polygon")).unwrap_err();
-    assert!(e.contains("motion: not a key of kind \"wall_polygon\""), "{e}");
+    assert!(
+        e.contains("motion: not a key of kind \"wall_polygon\""),
+        "{e}"
+    );
     let e = checked_text(&wedge("moving_polygon").replace("motion = ", "# motion = ")).unwrap_err();
     assert!(e.contains("motion: missing"), "{e}");
 }

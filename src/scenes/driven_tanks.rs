@@ -5,9 +5,13 @@
 //!   `a`, reached over a half-cosine ramp; once the sloshing is averaged
 //!   out the surface is the plane of slope `tan θ = a/g`, high at the back.
 //! - [`TurningTank`] (3-D): a square tank turning about its vertical axis
-//!   at `ω`, its water started in the same solid-body rotation with a flat
-//!   surface; the surface settles about the paraboloid
-//!   `z = z0 + ω² r² / (2g)`.
+//!   at `ω`, its water in the same solid-body rotation; in equilibrium the
+//!   surface is the paraboloid `z = z0 + ω² r² / (2g)`. The water starts
+//!   either in that equilibrium (the lattice's columns filled to the
+//!   paraboloid, hydrostatic densities per column): the run measures that
+//!   the turning walls hold it; or flat: the surface then oscillates about
+//!   the paraboloid, and the run's mean approaches it only as the
+//!   oscillation averages out.
 
 use crate::core::{
     AcceleratedMotion, AngleLaw, BoundaryModel, Material, Motion, ParticleKind, RotationMotion,
@@ -128,7 +132,10 @@ impl AcceleratedTank {
 
     /// The solver: c0 = 10 √(g depth), h = 1.5 Δx. The domain reaches as
     /// far along +x as the tank travels by the window's end.
-    pub fn solver(&self, threads: Option<usize>) -> Result<TankSolver2, Box<dyn std::error::Error>> {
+    pub fn solver(
+        &self,
+        threads: Option<usize>,
+    ) -> Result<TankSolver2, Box<dyn std::error::Error>> {
         let dx = self.dx();
         let w = 3.0 * dx;
         let motion = AcceleratedMotion::new(Vector2::new(self.acceleration, 0.0), self.ramp);
@@ -144,12 +151,20 @@ impl AcceleratedTank {
         for (name, lo, hi) in [
             ("floor", [-w, -w], [self.length + w, 0.0]),
             ("back wall", [-w, 0.0], [0.0, self.height]),
-            ("front wall", [self.length, 0.0], [self.length + w, self.height]),
+            (
+                "front wall",
+                [self.length, 0.0],
+                [self.length + w, self.height],
+            ),
         ] {
             b.add_moving_box(name, water, lo, hi, push)?;
         }
         let kernel = WendlandC2::new(1.5 * dx)?;
-        Ok(Solver::new(b.build()?, kernel, config(self.boundary, threads))?)
+        Ok(Solver::new(
+            b.build()?,
+            kernel,
+            config(self.boundary, threads),
+        )?)
     }
 
     /// Runs to the window's end, sampling the slope every 5 ms inside it.
@@ -163,8 +178,7 @@ impl AcceleratedTank {
         solver.run_until(t1, |s| {
             if s.time() >= next {
                 let shift = motion.pose(s.time()).offset.x;
-                let slope =
-                    (s.level_at(shift + back) - s.level_at(shift + front)) / (front - back);
+                let slope = (s.level_at(shift + back) - s.level_at(shift + front)) / (front - back);
                 slopes.push((s.time(), slope));
                 next += 0.005;
             }
@@ -201,6 +215,8 @@ pub struct TurningTank {
     pub t_end: f64,
     /// Start of the averaging window (s).
     pub start: f64,
+    /// The water starts with the paraboloid's surface (`true`) or flat.
+    pub paraboloid_start: bool,
 }
 
 /// A finished [`TurningTank`] run.
@@ -215,10 +231,10 @@ pub struct ParaboloidRun {
 }
 
 impl TurningTank {
-    /// A 0.2 m square tank with 0.1 m of water turning at 8 rad/s (the
-    /// paraboloid rises 20.9 mm from the axis to r = 0.08 m), 10 particles
-    /// over the depth, mDBC (its ghosts turn with the walls), averaged
-    /// over 0.5–2 s.
+    /// A 0.2 m square tank with 0.1 m of water on average turning at
+    /// 8 rad/s (the paraboloid rises 20.9 mm from the axis to r = 0.08 m),
+    /// 10 particles over the depth, mDBC (its ghosts turn with the walls),
+    /// started in equilibrium and averaged over 0.25–1 s.
     pub fn new() -> Self {
         Self {
             half: 0.1,
@@ -226,11 +242,10 @@ impl TurningTank {
             height: 0.2,
             omega: 8.0,
             rows: 10,
-            boundary: BoundaryModel::Mdbc {
-                slip: Slip::NoSlip,
-            },
-            t_end: 2.0,
-            start: 0.5,
+            boundary: BoundaryModel::Mdbc { slip: Slip::NoSlip },
+            t_end: 1.0,
+            start: 0.25,
+            paraboloid_start: true,
         }
     }
 
@@ -251,7 +266,10 @@ impl TurningTank {
 
     /// The solver: c0 = 10 max(√(g depth), ω √2 half) (the corners' speed
     /// counts), h = 1.5 Δx.
-    pub fn solver(&self, threads: Option<usize>) -> Result<TankSolver3, Box<dyn std::error::Error>> {
+    pub fn solver(
+        &self,
+        threads: Option<usize>,
+    ) -> Result<TankSolver3, Box<dyn std::error::Error>> {
         let dx = self.dx();
         let w = self.half + 3.0 * dx;
         let (half, top) = (self.half, self.height);
@@ -263,7 +281,30 @@ impl TurningTank {
         )?;
         let c0 = 10.0 * (G * self.depth).sqrt().max(self.omega * half * 2f64.sqrt());
         let water = water(&mut b, c0)?;
-        b.fill_box("water", water, [-half, -half, 0.0], [half, half, self.depth])?;
+        if self.paraboloid_start {
+            // Each lattice column filled to the paraboloid of the same
+            // volume, z0 = depth − c ⟨r²⟩ with ⟨r²⟩ = 2 half²/3 over the
+            // square, rounded to whole particles.
+            let c = self.expected_curvature();
+            let z0 = self.depth - c * 2.0 * half * half / 3.0;
+            let n = (2.0 * half / dx).round() as usize;
+            for i in 0..n {
+                for j in 0..n {
+                    let (x, y) = (-half + i as f64 * dx, -half + j as f64 * dx);
+                    let (xc, yc) = (x + 0.5 * dx, y + 0.5 * dx);
+                    let level = z0 + c * (xc * xc + yc * yc);
+                    let top = (level / dx).round().max(1.0) * dx;
+                    b.fill_box("water", water, [x, y, 0.0], [x + dx, y + dx, top])?;
+                }
+            }
+        } else {
+            b.fill_box(
+                "water",
+                water,
+                [-half, -half, 0.0],
+                [half, half, self.depth],
+            )?;
+        }
         let spin = b.add_motion(
             "spin",
             RotationMotion::new(

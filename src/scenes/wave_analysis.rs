@@ -74,12 +74,7 @@ pub fn wave_record(series: &[(f64, f64)], t0: f64, t1: f64) -> Option<WaveRecord
 /// `η̄ + A cos ωt + B sin ωt` with `Z = A − iB`, so `|Z|` is the amplitude.
 /// `None` when the window holds fewer than half a period of samples or
 /// the fit is singular.
-pub fn first_harmonic(
-    series: &[(f64, f64)],
-    omega: f64,
-    t0: f64,
-    t1: f64,
-) -> Option<Complex<f64>> {
+pub fn first_harmonic(series: &[(f64, f64)], omega: f64, t0: f64, t1: f64) -> Option<Complex<f64>> {
     let w = window(series, t0, t1);
     let span = w.last()?.0 - w.first()?.0;
     if w.len() < 4 || omega * span < std::f64::consts::PI {
@@ -205,8 +200,9 @@ mod tests {
         let k = TAU / 1.77;
         for &(a_r, phi) in &[(0.0, 0.0), (0.005, 0.7), (0.0125, -2.1)] {
             for &(x1, dl) in &[(1.77, 0.4425), (0.885, 0.3), (2.0, 0.7)] {
-                let z1 = first_harmonic(&partial_standing(0.025, a_r, phi, x1), TAU / 1.2, 0.0, 12.0)
-                    .unwrap();
+                let z1 =
+                    first_harmonic(&partial_standing(0.025, a_r, phi, x1), TAU / 1.2, 0.0, 12.0)
+                        .unwrap();
                 let z2 = first_harmonic(
                     &partial_standing(0.025, a_r, phi, x1 + dl),
                     TAU / 1.2,

@@ -4,6 +4,7 @@
 //! end takes them out, and level gauges along the flume measure them
 //! against the height asked for.
 
+use super::wave_analysis::{first_harmonic, goda_suzuki, Reflection, SeparationError};
 use crate::core::{
     BoundaryModel, DampingZone, FlapWaveMaker, Material, PistonWaveMaker, Scene, SceneBuilder,
     Solver, SolverConfig, WaveMakerTheory, WaveOrder,
@@ -11,7 +12,6 @@ use crate::core::{
 use crate::eos::Tait;
 use crate::kernels::WendlandC2;
 use crate::rheology::Newtonian;
-use super::wave_analysis::{first_harmonic, goda_suzuki, Reflection, SeparationError};
 use nalgebra::Vector2;
 
 /// The solver of a [`WaveFlume`].

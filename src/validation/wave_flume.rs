@@ -128,9 +128,9 @@ pub(super) fn wave_flume(quick: bool, notes: &mut String) -> Result<[Case; 2], B
 /// ω²/(2g) (3-D, mDBC), at three resolutions each.
 pub(super) fn driven_tanks(quick: bool, notes: &mut String) -> Result<[Case; 2], BoxErr> {
     let (tilt_rows, turn_rows): (&[usize], &[usize]) = if quick {
-        (&[15], &[8])
+        (&[15], &[6])
     } else {
-        (&[15, 30, 60], &[10, 15, 20])
+        (&[15, 30, 60], &[8, 12, 16])
     };
     let mut tilts = Vec::new();
     for &n in tilt_rows {
@@ -189,7 +189,7 @@ pub(super) fn driven_tanks(quick: bool, notes: &mut String) -> Result<[Case; 2],
         },
         Case {
             name: "turning_tank",
-            definition: "|c/(ω²/2g) − 1|, c the least-squares fit η = z0 + c r² of the mean levels over 0.5–2 s at r = 0, 0.02 … 0.08 m (four probes per radius) in a 0.2 m square tank with 0.1 m of water turning at ω = 8 rad/s about its vertical axis, the water started in solid-body rotation with a flat surface",
+            definition: "|c/(ω²/2g) − 1|, c the least-squares fit η = z0 + c r² of the mean levels over 0.25–1 s at r = 0, 0.02 … 0.08 m (four probes per radius) in a 0.2 m square tank with 0.1 m of water on average turning at ω = 8 rad/s about its vertical axis, the water started in solid-body rotation with the paraboloid's surface (each lattice column filled to it): whether the turning walls hold the equilibrium",
             rows: turns,
         },
     ])

@@ -7,7 +7,9 @@
 //! `--kgc`: the kernel-gradient-corrected pressure term
 //! (`GradientCorrection`, thresholds `--kgc-lo`, `--kgc-hi`).
 
+use clap::Parser;
 use nalgebra::Vector2;
+use sph::cli::{non_negative, positive, positive_count};
 use sph::core::{
     BoundaryModel, DiffusionHydrostatic, GradientCorrection, Material, ParticleMass, SceneBuilder,
     Slip, Solver, SolverConfig,
@@ -17,28 +19,65 @@ use sph::kernels::{Kernel, WendlandC2};
 use sph::rheology::Newtonian;
 use sph::scenes::{HydrostaticTank, G};
 
-fn arg(name: &str, default: f64) -> f64 {
-    let a: Vec<String> = std::env::args().collect();
-    a.iter()
-        .position(|s| s == name)
-        .and_then(|i| a.get(i + 1))
-        .map(|v| v.parse().expect(name))
-        .unwrap_or(default)
+#[derive(Parser)]
+struct Args {
+    /// Particles over the depth.
+    #[arg(long, default_value_t = 40, value_parser = positive_count)]
+    n: usize,
+    /// End time (s).
+    #[arg(long, default_value_t = 2.0, value_parser = positive)]
+    t_end: f64,
+    /// δ-SPH coefficient (0: off).
+    #[arg(long, default_value_t = 0.1, value_parser = non_negative)]
+    delta: f64,
+    /// Artificial viscosity α.
+    #[arg(long, default_value_t = 0.02, value_parser = non_negative)]
+    av: f64,
+    /// mDBC walls (no-slip) instead of DBC.
+    #[arg(long)]
+    mdbc: bool,
+    /// δ-SPH's linear hydrostatic part instead of the local one.
+    #[arg(long)]
+    linear_delta: bool,
+    /// Worker threads.
+    #[arg(long, default_value_t = 1, value_parser = positive_count)]
+    threads: usize,
+    /// The kernel-gradient-corrected pressure term.
+    #[arg(long)]
+    kgc: bool,
+    /// KGC's lower threshold.
+    #[arg(long, default_value_t = GradientCorrection::DEFAULT.lambda_identity, value_parser = positive)]
+    kgc_lo: f64,
+    /// KGC's upper threshold.
+    #[arg(long, default_value_t = GradientCorrection::DEFAULT.lambda_full, value_parser = positive)]
+    kgc_hi: f64,
+    /// Speed of sound over √(g H).
+    #[arg(long, default_value_t = 10.0, value_parser = positive)]
+    c: f64,
+    /// Rest masses ρ0 Δx² instead of the tiled ones.
+    #[arg(long)]
+    rest: bool,
+    /// Smoothing length over Δx.
+    #[arg(long, default_value_t = 1.5, value_parser = positive)]
+    h: f64,
+    /// Print the bottom pressure's time series.
+    #[arg(long)]
+    series: bool,
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let flag = |f: &str| std::env::args().any(|a| a == f);
-    let n = arg("--n", 40.0) as usize;
-    let t_end = arg("--t-end", 2.0);
-    let delta = arg("--delta", 0.1);
-    let av = arg("--av", 0.02);
+    let args = Args::parse();
+    let n = args.n;
+    let t_end = args.t_end;
+    let delta = args.delta;
+    let av = args.av;
     let tank = HydrostaticTank {
         dx: 0.2 / n as f64,
         depth: 0.2,
         width: 0.1,
     };
     let dx = tank.dx;
-    let boundary = if flag("--mdbc") {
+    let boundary = if args.mdbc {
         BoundaryModel::Mdbc { slip: Slip::NoSlip }
     } else {
         BoundaryModel::Dbc
@@ -47,21 +86,21 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         artificial_viscosity: av,
         density_diffusion: (delta > 0.0).then_some(delta),
         boundary,
-        diffusion_hydrostatic: if flag("--linear-delta") {
+        diffusion_hydrostatic: if args.linear_delta {
             DiffusionHydrostatic::Linear
         } else {
             DiffusionHydrostatic::Local
         },
-        threads: Some(arg("--threads", 1.0) as usize),
-        gradient_correction: flag("--kgc").then(|| GradientCorrection {
-            lambda_identity: arg("--kgc-lo", GradientCorrection::DEFAULT.lambda_identity),
-            lambda_full: arg("--kgc-hi", GradientCorrection::DEFAULT.lambda_full),
+        threads: Some(args.threads),
+        gradient_correction: args.kgc.then(|| GradientCorrection {
+            lambda_identity: args.kgc_lo,
+            lambda_full: args.kgc_hi,
         }),
         ..SolverConfig::default()
     };
     // Suspects: sound speed factor (Mach), h/Δx, particle mass from the
     // initial density (volumes that tile the lattice).
-    let c0 = arg("--c", 10.0) * (G * tank.depth).sqrt();
+    let c0 = args.c * (G * tank.depth).sqrt();
     let m = 4.0 * dx;
     let top = 1.4 * tank.depth;
     let mut b = SceneBuilder::<2, Tait, Newtonian>::new(dx, [-m, -m], [tank.width + m, top + m])?;
@@ -72,11 +111,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     ))?;
     b.fill_box("water", water, [0.0, 0.0], [tank.width, tank.depth])?;
     b.add_tank("tank", water, [0.0, 0.0], [tank.width, top], 3)?;
-    if flag("--rest") {
+    if args.rest {
         b.particle_mass_rule(ParticleMass::Rest);
     }
     let scene = b.build()?;
-    let mut s = Solver::new(scene, WendlandC2::new(arg("--h", 1.5) * dx)?, config)?;
+    let mut s = Solver::new(scene, WendlandC2::new(args.h * dx)?, config)?;
     let probe = Vector2::new(0.05, 0.5 * dx);
     let mass: f64 = {
         let p = s.particles();
@@ -142,7 +181,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
         if t >= next {
             next += 0.01;
-            if flag("--series") {
+            if args.series {
                 println!(
                     "t {t:.3} probe {:+.3} % row {:+.3} % vmax {:.3} % at ({:.4}, {:.4}) m",
                     100.0 * (pp / exact - 1.0),

@@ -12,6 +12,8 @@
 //!  [--euler 40] [--delta 0.1] [--alpha 0.02] [--cfl 0.2] [--f32] [--symplectic] [--limit 1]
 //!  [--lo 0.5] [--hi 2.0] [--threads 1] [--shifting] [--speed-factor 10]`
 
+use clap::Parser;
+use sph::cli::{non_negative, positive, positive_count};
 use sph::core::{
     BoundaryModel, Integrator, LeavePolicy, Material, ParticleMass, Precision, SceneBuilder,
     Shifting, Slip, Solver, SolverConfig,
@@ -21,62 +23,113 @@ use sph::kernels::WendlandC2;
 use sph::rheology::Newtonian;
 use sph::scenes::DamBreakBed;
 
-fn arg(name: &str, default: f64) -> f64 {
-    let a: Vec<String> = std::env::args().collect();
-    a.iter()
-        .position(|s| s == name)
-        .and_then(|i| a.get(i + 1))
-        .map(|v| v.parse().expect(name))
-        .unwrap_or(default)
+#[derive(Parser)]
+struct Args {
+    /// Particle spacing (m).
+    #[arg(long, default_value_t = 0.02, value_parser = positive)]
+    dx: f64,
+    /// End time (s).
+    #[arg(long, default_value_t = 2.0, value_parser = positive)]
+    t_end: f64,
+    /// Wall layers.
+    #[arg(long, default_value_t = 3, value_parser = positive_count)]
+    layers: usize,
+    /// Verlet's Euler step every this many steps.
+    #[arg(long, default_value_t = 40, value_parser = positive_count)]
+    euler: usize,
+    /// δ-SPH coefficient (0: off).
+    #[arg(long, default_value_t = 0.1, value_parser = non_negative)]
+    delta: f64,
+    /// Symplectic instead of Verlet.
+    #[arg(long)]
+    symplectic: bool,
+    /// Courant number.
+    #[arg(long, default_value_t = 0.2, value_parser = positive)]
+    cfl: f64,
+    /// Artificial viscosity α.
+    #[arg(long, default_value_t = 0.02, value_parser = non_negative)]
+    alpha: f64,
+    /// mDBC walls (no-slip) instead of DBC.
+    #[arg(long)]
+    mdbc: bool,
+    /// The f32 pair sweep.
+    #[arg(long = "f32")]
+    single: bool,
+    /// Lower density limit over ρ0.
+    #[arg(long, default_value_t = 0.5, value_parser = positive)]
+    lo: f64,
+    /// Upper density limit over ρ0.
+    #[arg(long, default_value_t = 2.0, value_parser = positive)]
+    hi: f64,
+    /// Largest fraction of a phase's mass that may leave (%).
+    #[arg(long, default_value_t = 1.0, value_parser = non_negative)]
+    limit: f64,
+    /// Fickian particle shifting.
+    #[arg(long)]
+    shifting: bool,
+    /// Worker threads.
+    #[arg(long, default_value_t = 1, value_parser = positive_count)]
+    threads: usize,
+    /// The time step's flow-speed floor k (0: off).
+    #[arg(long, default_value_t = 0.0, value_parser = non_negative)]
+    speed_factor: f64,
+    /// The wet-bed dam break instead.
+    #[arg(long)]
+    bed: bool,
+    /// Bed depth (m).
+    #[arg(long, default_value_t = 0.015, value_parser = positive)]
+    bed_depth: f64,
+    /// Particle layers over the bed depth.
+    #[arg(long, default_value_t = 5.0, value_parser = positive)]
+    bed_layers: f64,
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let flag = |f: &str| std::env::args().any(|a| a == f);
+    let args = Args::parse();
     let (a, height, tank, tank_height, g): (f64, f64, f64, f64, f64) = (1.0, 2.0, 4.0, 3.0, 9.81);
-    let dx = arg("--dx", 0.02);
-    let t_end = arg("--t-end", 2.0);
-    let layers = arg("--layers", 3.0) as usize;
-    let euler = arg("--euler", 40.0) as usize;
-    let delta = arg("--delta", 0.1);
+    let dx = args.dx;
+    let t_end = args.t_end;
+    let layers = args.layers;
+    let euler = args.euler;
+    let delta = args.delta;
     let c0 = 20.0 * (g * height).sqrt();
     let config = SolverConfig {
-        integrator: if flag("--symplectic") {
+        integrator: if args.symplectic {
             Integrator::Symplectic
         } else {
             Integrator::Verlet {
                 euler_interval: euler,
             }
         },
-        cfl: arg("--cfl", 0.2),
-        artificial_viscosity: arg("--alpha", 0.02),
+        cfl: args.cfl,
+        artificial_viscosity: args.alpha,
         density_diffusion: (delta > 0.0).then_some(delta),
-        boundary: if flag("--mdbc") {
+        boundary: if args.mdbc {
             BoundaryModel::Mdbc { slip: Slip::NoSlip }
         } else {
             BoundaryModel::Dbc
         },
-        precision: if flag("--f32") {
+        precision: if args.single {
             Precision::F32
         } else {
             Precision::F64
         },
-        density_limits: (arg("--lo", 0.5), arg("--hi", 2.0)),
+        density_limits: (args.lo, args.hi),
         leave_domain: LeavePolicy::Remove {
-            max_removed_fraction: arg("--limit", 1.0),
+            max_removed_fraction: args.limit,
         },
-        shifting: flag("--shifting").then_some(Shifting::DEFAULT),
-        threads: Some(arg("--threads", 1.0) as usize),
-        time_step_speed_factor: (arg("--speed-factor", 0.0) > 0.0)
-            .then(|| arg("--speed-factor", 0.0)),
+        shifting: args.shifting.then_some(Shifting::DEFAULT),
+        threads: Some(args.threads),
+        time_step_speed_factor: (args.speed_factor > 0.0).then(|| args.speed_factor),
         ..SolverConfig::default()
     };
-    let bed = flag("--bed");
+    let bed = args.bed;
     let (scene, h, tank) = if bed {
         // The `dam_break_bed` case (scenes/dam_break_bed.toml): 15 mm PEO
         // layer of `--bed-layers` particle layers.
-        let depth = arg("--bed-depth", 0.015);
+        let depth = args.bed_depth;
         let mut case = DamBreakBed::study(depth);
-        case.dx = depth / arg("--bed-layers", 5.0);
+        case.dx = depth / args.bed_layers;
         (
             case.build::<Newtonian>()?,
             1.5 * case.dx,

@@ -28,6 +28,9 @@ struct Args {
     /// Wave height asked for (m).
     #[arg(long, value_parser = positive)]
     height: Option<f64>,
+    /// Wave period asked for (s).
+    #[arg(long, value_parser = positive)]
+    period: Option<f64>,
     /// End time (s).
     #[arg(long, default_value_t = 12.0, value_parser = positive)]
     t_end: f64,
@@ -80,6 +83,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     let mut flume = WaveFlume::new(paddle);
     flume.rows = args.rows.unwrap_or(flume.rows);
     flume.height = args.height.unwrap_or(flume.height);
+    flume.period = args.period.unwrap_or(flume.period);
     flume.viscosity = args.viscosity.unwrap_or(flume.viscosity);
     flume.sound_factor = args.sound_factor.unwrap_or(flume.sound_factor);
     flume.smoothing_factor = args.smoothing_factor.unwrap_or(flume.smoothing_factor);

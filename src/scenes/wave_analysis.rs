@@ -195,19 +195,23 @@ mod tests {
 
     #[test]
     fn two_gauges_separate_an_incident_and_a_reflected_wave() {
-        // A second harmonic rides along (bound waves do): the fit at ω
-        // ignores it.
+        // A second harmonic rides along (bound waves do): over whole
+        // periods (400 samples, 10 periods) the fit at ω ignores it.
         let k = TAU / 1.77;
         for &(a_r, phi) in &[(0.0, 0.0), (0.005, 0.7), (0.0125, -2.1)] {
             for &(x1, dl) in &[(1.77, 0.4425), (0.885, 0.3), (2.0, 0.7)] {
-                let z1 =
-                    first_harmonic(&partial_standing(0.025, a_r, phi, x1), TAU / 1.2, 0.0, 12.0)
-                        .unwrap();
+                let z1 = first_harmonic(
+                    &partial_standing(0.025, a_r, phi, x1),
+                    TAU / 1.2,
+                    0.0,
+                    11.99,
+                )
+                .unwrap();
                 let z2 = first_harmonic(
                     &partial_standing(0.025, a_r, phi, x1 + dl),
                     TAU / 1.2,
                     0.0,
-                    12.0,
+                    11.99,
                 )
                 .unwrap();
                 let r = goda_suzuki(z1, z2, k, dl).unwrap();

@@ -92,7 +92,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             DiffusionHydrostatic::Local
         },
         threads: Some(args.threads),
-        gradient_correction: args.kgc.then(|| GradientCorrection {
+        gradient_correction: args.kgc.then_some(GradientCorrection {
             lambda_identity: args.kgc_lo,
             lambda_full: args.kgc_hi,
         }),

@@ -120,7 +120,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         },
         shifting: args.shifting.then_some(Shifting::DEFAULT),
         threads: Some(args.threads),
-        time_step_speed_factor: (args.speed_factor > 0.0).then(|| args.speed_factor),
+        time_step_speed_factor: (args.speed_factor > 0.0).then_some(args.speed_factor),
         ..SolverConfig::default()
     };
     let bed = args.bed;

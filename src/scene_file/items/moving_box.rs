@@ -16,16 +16,24 @@ impl Item<'_, '_> {
         lo: [f64; D],
         hi: [f64; D],
     ) -> Result<(), SceneFileError> {
+        self.only("layers", self.spec.layers.is_some())?;
+        let id = self.add_item_motion(b)?;
+        self.added(b.add_moving_box(&self.spec.name, self.phase, lo, hi, id))
+    }
+
+    /// Adds the item's `motion` (refused when absent) to `b`, under the
+    /// item's name; returns its index.
+    pub(super) fn add_item_motion<R: SceneRheology, const D: usize>(
+        &self,
+        b: &mut SceneBuilder<D, Tait, R>,
+    ) -> Result<usize, SceneFileError> {
         let (g, key) = (self.spec, &self.key);
-        self.only("layers", g.layers.is_some())?;
         let m = g
             .motion
             .as_ref()
             .ok_or_else(|| self.err(format!("{key}.motion: missing")))?;
         let motion = self.motion::<D>(m, b.gravity_vector().norm())?;
-        let id = b
-            .add_shared_motion(&g.name, motion)
-            .map_err(|e| self.err(format!("{key}.motion: {e}")))?;
-        self.added(b.add_moving_box(&g.name, self.phase, lo, hi, id))
+        b.add_shared_motion(&g.name, motion)
+            .map_err(|e| self.err(format!("{key}.motion: {e}")))
     }
 }

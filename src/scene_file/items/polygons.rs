@@ -33,14 +33,7 @@ impl Item<'_, '_> {
             }
             "moving_polygon" => {
                 let layers = self.layers("wall layers inside the edges")?;
-                let m = g
-                    .motion
-                    .as_ref()
-                    .ok_or_else(|| self.err(format!("{key}.motion: missing")))?;
-                let motion = self.motion::<D>(m, b.gravity_vector().norm())?;
-                let id = b
-                    .add_shared_motion(&g.name, motion)
-                    .map_err(|e| self.err(format!("{key}.motion: {e}")))?;
+                let id = self.add_item_motion(b)?;
                 b.add_moving_polygon(&g.name, self.phase, &vertices, layers, id)
             }
             o => {

@@ -28,3 +28,4 @@ mod stability;
 mod three_d;
 mod two_fluids;
 mod walls;
+mod waves;

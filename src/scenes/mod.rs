@@ -12,6 +12,7 @@ mod granular_column;
 mod inclined_layer;
 mod lobovsky;
 mod spheric_test2;
+mod standing_wave;
 mod taylor_green;
 mod two_fluids;
 mod wave_analysis;
@@ -30,6 +31,7 @@ pub use granular_column::{ColumnSolver, Deposit, GranularColumn};
 pub use inclined_layer::InclinedLayer;
 pub use lobovsky::Lobovsky;
 pub use spheric_test2::SphericTest2;
+pub use standing_wave::{StandingWave, StandingWaveRun, StandingWaveSolver, WaveSample};
 pub use taylor_green::TaylorGreen;
 pub use two_fluids::{Contents, Difference, FluidGauges, GaugeTrace, Separation, TwoFluidsWall};
 pub use wave_analysis::{

@@ -1,0 +1,151 @@
+//! A standing wave in a channel periodic along x (`StandingWave`): the
+//! wave flume's wave with no paddle, no damping zone and no side walls.
+//! Reports the amplitude lost per period, from the kinetic-energy peaks and
+//! from the level at the antinode, against water's own viscous decay
+//! `e^{−2νk²t}`: the scheme's numerical dissipation of a gravity wave, with
+//! each numerical term switchable (the error budget of the flume's height
+//! loss, `docs/driven_flows.md`).
+//!
+//! ```text
+//! cargo run --release --example standing_wave                   # h/10, 8 periods
+//! cargo run --release --example standing_wave -- --rows 20 --alpha 0
+//! cargo run --release --example standing_wave -- --sound-factor 20 --delta 0
+//! ```
+
+use clap::Parser;
+use sph::cli::{non_negative, positive, positive_count};
+use sph::core::{BoundaryModel, GradientCorrection, Integrator, Shifting, Slip};
+use sph::scenes::StandingWave;
+
+#[derive(Parser)]
+struct Args {
+    /// Particles over the depth.
+    #[arg(long, value_parser = positive_count)]
+    rows: Option<usize>,
+    /// Amplitude (m; 0.025).
+    #[arg(long, value_parser = positive)]
+    amplitude: Option<f64>,
+    /// Still-water depth (m; 0.3).
+    #[arg(long, value_parser = positive)]
+    depth: Option<f64>,
+    /// Periods to run.
+    #[arg(long, default_value_t = 8.0, value_parser = positive)]
+    periods: f64,
+    /// mDBC bed (no-slip) instead of DBC.
+    #[arg(long)]
+    mdbc: bool,
+    /// Artificial viscosity α (0.01).
+    #[arg(long, value_parser = non_negative)]
+    alpha: Option<f64>,
+    /// The water's dynamic viscosity μ (Pa·s; 10⁻³).
+    #[arg(long, value_parser = positive)]
+    viscosity: Option<f64>,
+    /// Speed of sound over √(g h) (10).
+    #[arg(long, value_parser = positive)]
+    sound_factor: Option<f64>,
+    /// Smoothing length over Δx (1.5).
+    #[arg(long, value_parser = positive)]
+    smoothing_factor: Option<f64>,
+    /// Courant number (the solver's default).
+    #[arg(long, value_parser = positive)]
+    cfl: Option<f64>,
+    /// δ-SPH coefficient (0.1; 0 turns it off).
+    #[arg(long, value_parser = non_negative)]
+    delta: Option<f64>,
+    /// Kernel-gradient correction of the pressure term.
+    #[arg(long)]
+    kgc: bool,
+    /// Fickian particle shifting.
+    #[arg(long)]
+    shifting: bool,
+    /// Leap-frog Verlet (Euler step every 40) instead of Symplectic.
+    #[arg(long)]
+    verlet: bool,
+    /// Print every half period's amplitudes.
+    #[arg(long)]
+    verbose: bool,
+    #[arg(long, default_value_t = 2, value_parser = positive_count)]
+    threads: usize,
+}
+
+fn main() {
+    sph::cli::exit_on_error("standing_wave", run);
+}
+
+fn run() -> Result<(), Box<dyn std::error::Error>> {
+    let args = Args::parse();
+    let mut wave = StandingWave::new();
+    wave.rows = args.rows.unwrap_or(wave.rows);
+    wave.amplitude = args.amplitude.unwrap_or(wave.amplitude);
+    wave.depth = args.depth.unwrap_or(wave.depth);
+    wave.viscosity = args.viscosity.unwrap_or(wave.viscosity);
+    wave.sound_factor = args.sound_factor.unwrap_or(wave.sound_factor);
+    wave.smoothing_factor = args.smoothing_factor.unwrap_or(wave.smoothing_factor);
+    if args.mdbc {
+        wave.boundary = BoundaryModel::Mdbc { slip: Slip::NoSlip };
+    }
+    let mut config = wave.config();
+    if let Some(a) = args.alpha {
+        config.artificial_viscosity = a;
+    }
+    if let Some(c) = args.cfl {
+        config.cfl = c;
+    }
+    if let Some(d) = args.delta {
+        config.density_diffusion = (d > 0.0).then_some(d);
+    }
+    if args.kgc {
+        config.gradient_correction = Some(GradientCorrection::default());
+    }
+    if args.shifting {
+        config.shifting = Some(Shifting::default());
+    }
+    if args.verlet {
+        config.integrator = Integrator::Verlet { euler_interval: 40 };
+    }
+    let k = wave.wavenumber();
+    println!(
+        "standing_wave: h = {} m, L = {:.4} m (kh = {:.3}), a = {} m, T = {:.4} s; Δx = {:.4} m, h_k = {} Δx, c0 = {:.2} m/s, α = {}, δ = {:?}",
+        wave.depth,
+        wave.wavelength,
+        k * wave.depth,
+        wave.amplitude,
+        wave.period(),
+        wave.dx(),
+        wave.smoothing_factor,
+        wave.c0(),
+        config.artificial_viscosity,
+        config.density_diffusion
+    );
+    let t_end = args.periods * wave.period();
+    let r = wave.run_with(config, t_end, Some(args.threads))?;
+    let ke = r.kinetic_amplitudes();
+    let lv = r.level_amplitudes();
+    if args.verbose {
+        for (t, a) in &ke {
+            println!("  kinetic peak t = {t:.3} s: amplitude ratio {a:.4}");
+        }
+        for (t, a) in &lv {
+            println!("  level swing t = {t:.3} s: |η − h| = {a:.5} m");
+        }
+    }
+    let nu = wave.viscosity / 1000.0;
+    let physical = 1.0 - (-2.0 * nu * k * k * wave.period()).exp();
+    let ke_loss = r.loss_per_period(&ke);
+    let lv_loss = r.loss_per_period(&lv[1.min(lv.len())..]);
+    let pct = |x: Option<f64>| x.map_or("n/a".to_string(), |v| format!("{:.2} %", 100.0 * v));
+    println!(
+        "amplitude lost per period: {} (kinetic-energy peaks), {} (level at the antinode), against {:.4} % by water's viscosity; first level swing {:.4} m of a = {} m",
+        pct(ke_loss),
+        pct(lv_loss),
+        100.0 * physical,
+        lv.first().map_or(f64::NAN, |p| p.1),
+        wave.amplitude
+    );
+    println!(
+        "summary: {}, amplitude loss per period {}",
+        r.solver.summary(),
+        pct(ke_loss)
+    );
+    Ok(())
+}

@@ -14,7 +14,7 @@
 
 use clap::Parser;
 use sph::cli::{non_negative, positive, positive_count};
-use sph::core::{BoundaryModel, GradientCorrection, Shifting, Slip};
+use sph::core::{BoundaryModel, Shifting, Slip};
 use sph::scenes::{wave_record, Paddle, WaveFlume};
 
 #[derive(Parser)]
@@ -40,7 +40,7 @@ struct Args {
     /// mDBC walls (no-slip) instead of DBC.
     #[arg(long)]
     mdbc: bool,
-    /// Artificial viscosity α (the flume's 0.01).
+    /// Artificial viscosity α (the flume's 0).
     #[arg(long, value_parser = non_negative)]
     alpha: Option<f64>,
     /// The water's dynamic viscosity μ (Pa·s; the flume's 10⁻³).
@@ -55,9 +55,10 @@ struct Args {
     /// Courant number (the solver's default).
     #[arg(long, value_parser = positive)]
     cfl: Option<f64>,
-    /// Kernel-gradient correction of the pressure term (its defaults).
+    /// The uncorrected pressure term (the flume corrects the kernel
+    /// gradient).
     #[arg(long)]
-    kgc: bool,
+    no_kgc: bool,
     /// Fickian particle shifting (its defaults).
     #[arg(long)]
     shifting: bool,
@@ -118,8 +119,8 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     if let Some(c) = args.cfl {
         config.cfl = c;
     }
-    if args.kgc {
-        config.gradient_correction = Some(GradientCorrection::default());
+    if args.no_kgc {
+        config.gradient_correction = None;
     }
     if args.shifting {
         config.shifting = Some(Shifting::default());

@@ -290,7 +290,9 @@ fn a_piston_makes_the_wave_asked_for_and_the_damping_zone_takes_it_out() {
     let (t0, t1) = flume.steady_window(x, t_end);
     let w = wave_record(&r.levels[0], t0, t1).unwrap();
     eprintln!("piston, h/10, gauge at {x:.3} m: {w:?} against H = 0.05 m, T = 1.2 s");
-    assert!((w.height / flume.height - 1.0).abs() < 0.15, "{w:?}");
+    // The 5 % (the flume's numerics, KGC and α = 0, give +1 %
+    // here; the solver's defaults gave −8 %).
+    assert!((w.height / flume.height - 1.0).abs() < 0.05, "{w:?}");
     assert!((w.period / flume.period - 1.0).abs() < 0.02, "{w:?}");
     // Next to the end wall the damped flume is nearly still; the undamped
     // one stands at up to twice the wave height (a node-free antinode at

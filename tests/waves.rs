@@ -1,16 +1,16 @@
 //! Gravity waves keep their energy: a standing wave in a periodic channel
-//! (`StandingWave`, the wave flume's wave, h/10) loses by the scheme only
+//! (`PeriodicWave`, the wave flume's wave, h/10) loses by the scheme only
 //! what its artificial viscosity takes, once the pressure term reads the
 //! corrected kernel gradient (the error budget in `docs/driven_flows.md`).
 
 use sph::core::GradientCorrection;
-use sph::scenes::StandingWave;
+use sph::scenes::PeriodicWave;
 
 /// The amplitude lost per period from the kinetic-energy peaks of a run
 /// of `periods` periods with the artificial viscosity `alpha` and the
 /// kernel-gradient correction.
 fn loss(alpha: f64, periods: f64) -> f64 {
-    let wave = StandingWave::new();
+    let wave = PeriodicWave::new();
     let mut config = wave.config();
     config.artificial_viscosity = alpha;
     config.gradient_correction = Some(GradientCorrection::default());
@@ -37,7 +37,7 @@ fn a_standing_wave_keeps_its_amplitude_without_artificial_viscosity() {
 /// would, `a ∝ e^{−2νk²t}`: 2.9 % per period here, within 25 %.
 #[test]
 fn artificial_viscosity_damps_a_standing_wave_as_its_equivalent_viscosity() {
-    let wave = StandingWave::new();
+    let wave = PeriodicWave::new();
     let alpha = 0.01;
     let h = wave.smoothing_factor * wave.dx();
     let nu = alpha * h * wave.c0() / 8.0;

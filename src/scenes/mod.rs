@@ -11,8 +11,8 @@ mod erosional_dam_break;
 mod granular_column;
 mod inclined_layer;
 mod lobovsky;
+mod periodic_wave;
 mod spheric_test2;
-mod standing_wave;
 mod taylor_green;
 mod two_fluids;
 mod wave_analysis;
@@ -30,8 +30,8 @@ pub use erosional_dam_break::{ErosionRecord, ErosionalDamBreak, Grains, Profiles
 pub use granular_column::{ColumnSolver, Deposit, GranularColumn};
 pub use inclined_layer::InclinedLayer;
 pub use lobovsky::Lobovsky;
+pub use periodic_wave::{PeriodicWave, PeriodicWaveRun, PeriodicWaveSolver, WaveForm, WaveSample};
 pub use spheric_test2::SphericTest2;
-pub use standing_wave::{StandingWave, StandingWaveRun, StandingWaveSolver, WaveSample};
 pub use taylor_green::TaylorGreen;
 pub use two_fluids::{Contents, Difference, FluidGauges, GaugeTrace, Separation, TwoFluidsWall};
 pub use wave_analysis::{

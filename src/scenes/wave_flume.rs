@@ -6,8 +6,8 @@
 
 use super::wave_analysis::{first_harmonic, goda_suzuki, Reflection, SeparationError};
 use crate::core::{
-    BoundaryModel, DampingZone, FlapWaveMaker, Material, PistonWaveMaker, Scene, SceneBuilder,
-    Solver, SolverConfig, WaveMakerTheory, WaveOrder,
+    BoundaryModel, DampingZone, FlapWaveMaker, GradientCorrection, Material, PistonWaveMaker,
+    Scene, SceneBuilder, Solver, SolverConfig, WaveMakerTheory, WaveOrder,
 };
 use crate::eos::Tait;
 use crate::kernels::WendlandC2;
@@ -209,11 +209,22 @@ impl WaveFlume {
         Ok(b.build()?)
     }
 
-    /// The numerics: Symplectic, δ-SPH 0.1, α = 0.01, the damping zone at
-    /// the relaxation rate 2ω over the zone's far end.
+    /// The numerics: Symplectic, δ-SPH 0.1, the kernel-gradient-corrected
+    /// pressure term and no artificial viscosity (α = 0), the damping zone
+    /// at the relaxation rate 2ω over the zone's far end.
+    ///
+    /// Why KGC and α = 0 (the error budget of `docs/driven_flows.md`, by
+    /// the periodic wave of [`PeriodicWave`](super::PeriodicWave)): with
+    /// the solver's defaults the wave loses 4 % of its amplitude per period
+    /// at h/10. Half is α = 0.01, which damps it as water of kinematic
+    /// viscosity `α h c0/8` would (first order in Δx); the other half, 2 %
+    /// per period at every resolution, is the uncorrected pressure
+    /// gradient's error, which the correction removes.
     pub fn config(&self) -> SolverConfig {
         SolverConfig {
             density_diffusion: Some(0.1),
+            artificial_viscosity: 0.0,
+            gradient_correction: Some(GradientCorrection::default()),
             boundary: self.boundary,
             damping: (self.damping_waves > 0.0).then(|| DampingZone {
                 axis: 0,

@@ -1,4 +1,5 @@
-//! A standing wave in a channel periodic along x (`StandingWave`): the
+//! A standing or progressive wave in a channel periodic along x
+//! (`PeriodicWave`): the
 //! wave flume's wave with no paddle, no damping zone and no side walls.
 //! Reports the amplitude lost per period, from the kinetic-energy peaks and
 //! from the level at the antinode, against water's own viscous decay
@@ -7,18 +8,21 @@
 //! loss, `docs/driven_flows.md`).
 //!
 //! ```text
-//! cargo run --release --example standing_wave                   # h/10, 8 periods
-//! cargo run --release --example standing_wave -- --rows 20 --alpha 0
-//! cargo run --release --example standing_wave -- --sound-factor 20 --delta 0
+//! cargo run --release --example periodic_wave                   # h/10, 8 periods
+//! cargo run --release --example periodic_wave -- --rows 20 --alpha 0
+//! cargo run --release --example periodic_wave -- --sound-factor 20 --delta 0
 //! ```
 
 use clap::Parser;
 use sph::cli::{non_negative, positive, positive_count};
 use sph::core::{BoundaryModel, GradientCorrection, Integrator, Shifting, Slip};
-use sph::scenes::StandingWave;
+use sph::scenes::{PeriodicWave, WaveForm};
 
 #[derive(Parser)]
 struct Args {
+    /// A progressive wave instead of a standing one.
+    #[arg(long)]
+    progressive: bool,
     /// Particles over the depth.
     #[arg(long, value_parser = positive_count)]
     rows: Option<usize>,
@@ -69,12 +73,15 @@ struct Args {
 }
 
 fn main() {
-    sph::cli::exit_on_error("standing_wave", run);
+    sph::cli::exit_on_error("periodic_wave", run);
 }
 
 fn run() -> Result<(), Box<dyn std::error::Error>> {
     let args = Args::parse();
-    let mut wave = StandingWave::new();
+    let mut wave = PeriodicWave::new();
+    if args.progressive {
+        wave.form = WaveForm::Progressive;
+    }
     wave.rows = args.rows.unwrap_or(wave.rows);
     wave.amplitude = args.amplitude.unwrap_or(wave.amplitude);
     wave.depth = args.depth.unwrap_or(wave.depth);
@@ -105,7 +112,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     }
     let k = wave.wavenumber();
     println!(
-        "standing_wave: h = {} m, L = {:.4} m (kh = {:.3}), a = {} m, T = {:.4} s; Δx = {:.4} m, h_k = {} Δx, c0 = {:.2} m/s, α = {}, δ = {:?}",
+        "periodic_wave: h = {} m, L = {:.4} m (kh = {:.3}), a = {} m, T = {:.4} s; Δx = {:.4} m, h_k = {} Δx, c0 = {:.2} m/s, α = {}, δ = {:?}",
         wave.depth,
         wave.wavelength,
         k * wave.depth,
@@ -119,9 +126,13 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     );
     let t_end = args.periods * wave.period();
     let r = wave.run_with(config, t_end, Some(args.threads))?;
+    let periods = r.per_period();
     let ke = r.kinetic_amplitudes();
     let lv = r.level_amplitudes();
     if args.verbose {
+        for (t, a, h) in &periods {
+            println!("  period about t = {t:.3} s: √(mean kinetic energy) ratio {a:.4}, level range at L/2 {h:.5} m");
+        }
         for (t, a) in &ke {
             println!("  kinetic peak t = {t:.3} s: amplitude ratio {a:.4}");
         }
@@ -131,13 +142,22 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     }
     let nu = wave.viscosity / 1000.0;
     let physical = 1.0 - (-2.0 * nu * k * k * wave.period()).exp();
-    let ke_loss = r.loss_per_period(&ke);
-    let lv_loss = r.loss_per_period(&lv[1.min(lv.len())..]);
+    let mean_ke: Vec<(f64, f64)> = periods.iter().map(|p| (p.0, p.1)).collect();
+    let range: Vec<(f64, f64)> = periods.iter().map(|p| (p.0, p.2)).collect();
+    let (ke_loss, lv_loss) = match wave.form {
+        WaveForm::Standing => (
+            r.loss_per_period(&ke),
+            r.loss_per_period(&lv[1.min(lv.len())..]),
+        ),
+        WaveForm::Progressive => (r.loss_per_period(&mean_ke), r.loss_per_period(&range)),
+    };
     let pct = |x: Option<f64>| x.map_or("n/a".to_string(), |v| format!("{:.2} %", 100.0 * v));
     println!(
-        "amplitude lost per period: {} (kinetic-energy peaks), {} (level at the antinode), against {:.4} % by water's viscosity; first level swing {:.4} m of a = {} m",
+        "amplitude lost per period: {} (kinetic energy), {} (level at L/2), by period means: {}, {}; against {:.4} % by water's viscosity; first level swing {:.4} m of a = {} m",
         pct(ke_loss),
         pct(lv_loss),
+        pct(r.loss_per_period(&mean_ke)),
+        pct(r.loss_per_period(&range)),
         100.0 * physical,
         lv.first().map_or(f64::NAN, |p| p.1),
         wave.amplitude

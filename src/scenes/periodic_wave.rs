@@ -1,33 +1,48 @@
-//! A linear standing wave in a channel periodic along x, one wavelength
-//! long, over a wall bed: the water starts flat and hydrostatic with the
-//! velocity of the standing wave `η = a cos(kx) sin(ωt)` at `t = 0`,
+//! A linear gravity wave in a channel periodic along x, one wavelength
+//! long, over a wall bed, started from linear theory (z from the bed,
+//! ω² = g k tanh(kh)):
 //!
-//! ```text
-//! u = −a ω cosh(k(z+h))/sinh(kh) sin(kx),   w = a ω sinh(k(z+h))/sinh(kh) cos(kx)
-//! ```
+//! - standing, `η = a cos(kx) sin(ωt)`: the water starts flat and
+//!   hydrostatic with `u = −a ω cosh(kz)/sinh(kh) sin(kx)`,
+//!   `w = a ω sinh(kz)/sinh(kh) cos(kx)`;
+//! - progressive, `η = a cos(kx − ωt)`: each lattice column is stretched
+//!   to the surface `h + a cos(kx)` (its particles' volumes and masses
+//!   with it), hydrostatic under it, with `u = a ω cosh(kz)/sinh(kh)
+//!   cos(kx)`, `w = a ω sinh(kz)/sinh(kh) sin(kx)`.
 //!
-//! (z from the still surface, ω² = g k tanh(kh)). Water's own viscosity
-//! damps the amplitude as `e^{−2νk² t}` (10⁻⁵ per period here), so what
-//! the run loses per period is the scheme's numerical dissipation of a
-//! gravity wave: no paddle, no damping zone, no side walls and no gauge
-//! window between it and the measurement. It is the error budget of the
-//! wave flume's height loss (`docs/driven_flows.md`).
+//! Water's own viscosity damps the amplitude as `e^{−2νk² t}` (3·10⁻⁵ per
+//! period here), so what the run loses per period is the scheme's
+//! numerical dissipation of a gravity wave: no paddle, no damping zone, no
+//! side walls and no gauge window between it and the measurement. It is
+//! the error budget of the wave flume's height loss
+//! (`docs/driven_flows.md`).
 
 use crate::core::{BoundaryModel, Material, Scene, SceneBuilder, Solver, SolverConfig};
-use crate::eos::Tait;
+use crate::eos::{Eos, Tait};
 use crate::kernels::WendlandC2;
 use crate::rheology::Newtonian;
 
-/// The solver of a [`StandingWave`].
-pub type StandingWaveSolver = Solver<WendlandC2<2>, Tait, Newtonian, 2>;
+/// The solver of a [`PeriodicWave`].
+pub type PeriodicWaveSolver = Solver<WendlandC2<2>, Tait, Newtonian, 2>;
 
 /// Gravity (m/s²).
 const G: f64 = 9.81;
 
-/// A standing wave of amplitude `a` in water `depth` deep, one wavelength
+/// Standing or progressive ([`PeriodicWave::form`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum WaveForm {
+    /// `η = a cos(kx) sin(ωt)`, started flat.
+    Standing,
+    /// `η = a cos(kx − ωt)`, travelling along +x.
+    Progressive,
+}
+
+/// A wave of amplitude `a` in water `depth` deep, one wavelength
 /// `wavelength` long and periodic along x, over a bed of three wall layers.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct StandingWave {
+pub struct PeriodicWave {
+    /// Standing or progressive.
+    pub form: WaveForm,
     /// Still-water depth h (m).
     pub depth: f64,
     /// Wavelength L, the period of the channel (m).
@@ -47,12 +62,13 @@ pub struct StandingWave {
     pub smoothing_factor: f64,
 }
 
-impl StandingWave {
+impl PeriodicWave {
     /// The wave flume's wave as a standing wave: h = 0.3 m, L = 1.770 m
     /// (T = 1.2 s, kh = 1.065), a = 0.025 m (the flume's H/2), 10 rows,
     /// DBC, μ = 10⁻³ Pa·s, c0 = 10 √(g h), h = 1.5 Δx.
     pub fn new() -> Self {
         Self {
+            form: WaveForm::Standing,
             depth: 0.3,
             wavelength: 1.770_156,
             amplitude: 0.025,
@@ -92,8 +108,8 @@ impl StandingWave {
         self.sound_factor * (G * self.depth).sqrt()
     }
 
-    /// The velocity of the standing wave at `t = 0` at `(x, z)`, z from the
-    /// bed (m/s).
+    /// The velocity of the wave at `t = 0` at `(x, z)`, z from the bed
+    /// (m/s).
     pub fn velocity(&self, x: f64, z: f64) -> [f64; 2] {
         let (k, w, a, h) = (
             self.wavenumber(),
@@ -102,14 +118,24 @@ impl StandingWave {
             self.depth,
         );
         let s = (k * h).sinh();
-        [
-            -a * w * (k * z).cosh() / s * (k * x).sin(),
-            a * w * (k * z).sinh() / s * (k * x).cos(),
-        ]
+        let (ch, sh) = ((k * z).cosh() / s, (k * z).sinh() / s);
+        match self.form {
+            WaveForm::Standing => [-a * w * ch * (k * x).sin(), a * w * sh * (k * x).cos()],
+            WaveForm::Progressive => [a * w * ch * (k * x).cos(), a * w * sh * (k * x).sin()],
+        }
     }
 
-    /// The scene: water (1000 kg/m³) from the bed to `h` over the period,
-    /// hydrostatic, moving with [`velocity`](Self::velocity).
+    /// The surface at `t = 0` above the bed (m).
+    pub fn surface(&self, x: f64) -> f64 {
+        match self.form {
+            WaveForm::Standing => self.depth,
+            WaveForm::Progressive => self.depth + self.amplitude * (self.wavenumber() * x).cos(),
+        }
+    }
+
+    /// The scene: water (1000 kg/m³) from the bed to
+    /// [`surface`](Self::surface) over the period, hydrostatic, moving with
+    /// [`velocity`](Self::velocity).
     pub fn build(&self) -> Result<Scene<2, Tait, Newtonian>, Box<dyn std::error::Error>> {
         let (dx, h, l) = (self.dx(), self.depth, self.wavelength);
         let wall = 3.0 * dx;
@@ -119,18 +145,29 @@ impl StandingWave {
             [l, h + 6.0 * self.amplitude + 4.0 * dx],
         )?;
         b.periodic([true, false]);
-        let water = b.add_material(Material::new(
-            "water",
-            Tait::new(1000.0, self.c0())?,
-            Newtonian::new(self.viscosity)?,
-        ))?;
+        let eos = Tait::new(1000.0, self.c0())?;
+        let water = b.add_material(Material::new("water", eos, Newtonian::new(self.viscosity)?))?;
         b.fill_box("water", water, [0.0, 0.0], [l, h])?;
         b.add_wall_box("bed", water, [0.0, -wall], [l, 0.0])?;
         let mut scene = b.build()?;
         let p = &mut scene.particles;
         for i in 0..p.len() {
             if p.kind[i].is_fluid() {
-                let v = self.velocity(p.position[i][0], p.position[i][1]);
+                let x = p.position[i][0];
+                let top = self.surface(x);
+                if self.form == WaveForm::Progressive {
+                    // The column stretched to its surface: z and the volume
+                    // scale by top/h (the tiled mass `ρ Δx² top/h`),
+                    // hydrostatic under it.
+                    let stretch = top / h;
+                    let z = p.position[i][1] * stretch;
+                    p.position[i][1] = z;
+                    let rho = eos.density(1000.0 * G * (top - z), 0.0)?;
+                    p.density[i] = rho;
+                    p.density_prev[i] = rho;
+                    p.mass[i] = rho * dx * dx * stretch;
+                }
+                let v = self.velocity(x, p.position[i][1]);
                 p.velocity[i] = v.into();
                 p.velocity_prev[i] = p.velocity[i];
             }
@@ -154,7 +191,7 @@ impl StandingWave {
         config: SolverConfig,
         t_end: f64,
         threads: Option<usize>,
-    ) -> Result<StandingWaveRun, Box<dyn std::error::Error>> {
+    ) -> Result<PeriodicWaveRun, Box<dyn std::error::Error>> {
         let kernel = WendlandC2::new(self.smoothing_factor * self.dx())?;
         let config = SolverConfig { threads, ..config };
         let mut solver = Solver::new(self.build()?, kernel, config)?;
@@ -172,7 +209,7 @@ impl StandingWave {
                 next += every;
             }
         })?;
-        Ok(StandingWaveRun {
+        Ok(PeriodicWaveRun {
             solver,
             samples,
             period: self.period(),
@@ -181,14 +218,14 @@ impl StandingWave {
     }
 }
 
-impl Default for StandingWave {
+impl Default for PeriodicWave {
     fn default() -> Self {
         Self::new()
     }
 }
 
 /// `½ Σ m |v|²` over the water (J per metre of width).
-fn kinetic_energy(s: &StandingWaveSolver) -> f64 {
+fn kinetic_energy(s: &PeriodicWaveSolver) -> f64 {
     let p = s.particles();
     (0..p.len())
         .filter(|&i| p.kind[i].is_fluid())
@@ -196,7 +233,7 @@ fn kinetic_energy(s: &StandingWaveSolver) -> f64 {
         .sum()
 }
 
-/// One sample of a [`StandingWaveRun`].
+/// One sample of a [`PeriodicWaveRun`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WaveSample {
     /// Time (s).
@@ -207,10 +244,10 @@ pub struct WaveSample {
     pub level: f64,
 }
 
-/// A finished [`StandingWave`] run.
-pub struct StandingWaveRun {
+/// A finished [`PeriodicWave`] run.
+pub struct PeriodicWaveRun {
     /// The solver at the end.
-    pub solver: StandingWaveSolver,
+    pub solver: PeriodicWaveSolver,
     /// Samples every T/40.
     pub samples: Vec<WaveSample>,
     /// The linear period T (s).
@@ -219,7 +256,7 @@ pub struct StandingWaveRun {
     pub depth: f64,
 }
 
-impl StandingWaveRun {
+impl PeriodicWaveRun {
     /// The amplitude of each half period `n = 1, 2, …`: the square root of
     /// the largest kinetic energy within `T/4` of `nT/2` (where the
     /// velocity peaks), relative to its value at `n = 1`; `(t_n, ratio)`.
@@ -272,6 +309,38 @@ impl StandingWaveRun {
             n += 1;
         }
         peaks
+    }
+
+    /// Per whole period `[nT, (n+1)T)`, `n = 1, 2, …` (the first period,
+    /// with the start's transient, left out): the square root of the mean
+    /// kinetic energy relative to that of `n = 1`, and the level's range at
+    /// `x = L/2` (m), at the period's middle `(t, √E/√E_1, H)`. Either form's
+    /// amplitude, standing or progressive.
+    pub fn per_period(&self) -> Vec<(f64, f64, f64)> {
+        let t = self.period;
+        let end = self.samples.last().map_or(0.0, |s| s.time);
+        let mut out = Vec::new();
+        let mut n = 1;
+        while (n + 1) as f64 * t <= end {
+            let (lo, hi) = (n as f64 * t, (n + 1) as f64 * t);
+            let window: Vec<&WaveSample> = self
+                .samples
+                .iter()
+                .filter(|s| s.time >= lo && s.time < hi)
+                .collect();
+            if !window.is_empty() {
+                let ke = window.iter().map(|s| s.kinetic).sum::<f64>() / window.len() as f64;
+                let (mn, mx) = window
+                    .iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), s| {
+                        (a.min(s.level), b.max(s.level))
+                    });
+                out.push((0.5 * (lo + hi), ke.sqrt(), mx - mn));
+            }
+            n += 1;
+        }
+        let first = out.first().map_or(1.0, |p| p.1);
+        out.into_iter().map(|(t, a, h)| (t, a / first, h)).collect()
     }
 
     /// The loss of amplitude per period, `1 − e^{−γT}`, from a least-squares

@@ -14,11 +14,12 @@
 //! ```
 
 use clap::Parser;
-use sph::cli::{non_negative, positive, positive_count};
-use sph::core::{BoundaryModel, GradientCorrection, Integrator, Shifting, Slip};
+use sph::cli::{positive, positive_count, WaveArgs};
+use sph::core::{BoundaryModel, GradientCorrection, Integrator, Slip};
 use sph::scenes::{PeriodicWave, WaveForm};
 
 #[derive(Parser)]
+/// A gravity wave in a periodic channel: the amplitude it loses per period.
 struct Args {
     /// A progressive wave instead of a standing one.
     #[arg(long)]
@@ -38,36 +39,17 @@ struct Args {
     /// mDBC bed (no-slip) instead of DBC.
     #[arg(long)]
     mdbc: bool,
-    /// Artificial viscosity α (0.01).
-    #[arg(long, value_parser = non_negative)]
-    alpha: Option<f64>,
-    /// The water's dynamic viscosity μ (Pa·s; 10⁻³).
-    #[arg(long, value_parser = positive)]
-    viscosity: Option<f64>,
-    /// Speed of sound over √(g h) (10).
-    #[arg(long, value_parser = positive)]
-    sound_factor: Option<f64>,
-    /// Smoothing length over Δx (1.5).
-    #[arg(long, value_parser = positive)]
-    smoothing_factor: Option<f64>,
-    /// Courant number (the solver's default).
-    #[arg(long, value_parser = positive)]
-    cfl: Option<f64>,
-    /// δ-SPH coefficient (0.1; 0 turns it off).
-    #[arg(long, value_parser = non_negative)]
-    delta: Option<f64>,
     /// Kernel-gradient correction of the pressure term.
     #[arg(long)]
     kgc: bool,
-    /// Fickian particle shifting.
-    #[arg(long)]
-    shifting: bool,
     /// Leap-frog Verlet (Euler step every 40) instead of Symplectic.
     #[arg(long)]
     verlet: bool,
     /// Print every half period's amplitudes.
     #[arg(long)]
     verbose: bool,
+    #[command(flatten)]
+    numerics: WaveArgs,
     #[arg(long, default_value_t = 2, value_parser = positive_count)]
     threads: usize,
 }
@@ -85,27 +67,19 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     wave.rows = args.rows.unwrap_or(wave.rows);
     wave.amplitude = args.amplitude.unwrap_or(wave.amplitude);
     wave.depth = args.depth.unwrap_or(wave.depth);
-    wave.viscosity = args.viscosity.unwrap_or(wave.viscosity);
-    wave.sound_factor = args.sound_factor.unwrap_or(wave.sound_factor);
-    wave.smoothing_factor = args.smoothing_factor.unwrap_or(wave.smoothing_factor);
+    wave.viscosity = args.numerics.viscosity.unwrap_or(wave.viscosity);
+    wave.sound_factor = args.numerics.sound_factor.unwrap_or(wave.sound_factor);
+    wave.smoothing_factor = args
+        .numerics
+        .smoothing_factor
+        .unwrap_or(wave.smoothing_factor);
     if args.mdbc {
         wave.boundary = BoundaryModel::Mdbc { slip: Slip::NoSlip };
     }
     let mut config = wave.config();
-    if let Some(a) = args.alpha {
-        config.artificial_viscosity = a;
-    }
-    if let Some(c) = args.cfl {
-        config.cfl = c;
-    }
-    if let Some(d) = args.delta {
-        config.density_diffusion = (d > 0.0).then_some(d);
-    }
+    args.numerics.apply(&mut config);
     if args.kgc {
         config.gradient_correction = Some(GradientCorrection::default());
-    }
-    if args.shifting {
-        config.shifting = Some(Shifting::default());
     }
     if args.verlet {
         config.integrator = Integrator::Verlet { euler_interval: 40 };

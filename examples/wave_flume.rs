@@ -13,11 +13,12 @@
 //! ```
 
 use clap::Parser;
-use sph::cli::{non_negative, positive, positive_count};
-use sph::core::{BoundaryModel, Shifting, Slip};
+use sph::cli::{positive, positive_count, WaveArgs};
+use sph::core::{BoundaryModel, Slip};
 use sph::scenes::{wave_record, Paddle, WaveFlume};
 
 #[derive(Parser)]
+/// A regular-wave flume: heights, periods and the reflection coefficient against linear wave-maker theory.
 struct Args {
     /// `piston`, `piston2` (Madsen's second order) or `flap`.
     #[arg(long, default_value = "piston")]
@@ -40,31 +41,12 @@ struct Args {
     /// mDBC walls (no-slip) instead of DBC.
     #[arg(long)]
     mdbc: bool,
-    /// Artificial viscosity α (the flume's 0).
-    #[arg(long, value_parser = non_negative)]
-    alpha: Option<f64>,
-    /// The water's dynamic viscosity μ (Pa·s; the flume's 10⁻³).
-    #[arg(long, value_parser = positive)]
-    viscosity: Option<f64>,
-    /// Speed of sound over √(g h) (the flume's 10).
-    #[arg(long, value_parser = positive)]
-    sound_factor: Option<f64>,
-    /// Smoothing length over Δx (the flume's 1.5).
-    #[arg(long, value_parser = positive)]
-    smoothing_factor: Option<f64>,
-    /// Courant number (the solver's default).
-    #[arg(long, value_parser = positive)]
-    cfl: Option<f64>,
     /// The uncorrected pressure term (the flume corrects the kernel
     /// gradient).
     #[arg(long)]
     no_kgc: bool,
-    /// Fickian particle shifting (its defaults).
-    #[arg(long)]
-    shifting: bool,
-    /// δ-SPH coefficient (the flume's 0.1; 0 turns it off).
-    #[arg(long, value_parser = non_negative)]
-    delta: Option<f64>,
+    #[command(flatten)]
+    numerics: WaveArgs,
     #[arg(long, default_value_t = 2, value_parser = positive_count)]
     threads: usize,
 }
@@ -85,9 +67,12 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     flume.rows = args.rows.unwrap_or(flume.rows);
     flume.height = args.height.unwrap_or(flume.height);
     flume.period = args.period.unwrap_or(flume.period);
-    flume.viscosity = args.viscosity.unwrap_or(flume.viscosity);
-    flume.sound_factor = args.sound_factor.unwrap_or(flume.sound_factor);
-    flume.smoothing_factor = args.smoothing_factor.unwrap_or(flume.smoothing_factor);
+    flume.viscosity = args.numerics.viscosity.unwrap_or(flume.viscosity);
+    flume.sound_factor = args.numerics.sound_factor.unwrap_or(flume.sound_factor);
+    flume.smoothing_factor = args
+        .numerics
+        .smoothing_factor
+        .unwrap_or(flume.smoothing_factor);
     if args.no_damping {
         flume.damping_waves = 0.0;
     }
@@ -113,20 +98,9 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         flume.damping_start(),
     );
     let mut config = flume.config();
-    if let Some(a) = args.alpha {
-        config.artificial_viscosity = a;
-    }
-    if let Some(c) = args.cfl {
-        config.cfl = c;
-    }
+    args.numerics.apply(&mut config);
     if args.no_kgc {
         config.gradient_correction = None;
-    }
-    if args.shifting {
-        config.shifting = Some(Shifting::default());
-    }
-    if let Some(d) = args.delta {
-        config.density_diffusion = (d > 0.0).then_some(d);
     }
     let r = flume.run_with(config, args.t_end, Some(args.threads))?;
     let mut worst: f64 = 0.0;

@@ -1,10 +1,11 @@
 //! The option groups of single examples, flattened into their `Args`:
-//! probes ([`ProbeArgs`]), a mobile bed ([`BedArgs`]) and the dam-break
-//! column with its DualSPHysics preset ([`ColumnArgs`]). Built on the
+//! probes ([`ProbeArgs`]), a mobile bed ([`BedArgs`]), the dam-break
+//! column with its DualSPHysics preset ([`ColumnArgs`]) and the numerics
+//! of the wave scenes' error budgets ([`WaveArgs`]). Built on the
 //! parsers and choices of the parent module; touches no solver.
 
 use super::{finite, non_negative, point, positive, CommonArgs, DensityChoice, IntegratorChoice};
-use crate::core::{DiffusionHydrostatic, LeavePolicy, SolverConfig};
+use crate::core::{DiffusionHydrostatic, LeavePolicy, Shifting, SolverConfig};
 use crate::runner::Runner;
 
 /// Level and pressure probes.
@@ -16,6 +17,51 @@ pub struct ProbeArgs {
     /// Points x:y (m) of pressure probes, ';'-separated.
     #[arg(long, allow_hyphen_values = true, value_name = "X:Y;..", value_delimiter = ';', value_parser = point)]
     pub pressure_probe: Vec<Vec<f64>>,
+}
+
+/// The numerical terms a wave scene's error budget switches
+/// (`wave_flume`, `periodic_wave`); each left out keeps the scene's own.
+#[derive(Debug, Clone, clap::Args)]
+pub struct WaveArgs {
+    /// Artificial viscosity α (the flume's 0, the periodic wave's 0.01).
+    #[arg(long, value_parser = non_negative)]
+    pub alpha: Option<f64>,
+    /// The water's dynamic viscosity μ (Pa·s; 10⁻³).
+    #[arg(long, value_parser = positive)]
+    pub viscosity: Option<f64>,
+    /// Speed of sound over √(g h) (10).
+    #[arg(long, value_parser = positive)]
+    pub sound_factor: Option<f64>,
+    /// Smoothing length over Δx (1.5).
+    #[arg(long, value_parser = positive)]
+    pub smoothing_factor: Option<f64>,
+    /// Courant number (the solver's default).
+    #[arg(long, value_parser = positive)]
+    pub cfl: Option<f64>,
+    /// δ-SPH coefficient (0.1; 0 turns it off).
+    #[arg(long, value_parser = non_negative)]
+    pub delta: Option<f64>,
+    /// Fickian particle shifting (its defaults).
+    #[arg(long)]
+    pub shifting: bool,
+}
+
+impl WaveArgs {
+    /// Sets α, the Courant number, δ and shifting where given.
+    pub fn apply(&self, config: &mut SolverConfig) {
+        if let Some(a) = self.alpha {
+            config.artificial_viscosity = a;
+        }
+        if let Some(c) = self.cfl {
+            config.cfl = c;
+        }
+        if let Some(d) = self.delta {
+            config.density_diffusion = (d > 0.0).then_some(d);
+        }
+        if self.shifting {
+            config.shifting = Some(Shifting::default());
+        }
+    }
 }
 
 /// What covers a mobile bed, and its material (`dam_break_bed`).

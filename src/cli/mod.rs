@@ -34,7 +34,7 @@
 
 mod groups;
 
-pub use groups::{BedArgs, ColumnArgs, ColumnRun, ProbeArgs};
+pub use groups::{BedArgs, ColumnArgs, ColumnRun, ProbeArgs, WaveArgs};
 
 use crate::core::{
     BoundaryModel, DensityFilter, GradientCorrection, Integrator, LeavePolicy, MemoryLimit, Mls,

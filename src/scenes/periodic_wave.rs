@@ -257,58 +257,47 @@ pub struct PeriodicWaveRun {
 }
 
 impl PeriodicWaveRun {
-    /// The amplitude of each half period `n = 1, 2, …`: the square root of
-    /// the largest kinetic energy within `T/4` of `nT/2` (where the
-    /// velocity peaks), relative to its value at `n = 1`; `(t_n, ratio)`.
-    pub fn kinetic_amplitudes(&self) -> Vec<(f64, f64)> {
+    /// The largest `value` of the samples in each half-period window
+    /// `[c − T/4, c + T/4)`, `c = (n + shift) T/2` for `n = 0, 1, …`
+    /// (whole windows only): `(t, value)` at the largest.
+    fn half_period_peaks(&self, shift: f64, value: impl Fn(&WaveSample) -> f64) -> Vec<(f64, f64)> {
         let half = 0.5 * self.period;
+        let end = self.samples.last().map_or(0.0, |s| s.time);
         let mut peaks = Vec::new();
-        let mut n = 1;
+        let mut n = 0;
         loop {
-            let (lo, hi) = (n as f64 * half - 0.5 * half, n as f64 * half + 0.5 * half);
-            if hi > self.samples.last().map_or(0.0, |s| s.time) {
-                break;
+            let c = (n as f64 + shift) * half;
+            let (lo, hi) = (c - 0.5 * half, c + 0.5 * half);
+            if hi > end {
+                return peaks;
             }
             let best = self
                 .samples
                 .iter()
                 .filter(|s| s.time >= lo && s.time < hi)
-                .max_by(|a, b| a.kinetic.total_cmp(&b.kinetic));
-            if let Some(s) = best {
-                peaks.push((s.time, s.kinetic.sqrt()));
-            }
+                .map(|s| (s.time, value(s)))
+                .max_by(|a, b| a.1.total_cmp(&b.1));
+            peaks.extend(best);
             n += 1;
         }
+    }
+
+    /// The amplitude of each half period `n = 1, 2, …`: the square root of
+    /// the largest kinetic energy within `T/4` of `nT/2` (where the
+    /// standing wave's velocity peaks), relative to its value at `n = 1`;
+    /// `(t_n, ratio)`.
+    pub fn kinetic_amplitudes(&self) -> Vec<(f64, f64)> {
+        let peaks = self.half_period_peaks(1.0, |s| s.kinetic.sqrt());
         let first = peaks.first().map_or(1.0, |p| p.1);
         peaks.into_iter().map(|(t, a)| (t, a / first)).collect()
     }
 
-    /// The level's swing at the antinode in each half period `n = 1, 2, …`
-    /// about `(n − ½) T/2 … (n + ½) T/2` shifted by a quarter period (the
-    /// surface's extremes are at odd quarter periods): the largest
-    /// `|η − h|` in it; `(t_n, |η − h|)` in metres.
+    /// The level's swing at the antinode in each half period, within `T/4`
+    /// of `(n + ½) T/2`, `n = 0, 1, …` (the standing wave's surface is at
+    /// its extremes at odd quarter periods): the largest `|η − h|` in it;
+    /// `(t_n, |η − h|)` in metres.
     pub fn level_amplitudes(&self) -> Vec<(f64, f64)> {
-        let half = 0.5 * self.period;
-        let mut peaks = Vec::new();
-        let mut n = 0;
-        loop {
-            let c = (n as f64 + 0.5) * half;
-            let (lo, hi) = (c - 0.5 * half, c + 0.5 * half);
-            if hi > self.samples.last().map_or(0.0, |s| s.time) {
-                break;
-            }
-            let best = self
-                .samples
-                .iter()
-                .filter(|s| s.time >= lo && s.time < hi)
-                .map(|s| (s.time, (s.level - self.depth).abs()))
-                .max_by(|a, b| a.1.total_cmp(&b.1));
-            if let Some(p) = best {
-                peaks.push(p);
-            }
-            n += 1;
-        }
-        peaks
+        self.half_period_peaks(0.5, |s| (s.level - self.depth).abs())
     }
 
     /// Per whole period `[nT, (n+1)T)`, `n = 1, 2, …` (the first period,

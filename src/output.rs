@@ -260,7 +260,8 @@ pub fn snapshot_picture<K: Kernel<D>, E: Eos, R: Rheology, const D: usize>(
     let nphase = s.materials().len();
     let fluid_or_nan = |i: usize, v: f64| if p.kind[i].is_fluid() { v } else { f64::NAN };
     let scale = velocity_scale.filter(|u| u.is_finite() && *u > 0.0);
-    let note = |u: f64| format!("fixed for the run:\nU = √(2 g H) = {u:.3} m/s");
+    // U is √(2 g H) of the window unless the run set its own.
+    let note = |u: f64| format!("fixed for the run:\nU = {u:.3} m/s");
     let per_frame = "this frame's range".to_string();
     let mut categories = Vec::new();
     let (values, colormap, label, range, scale_note) = match colour_by {

@@ -17,6 +17,7 @@
 //! the error budget of the wave flume's height loss
 //! (`docs/driven_flows.md`).
 
+use super::TaylorGreen;
 use crate::core::{BoundaryModel, Material, Scene, SceneBuilder, Solver, SolverConfig};
 use crate::eos::{Eos, Tait};
 use crate::kernels::WendlandC2;
@@ -203,7 +204,7 @@ impl PeriodicWave {
             if s.time() >= next {
                 samples.push(WaveSample {
                     time: s.time(),
-                    kinetic: kinetic_energy(s),
+                    kinetic: TaylorGreen::kinetic_energy(s),
                     level: s.level_at(x),
                 });
                 next += every;
@@ -222,15 +223,6 @@ impl Default for PeriodicWave {
     fn default() -> Self {
         Self::new()
     }
-}
-
-/// `½ Σ m |v|²` over the water (J per metre of width).
-fn kinetic_energy(s: &PeriodicWaveSolver) -> f64 {
-    let p = s.particles();
-    (0..p.len())
-        .filter(|&i| p.kind[i].is_fluid())
-        .map(|i| 0.5 * p.mass[i] * p.velocity[i].norm_squared())
-        .sum()
 }
 
 /// One sample of a [`PeriodicWaveRun`].
